@@ -1,0 +1,15 @@
+//! The paper's reduced model and its closed forms.
+//!
+//! - [`dimensional`]: the per-cycle model in physical units, Eqs. 1–5 (the reference arithmetic).
+//! - [`dimensionless`]: the same map in the dimensionless form of Eq. 12, generalised to per-block
+//!   parameters, arranged for speed (a piecewise quadratic in the height difference).
+//! - [`terminal`]: which terminal state a run reaches and where (Sect. 2.3, Eqs. 13–19 rederived).
+//! - [`constrained`]: the one-block-wears case, Eqs. 20–24.
+//! - [`map_model`] and [`closed_form`]: the two as models the comparator runs.
+
+pub mod closed_form;
+pub mod constrained;
+pub mod dimensional;
+pub mod dimensionless;
+pub mod map_model;
+pub mod terminal;

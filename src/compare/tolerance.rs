@@ -1,0 +1,47 @@
+//! Default tolerances of each comparison against the map, and why each value.
+
+use crate::models::ModelId;
+use crate::scenario::{ToleranceOverrides, Tolerances};
+use serde::Serialize;
+
+/// How close a model must come to the map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PairTolerance {
+    /// Absolute, on FN_a/FT.
+    pub load_fraction: f64,
+    /// Absolute, on H_a - H_b (dimensionless, Eq. 9).
+    pub height_difference: f64,
+    /// Relative to the map's time constant.
+    pub time_constant: f64,
+}
+
+/// Closed forms vs the map.
+/// - load fraction and height difference, 1e-3 absolute: the map's fixed points are exactly the
+///   closed-form roots (the map's increment is the wear imbalance itself), so the only difference
+///   is how far a run has still to go, and a run counts as settled only within 1e-4
+///   (`trajectory::SETTLE_HEIGHT_DIFFERENCE`). With Eq. 23 at finite n the difference is the
+///   explicit-Euler error of the map against the ODE of Eq. 20, O(lambda) = O(Xs).
+/// - time constant, 0.5 % relative: Eq. 24 is the continuous solution; the map counts whole
+///   cycles (1/Ns, below 1e-3 for Ns > 1000) and steps the ODE with explicit Euler, which shifts
+///   the crossing by O(lambda Ns) cycles, i.e. O(lambda) = O(Xs/2) relative.
+pub const CLOSED_FORM: PairTolerance = PairTolerance {
+    load_fraction: 1e-3,
+    height_difference: 1e-3,
+    time_constant: 5e-3,
+};
+
+/// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
+pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
+    match model {
+        ModelId::Map => None,
+        ModelId::ClosedForm => Some(apply(CLOSED_FORM, &overrides.closed_form)),
+    }
+}
+
+fn apply(default: PairTolerance, o: &ToleranceOverrides) -> PairTolerance {
+    PairTolerance {
+        load_fraction: o.load_fraction.unwrap_or(default.load_fraction),
+        height_difference: o.height_difference.unwrap_or(default.height_difference),
+        time_constant: o.time_constant.unwrap_or(default.time_constant),
+    }
+}

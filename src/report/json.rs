@@ -1,0 +1,47 @@
+//! The JSON report: `{"scenarios": [{"name", "file", "verdict", "models": {...}, "checks": [...]}]}`.
+
+use super::Export;
+use crate::compare::{Check, ScenarioResult, Verdict};
+use crate::models::Outcome;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+
+pub struct Json;
+
+#[derive(Serialize)]
+struct Report<'a> {
+    scenarios: Vec<ScenarioReport<'a>>,
+}
+
+#[derive(Serialize)]
+struct ScenarioReport<'a> {
+    name: &'a str,
+    file: &'a str,
+    verdict: Verdict,
+    models: BTreeMap<&'static str, &'a Outcome>,
+    checks: &'a [Check],
+}
+
+impl Export for Json {
+    fn export(&self, results: &[ScenarioResult], out: &mut dyn Write) -> io::Result<()> {
+        let report = Report {
+            scenarios: results
+                .iter()
+                .map(|r| ScenarioReport {
+                    name: &r.scenario.scenario.name,
+                    file: &r.scenario.origin,
+                    verdict: r.verdict,
+                    models: r
+                        .runs
+                        .iter()
+                        .map(|run| (run.model.key(), &run.outcome))
+                        .collect(),
+                    checks: &r.checks,
+                })
+                .collect(),
+        };
+        serde_json::to_writer_pretty(&mut *out, &report)?;
+        writeln!(out)
+    }
+}

@@ -1,0 +1,80 @@
+//! The human-readable table printed by `janus validate`.
+
+use super::Export;
+use crate::compare::{ScenarioResult, Verdict};
+use crate::models::Outcome;
+use std::io::{self, Write};
+
+pub struct Table;
+
+impl Export for Table {
+    fn export(&self, results: &[ScenarioResult], out: &mut dyn Write) -> io::Result<()> {
+        for r in results {
+            scenario(r, out)?;
+        }
+        Ok(())
+    }
+}
+
+fn number(x: Option<f64>, decimals: usize) -> String {
+    x.map_or("-".into(), |v| format!("{v:.decimals$}"))
+}
+
+fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
+    let s = &r.scenario.scenario;
+    writeln!(out, "{} ({})", s.name, r.scenario.origin)?;
+    if !s.description.is_empty() {
+        writeln!(out, "  {}", s.description)?;
+    }
+    writeln!(
+        out,
+        "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>12}",
+        "model", "regime", "final dH", "final FN_a/FT", "time constant", "cycles"
+    )?;
+    for run in &r.runs {
+        let o: &Outcome = &run.outcome;
+        writeln!(
+            out,
+            "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>12}",
+            run.model.name(),
+            o.regime.to_string(),
+            number(o.final_height_difference, 6),
+            number(o.final_load_fraction_a, 6),
+            number(o.time_constant_cycles, 1),
+            o.cycles.map_or("n->inf".into(), |c| c.to_string()),
+        )?;
+        if let Some(more) = o.more_cycles_needed {
+            writeln!(
+                out,
+                "  {:<12} not settled: about {more} more cycles needed",
+                ""
+            )?;
+        }
+    }
+    writeln!(
+        out,
+        "  {:<40} {:>14} {:>14} {:>12}  result",
+        "check", "expected", "actual", "tolerance"
+    )?;
+    for c in &r.checks {
+        writeln!(
+            out,
+            "  {:<40} {:>14} {:>14} {:>12}  {}",
+            c.name,
+            c.expected.to_string(),
+            c.actual.to_string(),
+            c.tolerance.to_string(),
+            if c.pass { "pass" } else { "FAIL" }
+        )?;
+    }
+    let passed = r.checks.iter().filter(|c| c.pass).count();
+    let verdict = match r.verdict {
+        Verdict::Agree => "agree",
+        Verdict::Disagree => "DISAGREE",
+    };
+    writeln!(
+        out,
+        "  verdict: {verdict} ({passed} of {} checks pass)\n",
+        r.checks.len()
+    )
+}

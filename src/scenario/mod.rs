@@ -1,0 +1,154 @@
+//! Scenario files: the user-facing contract, written in RON.
+//!
+//! A scenario names the rig (paper Table 1 quantities), the two blocks and the run length. Field
+//! names in the file are short (`total_load`); the Rust names carry the unit (`total_load_n`).
+//! [`load`] parses and validates a file and reports errors with file, line, column or field.
+
+mod error;
+mod params;
+mod validate;
+
+pub use error::{Problem, ScenarioError};
+pub use params::{BlockParams, Params, Side};
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The paper's Table 1 scenario, built into the binary (the same text as `scenarios/table1.ron`).
+pub const TABLE1_RON: &str = include_str!("../../scenarios/table1.ron");
+/// Where the built-in Table 1 scenario claims to come from, for reports.
+pub const TABLE1_ORIGIN: &str = "<built-in scenarios/table1.ron>";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short identifier; used in reports and to name recordings, so limited to `[A-Za-z0-9_.-]`.
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub rig: Rig,
+    pub a: Block,
+    pub b: Block,
+    /// Number of slider strokes to simulate (one stroke = one cycle).
+    pub cycles: u64,
+    /// Overrides of the comparator's default tolerances.
+    #[serde(default)]
+    pub tolerances: Tolerances,
+}
+
+/// The shared rig (paper Fig. 1, Table 1). Units: N, mm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rig {
+    /// FT, total normal load on the pair [N].
+    #[serde(rename = "total_load")]
+    pub total_load_n: f64,
+    /// kN, normal spring stiffness of each block [N/mm] (a block may override it).
+    #[serde(rename = "normal_stiffness")]
+    pub normal_stiffness_n_per_mm: f64,
+    /// kL, lateral spring stiffness of each block [N/mm] (a block may override it).
+    #[serde(rename = "lateral_stiffness")]
+    pub lateral_stiffness_n_per_mm: f64,
+    /// L, slider displacement per cycle [mm].
+    #[serde(rename = "stroke")]
+    pub stroke_mm: f64,
+    /// A, nominal contact area of each block [mm^2].
+    #[serde(rename = "contact_area")]
+    pub contact_area_mm2: f64,
+    /// K, Archard wear rate [mm^3/(N mm)] (a block may override it).
+    #[serde(rename = "wear_rate")]
+    pub wear_rate_mm3_per_n_mm: f64,
+}
+
+/// One block; every field but `friction` is an optional per-block override.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    /// mu, friction coefficient against the slider.
+    pub friction: f64,
+    #[serde(rename = "normal_stiffness", default)]
+    pub normal_stiffness_n_per_mm: Option<f64>,
+    #[serde(rename = "lateral_stiffness", default)]
+    pub lateral_stiffness_n_per_mm: Option<f64>,
+    #[serde(rename = "wear_rate", default)]
+    pub wear_rate_mm3_per_n_mm: Option<f64>,
+    /// Undeformed-length excess of this block over nominal [mm]: a positive offset compresses its
+    /// normal spring further, so the block starts with more than half the load.
+    #[serde(rename = "height_offset", default)]
+    pub height_offset_mm: f64,
+    /// The block never slips and never wears (paper Sect. 2.4).
+    #[serde(default)]
+    pub constrained: bool,
+}
+
+/// Per-comparison tolerance overrides; absent values take the documented defaults
+/// (see `compare::tolerance`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tolerances {
+    /// closed forms vs the iterated map.
+    pub closed_form: ToleranceOverrides,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ToleranceOverrides {
+    /// Absolute tolerance on the final load fraction FN_a/FT.
+    pub load_fraction: Option<f64>,
+    /// Absolute tolerance on the final dimensionless height difference H_a - H_b.
+    pub height_difference: Option<f64>,
+    /// Relative tolerance on the time constant.
+    pub time_constant: Option<f64>,
+}
+
+/// A scenario together with where it came from (a path, or the built-in Table 1).
+#[derive(Debug, Clone)]
+pub struct LoadedScenario {
+    pub origin: String,
+    pub scenario: Scenario,
+}
+
+impl Scenario {
+    /// Parses and validates RON text; `origin` names the source in error messages.
+    pub fn from_ron(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        // Optional fields are written as plain values (`wear_rate: 1.1e-5`, not `Some(1.1e-5)`).
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let scenario: Scenario = options.from_str(text).map_err(|e| ScenarioError::Syntax {
+            origin: origin.to_string(),
+            line: e.position.line,
+            column: e.position.col,
+            message: e.code.to_string(),
+        })?;
+        let problems = validate::problems(&scenario);
+        if problems.is_empty() {
+            Ok(scenario)
+        } else {
+            Err(ScenarioError::Invalid {
+                origin: origin.to_string(),
+                problems,
+            })
+        }
+    }
+
+    /// The paper's Table 1 scenario.
+    pub fn table1() -> Scenario {
+        Scenario::from_ron(TABLE1_RON, TABLE1_ORIGIN).expect("the built-in table1.ron is valid")
+    }
+
+    /// Resolved physical parameters (per-block overrides applied).
+    pub fn params(&self) -> Params {
+        Params::from_scenario(self)
+    }
+}
+
+/// Reads, parses and validates one scenario file.
+pub fn load(path: &Path) -> Result<LoadedScenario, ScenarioError> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+        origin: origin.clone(),
+        source,
+    })?;
+    let scenario = Scenario::from_ron(&text, &origin)?;
+    Ok(LoadedScenario { origin, scenario })
+}

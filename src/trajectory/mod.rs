@@ -1,0 +1,99 @@
+//! Per-cycle trajectories: what the iterating models record, decimated so that memory grows only
+//! with the logarithm of the cycle count, and what the comparator reads outcomes from.
+
+mod analysis;
+
+pub use analysis::{outcome, time_constant_threshold, SETTLE_HEIGHT_DIFFERENCE};
+
+/// The state after `cycle` cycles and the stroke that starts from it. Heights are dimensionless
+/// (H = kN h / FT, Eq. 9); per-cycle quantities belong to stroke `cycle + 1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub cycle: u64,
+    pub height_a: f64,
+    pub height_b: f64,
+    /// H_a - H_b as the model carries it (not recomputed from the two heights).
+    pub height_difference: f64,
+    /// FN_a / FT.
+    pub load_fraction_a: f64,
+    /// S / L per block.
+    pub slip_fraction: [f64; 2],
+    /// dH per block in this stroke.
+    pub wear_per_cycle: [f64; 2],
+}
+
+impl Sample {
+    /// d(H_a - H_b)/dn in this stroke.
+    pub fn height_difference_rate(&self) -> f64 {
+        self.wear_per_cycle[0] - self.wear_per_cycle[1]
+    }
+}
+
+/// Samples in increasing cycle order, the first at cycle 0 and the last at the end of the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    samples: Vec<Sample>,
+    /// The smallest wear imbalance the model resolves, relative to the larger block's wear per
+    /// cycle: below it, d(H_a - H_b)/dn counts as zero.
+    pub relative_rate_resolution: f64,
+}
+
+impl Trajectory {
+    pub fn new(relative_rate_resolution: f64) -> Trajectory {
+        Trajectory {
+            samples: Vec::new(),
+            relative_rate_resolution,
+        }
+    }
+
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// Adds a sample in cycle order (replacing one at the same cycle).
+    pub fn insert(&mut self, sample: Sample) {
+        match self
+            .samples
+            .binary_search_by_key(&sample.cycle, |s| s.cycle)
+        {
+            Ok(i) => self.samples[i] = sample,
+            Err(i) => self.samples.insert(i, sample),
+        }
+    }
+
+    pub fn first(&self) -> Option<&Sample> {
+        self.samples.first()
+    }
+
+    pub fn last(&self) -> Option<&Sample> {
+        self.samples.last()
+    }
+}
+
+/// Which cycles to sample: every cycle up to `dense_until`, then geometrically spaced with
+/// `ratio` between neighbours (about 230 samples per decade at the default 1 %).
+#[derive(Debug, Clone, Copy)]
+pub struct SampleSchedule {
+    pub dense_until: u64,
+    pub ratio: f64,
+}
+
+impl Default for SampleSchedule {
+    fn default() -> Self {
+        SampleSchedule {
+            dense_until: 100,
+            ratio: 1.01,
+        }
+    }
+}
+
+impl SampleSchedule {
+    /// The next cycle to sample after `cycle`.
+    pub fn next_after(&self, cycle: u64) -> u64 {
+        if cycle < self.dense_until {
+            cycle + 1
+        } else {
+            ((cycle as f64 * self.ratio).ceil() as u64).max(cycle + 1)
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! The reduced model against itself: the dimensional map (Eqs. 1–5), its dimensionless form
+//! (Eq. 12 generalised), and the closed forms (Sect. 2.3, Eqs. 23–24).
+
+mod common;
+
+use approx::assert_relative_eq;
+use common::{table1, with_wear_potential};
+use janus::analytic::dimensional::{self, load_split_n};
+use janus::analytic::dimensionless::DimensionlessMap;
+use janus::analytic::{constrained, terminal};
+use janus::models::{ModelId, Regime};
+use janus::observe::Unobserved;
+use janus::scenario::{Params, Scenario, Side};
+use proptest::prelude::*;
+
+/// A rig with arbitrary per-block parameters; Xs near `xs` so runs settle in ~1e4 cycles.
+fn arbitrary_scenario(xs: f64) -> impl Strategy<Value = Scenario> {
+    (
+        (0.0..1.6f64, 0.0..1.6f64),
+        0.5..4.0f64,                // FT / (L kL)
+        (0.5..2.0f64, 0.5..2.0f64), // per-block wear-rate factors
+        (50.0..200.0f64, 50.0..200.0f64),
+        (-0.5..0.5f64, -0.5..0.5f64), // height offsets [mm]
+    )
+        .prop_map(
+            move |((mu_a, mu_b), load_ratio, (ka, kb), (kna, knb), (oa, ob))| {
+                let mut s = with_wear_potential(table1(mu_a, mu_b, 1), xs);
+                s.rig.lateral_stiffness_n_per_mm =
+                    s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
+                let k = s.rig.wear_rate_mm3_per_n_mm;
+                s.a.wear_rate_mm3_per_n_mm = Some(k * ka);
+                s.b.wear_rate_mm3_per_n_mm = Some(k * kb);
+                s.a.normal_stiffness_n_per_mm = Some(kna);
+                s.b.normal_stiffness_n_per_mm = Some(knb);
+                s.a.height_offset_mm = oa;
+                s.b.height_offset_mm = ob;
+                s
+            },
+        )
+}
+
+/// (H_a, H_b, H_a - H_b as iterated) after each cycle of the dimensionless map.
+fn dimensionless_run(p: &Params, cycles: u64) -> Vec<(f64, f64, f64)> {
+    let map = DimensionlessMap::new(p);
+    let mut state = map.start();
+    (0..cycles)
+        .map(|_| {
+            map.step(&mut state);
+            (state.heights[0], state.heights[1], state.height_difference)
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Eqs. 1–5 iterated in mm and Eq. 12 iterated dimensionless give one trajectory.
+    #[test]
+    fn dimensional_and_dimensionless_forms_agree(s in arbitrary_scenario(2e-3)) {
+        let p = s.params();
+        let scale = p.height_scale_mm();
+        let mut worn = [0.0; 2];
+        for (cycle, (ha, hb, _)) in dimensionless_run(&p, 3000).into_iter().enumerate() {
+            let stroke = dimensional::stroke(&p, worn);
+            worn = [worn[0] + stroke.wear_mm[0], worn[1] + stroke.wear_mm[1]];
+            prop_assert!((worn[0] / scale - ha).abs() <= 1e-9 * (1.0 + ha.abs()), "cycle {cycle}: H_a {} vs {ha}", worn[0] / scale);
+            prop_assert!((worn[1] / scale - hb).abs() <= 1e-9 * (1.0 + hb.abs()), "cycle {cycle}: H_b {} vs {hb}", worn[1] / scale);
+        }
+    }
+
+    /// FN_a + FN_b = FT, each in [0, FT]; slips in [0, L]; wear >= 0 (Eqs. 1–5 with clamps).
+    #[test]
+    fn loads_are_conserved_and_clamped(s in arbitrary_scenario(1e-3), ha in -20.0..20.0f64, hb in -20.0..20.0f64) {
+        let p = s.params();
+        let stroke = dimensional::stroke(&p, [ha, hb]);
+        prop_assert!((stroke.load_n[0] + stroke.load_n[1] - p.total_load_n).abs() <= 1e-12 * p.total_load_n);
+        for i in 0..2 {
+            prop_assert!((0.0..=p.total_load_n).contains(&stroke.load_n[i]));
+            prop_assert!((0.0..=p.stroke_mm).contains(&stroke.slip_mm[i]));
+            prop_assert!(stroke.wear_mm[i] >= 0.0);
+        }
+    }
+
+    /// Exchanging a and b exchanges the trajectories.
+    #[test]
+    fn swapping_the_blocks_swaps_the_trajectory(s in arbitrary_scenario(2e-3)) {
+        let p = s.params();
+        let straight = dimensionless_run(&p, 2000);
+        let swapped = dimensionless_run(&p.swapped(), 2000);
+        for ((ha, hb, _), (sa, sb, _)) in straight.into_iter().zip(swapped) {
+            prop_assert!((ha - sb).abs() <= 1e-9 * (1.0 + ha.abs()));
+            prop_assert!((hb - sa).abs() <= 1e-9 * (1.0 + hb.abs()));
+        }
+    }
+
+    /// The height difference moves monotonically towards its terminal value and never past it.
+    #[test]
+    fn the_approach_is_monotone(s in arbitrary_scenario(5e-3)) {
+        let p = s.params();
+        let terminal = terminal::terminal_state(&p);
+        let ys: Vec<f64> = dimensionless_run(&p, 20_000).into_iter().map(|(_, _, y)| y).collect();
+        let direction = terminal.height_difference.signum();
+        for w in ys.windows(2) {
+            prop_assert!((w[1] - w[0]) * direction >= 0.0, "moved backwards: {} -> {}", w[0], w[1]);
+        }
+        let last = *ys.last().unwrap();
+        prop_assert!((last - terminal.height_difference) * direction <= 1e-9, "overshot: {last} vs {}", terminal.height_difference);
+    }
+
+    /// The iterated map settles where the closed forms say, in the regime they say.
+    #[test]
+    fn the_map_settles_at_the_closed_form_terminal_state(s in arbitrary_scenario(1e-2)) {
+        let mut s = s;
+        s.cycles = 200_000;
+        let run = ModelId::Map.model().run(&s, &mut Unobserved);
+        prop_assume!(run.outcome.regime != Regime::Undecided); // near-critical rigs settle slowly
+        let terminal = terminal::terminal_state(&s.params());
+        prop_assert_eq!(run.outcome.regime, terminal.regime);
+        prop_assert!((run.outcome.final_load_fraction_a.unwrap() - terminal.load_fraction_a).abs() < 1e-3);
+        prop_assert!((run.outcome.final_height_difference.unwrap() - terminal.height_difference).abs() < 1e-3);
+    }
+
+    /// Eq. 23 generalised follows the map, and its limit is the terminal state.
+    #[test]
+    fn the_constrained_closed_form_follows_the_map(s in arbitrary_scenario(1e-3), constrain_a in any::<bool>()) {
+        let mut s = s;
+        if constrain_a { s.a.constrained = true } else { s.b.constrained = true }
+        let p = s.params();
+        let solution = constrained::solve(&p);
+        prop_assume!(solution.is_some());
+        let solution = solution.unwrap();
+        let map = DimensionlessMap::new(&p);
+        let mut state = map.start();
+        for n in [100u64, 1000, 3000, 10_000] {
+            map.run_to(&mut state, n);
+            prop_assert!((state.height_difference - solution.height_difference(n as f64)).abs() < 2e-3,
+                "n = {n}: map {} vs Eq. 23 {}", state.height_difference, solution.height_difference(n as f64));
+        }
+        let terminal = terminal::terminal_state(&p);
+        prop_assert!((solution.height_difference(1e9) - terminal.height_difference).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn paper_table1_values_give_the_printed_first_cycle_slip() {
+    // Eq. 7: So = L - mu FT / (2 kL); with Table 1, So* = 1 - mu (the paper's design assumption).
+    for mu in [0.4, 0.9, 0.95] {
+        let p = table1(mu, mu, 1).params();
+        let stroke = dimensional::stroke(&p, [0.0, 0.0]);
+        assert_relative_eq!(
+            stroke.slip_mm[0] / p.stroke_mm,
+            1.0 - mu,
+            max_relative = 1e-12
+        );
+    }
+}
+
+#[test]
+fn a_one_mm_height_difference_splits_the_load_450_550() {
+    // Eq. 5: FN_a = (FT + kN (h_b - h_a)) / 2 with h_a - h_b = 1 mm.
+    let p = table1(0.9, 0.95, 1).params();
+    let [a, b] = load_split_n(&p, [1.0, 0.0]);
+    assert_relative_eq!(a, 450.0, max_relative = 1e-12);
+    assert_relative_eq!(b, 550.0, max_relative = 1e-12);
+}
+
+#[test]
+fn criterion_follows_full_load_traction_not_the_printed_ratio() {
+    // Zero wear iff the block left with all the load sticks under it: mu_b FT >= kL L.
+    // Rigs with FT/(L kL) = 1 and 4, where the paper's mu_b = 1/2 threshold does not apply.
+    for (load_ratio, mu_b, expected) in [
+        (1.0, 0.95, Regime::SteadyWear),
+        (1.0, 1.05, Regime::ZeroWear),
+        (4.0, 0.24, Regime::SteadyWear),
+        (4.0, 0.26, Regime::ZeroWear),
+    ] {
+        let mut s = table1(mu_b - 0.05, mu_b, 1);
+        s.rig.lateral_stiffness_n_per_mm = s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
+        let t = terminal::terminal_state(&s.params());
+        assert_eq!(
+            t.regime, expected,
+            "FT/(L kL) = {load_ratio}, mu_b = {mu_b}"
+        );
+        let mut s = with_wear_potential(s, 1e-2);
+        s.cycles = 300_000;
+        let run = ModelId::Map.model().run(&s, &mut Unobserved);
+        assert_eq!(
+            run.outcome.regime, expected,
+            "map, FT/(L kL) = {load_ratio}, mu_b = {mu_b}"
+        );
+    }
+}
+
+#[test]
+fn the_printed_eq18_does_not_give_the_steady_split_and_the_rederived_one_does() {
+    // Table 1 rig, mu_b = 0.4, dmu = 0.1: steady wear (mu_b < 1/2).
+    let (mu_b, dmu) = (0.4, 0.1);
+    let mut s = with_wear_potential(table1(mu_b - dmu, mu_b, 200_000), 1e-2);
+    s.name = "steady".into();
+    let run = ModelId::Map.model().run(&s, &mut Unobserved);
+    assert_eq!(run.outcome.regime, Regime::SteadyWear);
+    let iterated = run.outcome.final_load_fraction_a.unwrap();
+
+    let root_in_lower_half = |a: f64, b: f64, c: f64| {
+        let d = (b * b - 4.0 * a * c).sqrt();
+        [(-b + d) / (2.0 * a), (-b - d) / (2.0 * a)]
+            .into_iter()
+            .find(|f| (0.0..=0.5).contains(f))
+    };
+    let rederived = root_in_lower_half(dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5).unwrap();
+    assert!(
+        (rederived - iterated).abs() < 1e-6,
+        "rederived Eq. 18: {rederived} vs map {iterated}"
+    );
+    let printed = root_in_lower_half(2.0 * mu_b - dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5);
+    assert!(
+        printed.is_none_or(|f| (f - iterated).abs() > 0.05),
+        "printed Eq. 18 root {printed:?} vs map {iterated}"
+    );
+    assert_relative_eq!(
+        terminal::equal_wear_roots(&s.params())[0],
+        rederived,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn eq24_matches_the_time_constant_of_the_iterated_map() {
+    // Sect. 2.4 constrained case on the Table 1 rig, mu = 0.9: So* = 0.1, Xs = 5e-4.
+    let mut s = table1(0.9, 0.95, 200_000);
+    s.b.constrained = true;
+    let closed = constrained::solve(&s.params()).unwrap();
+    let printed_eq24 = -(2.0 / 5e-4) * (0.1f64.ln() - (std::f64::consts::E - 1.0 + 0.1).ln());
+    assert_relative_eq!(
+        closed.time_constant_cycles().unwrap(),
+        printed_eq24,
+        max_relative = 1e-12
+    );
+    let run = ModelId::Map.model().run(&s, &mut Unobserved);
+    let iterated = run.outcome.time_constant_cycles.unwrap();
+    assert!(
+        (iterated / printed_eq24 - 1.0).abs() < 1e-3,
+        "map {iterated} vs Eq. 24 {printed_eq24}"
+    );
+}
+
+#[test]
+fn a_block_constrained_on_either_side_wears_the_other_to_lift_off() {
+    for side in Side::BOTH {
+        let mut s = table1(0.9, 0.9, 1);
+        match side {
+            Side::A => s.a.constrained = true,
+            Side::B => s.b.constrained = true,
+        }
+        let t = terminal::terminal_state(&s.params());
+        assert_eq!(t.regime, Regime::ZeroWear);
+        let expected_load_a = if side == Side::A { 1.0 } else { 0.0 };
+        assert_eq!(t.load_fraction_a, expected_load_a);
+        assert_relative_eq!(t.height_difference.abs(), 1.0, max_relative = 1e-12);
+    }
+}

@@ -1,0 +1,42 @@
+//! Scenario builders shared by the integration tests.
+#![allow(dead_code)] // each test binary uses its own subset
+
+use janus::scenario::{Block, Rig, Scenario, Tolerances};
+
+/// Paper Table 1 rig with the given friction pair; Xs = 5e-4.
+pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
+    Scenario {
+        name: "test".into(),
+        description: String::new(),
+        rig: Rig {
+            total_load_n: 1000.0,
+            normal_stiffness_n_per_mm: 100.0,
+            lateral_stiffness_n_per_mm: 10.0,
+            stroke_mm: 50.0,
+            contact_area_mm2: 100.0,
+            wear_rate_mm3_per_n_mm: 1e-5,
+        },
+        a: block(mu_a),
+        b: block(mu_b),
+        cycles,
+        tolerances: Tolerances::default(),
+    }
+}
+
+pub fn block(friction: f64) -> Block {
+    Block {
+        friction,
+        normal_stiffness_n_per_mm: None,
+        lateral_stiffness_n_per_mm: None,
+        wear_rate_mm3_per_n_mm: None,
+        height_offset_mm: 0.0,
+        constrained: false,
+    }
+}
+
+/// Sets the wear rate so that Xs = K kN L / A takes the given value.
+pub fn with_wear_potential(mut s: Scenario, xs: f64) -> Scenario {
+    s.rig.wear_rate_mm3_per_n_mm =
+        xs * s.rig.contact_area_mm2 / (s.rig.normal_stiffness_n_per_mm * s.rig.stroke_mm);
+    s
+}
