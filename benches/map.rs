@@ -2,8 +2,8 @@
 //! Run: `cargo bench --profile dev --bench map` (the profile the tests use; see README).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use janus::analytic::dimensionless::{DimensionlessMap, Quadratic};
 use janus::analytic::dimensional;
+use janus::analytic::dimensionless::{DimensionlessMap, Quadratic};
 use janus::scenario::{Scenario, Side};
 use std::hint::black_box;
 
@@ -56,7 +56,9 @@ fn map(c: &mut Criterion) {
             state.height_difference
         })
     });
-    group.bench_function("hand_eq12_with_clamps", |b| b.iter(|| eq12_loop(black_box(xs), black_box(traction), CYCLES)));
+    group.bench_function("hand_eq12_with_clamps", |b| {
+        b.iter(|| eq12_loop(black_box(xs), black_box(traction), CYCLES))
+    });
     group.bench_function("hand_bare_quadratic", |b| {
         b.iter(|| bare_quadratic_loop(black_box(increment), black_box(wa), black_box(wb), CYCLES))
     });

@@ -6,6 +6,7 @@ pub mod cli;
 pub mod compare;
 pub mod models;
 pub mod observe;
+pub mod rapier_model;
 pub mod report;
 pub mod scenario;
 pub mod trajectory;

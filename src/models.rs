@@ -1,6 +1,7 @@
 //! The models the comparator runs on one scenario, behind one trait. Each turns a scenario into
 //! an [`Outcome`] (and, if it iterates cycles, a [`Trajectory`] the outcome was read from).
 
+use crate::compare::Check;
 use crate::observe::Observe;
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
@@ -45,6 +46,28 @@ pub struct Outcome {
     /// state is already geometric; `None` when no estimate can be made yet.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub more_cycles_needed: Option<u64>,
+    /// What a simulated run cost and how far cycle jumping may have taken it off course.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub statistics: Option<RunStatistics>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunStatistics {
+    pub strokes_simulated: u64,
+    pub physics_steps: u64,
+    /// Sum of the cycle-jumping local error estimates, in dH.
+    pub estimated_jump_error: f64,
+    pub wall_time_s: f64,
+}
+
+/// A model run that could not finish: a simulation that blew up is reported, never classified.
+#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
+#[error("{} failed at cycle {cycle}: {reason}", model.name())]
+pub struct ModelFailure {
+    #[serde(skip)]
+    pub model: ModelId,
+    pub cycle: u64,
+    pub reason: String,
 }
 
 /// The models `janus validate` knows.
@@ -54,16 +77,19 @@ pub enum ModelId {
     Map,
     /// The closed forms: terminal-state criterion and steady split (Sect. 2.3), Eqs. 23–24.
     ClosedForm,
+    /// The rig built in rapier3d with an Archard wear hook.
+    Rapier,
 }
 
 impl ModelId {
-    pub const ALL: [ModelId; 2] = [ModelId::Map, ModelId::ClosedForm];
+    pub const ALL: [ModelId; 3] = [ModelId::Map, ModelId::ClosedForm, ModelId::Rapier];
 
     /// Name on the command line and in tables.
     pub fn name(self) -> &'static str {
         match self {
             ModelId::Map => "map",
             ModelId::ClosedForm => "closed-form",
+            ModelId::Rapier => "rapier",
         }
     }
 
@@ -72,6 +98,7 @@ impl ModelId {
         match self {
             ModelId::Map => "map",
             ModelId::ClosedForm => "closed_form",
+            ModelId::Rapier => "rapier",
         }
     }
 
@@ -79,6 +106,7 @@ impl ModelId {
         match self {
             ModelId::Map => Box::new(crate::analytic::map_model::IteratedMap),
             ModelId::ClosedForm => Box::new(crate::analytic::closed_form::ClosedForm),
+            ModelId::Rapier => Box::new(crate::rapier_model::RapierRig),
         }
     }
 }
@@ -89,10 +117,12 @@ pub struct ModelRun {
     pub model: ModelId,
     pub outcome: Outcome,
     pub trajectory: Option<Trajectory>,
+    /// The model's checks of itself (the rapier rig's engine configuration), part of the verdict.
+    pub self_checks: Vec<Check>,
 }
 
 pub trait Model {
     fn id(&self) -> ModelId;
     /// Runs the scenario; `observer` sees the trajectory as it is recorded.
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> ModelRun;
+    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure>;
 }

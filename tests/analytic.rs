@@ -22,21 +22,18 @@ fn arbitrary_scenario(xs: f64) -> impl Strategy<Value = Scenario> {
         (50.0..200.0f64, 50.0..200.0f64),
         (-0.5..0.5f64, -0.5..0.5f64), // height offsets [mm]
     )
-        .prop_map(
-            move |((mu_a, mu_b), load_ratio, (ka, kb), (kna, knb), (oa, ob))| {
-                let mut s = with_wear_potential(table1(mu_a, mu_b, 1), xs);
-                s.rig.lateral_stiffness_n_per_mm =
-                    s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
-                let k = s.rig.wear_rate_mm3_per_n_mm;
-                s.a.wear_rate_mm3_per_n_mm = Some(k * ka);
-                s.b.wear_rate_mm3_per_n_mm = Some(k * kb);
-                s.a.normal_stiffness_n_per_mm = Some(kna);
-                s.b.normal_stiffness_n_per_mm = Some(knb);
-                s.a.height_offset_mm = oa;
-                s.b.height_offset_mm = ob;
-                s
-            },
-        )
+        .prop_map(move |((mu_a, mu_b), load_ratio, (ka, kb), (kna, knb), (oa, ob))| {
+            let mut s = with_wear_potential(table1(mu_a, mu_b, 1), xs);
+            s.rig.lateral_stiffness_n_per_mm = s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
+            let k = s.rig.wear_rate_mm3_per_n_mm;
+            s.a.wear_rate_mm3_per_n_mm = Some(k * ka);
+            s.b.wear_rate_mm3_per_n_mm = Some(k * kb);
+            s.a.normal_stiffness_n_per_mm = Some(kna);
+            s.b.normal_stiffness_n_per_mm = Some(knb);
+            s.a.height_offset_mm = oa;
+            s.b.height_offset_mm = ob;
+            s
+        })
 }
 
 /// (H_a, H_b, H_a - H_b as iterated) after each cycle of the dimensionless map.
@@ -112,7 +109,7 @@ proptest! {
     fn the_map_settles_at_the_closed_form_terminal_state(s in arbitrary_scenario(1e-2)) {
         let mut s = s;
         s.cycles = 200_000;
-        let run = ModelId::Map.model().run(&s, &mut Unobserved);
+        let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
         prop_assume!(run.outcome.regime != Regime::Undecided); // near-critical rigs settle slowly
         let terminal = terminal::terminal_state(&s.params());
         prop_assert_eq!(run.outcome.regime, terminal.regime);
@@ -147,11 +144,7 @@ fn paper_table1_values_give_the_printed_first_cycle_slip() {
     for mu in [0.4, 0.9, 0.95] {
         let p = table1(mu, mu, 1).params();
         let stroke = dimensional::stroke(&p, [0.0, 0.0]);
-        assert_relative_eq!(
-            stroke.slip_mm[0] / p.stroke_mm,
-            1.0 - mu,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(stroke.slip_mm[0] / p.stroke_mm, 1.0 - mu, max_relative = 1e-12);
     }
 }
 
@@ -177,17 +170,11 @@ fn criterion_follows_full_load_traction_not_the_printed_ratio() {
         let mut s = table1(mu_b - 0.05, mu_b, 1);
         s.rig.lateral_stiffness_n_per_mm = s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
         let t = terminal::terminal_state(&s.params());
-        assert_eq!(
-            t.regime, expected,
-            "FT/(L kL) = {load_ratio}, mu_b = {mu_b}"
-        );
+        assert_eq!(t.regime, expected, "FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
         let mut s = with_wear_potential(s, 1e-2);
         s.cycles = 300_000;
-        let run = ModelId::Map.model().run(&s, &mut Unobserved);
-        assert_eq!(
-            run.outcome.regime, expected,
-            "map, FT/(L kL) = {load_ratio}, mu_b = {mu_b}"
-        );
+        let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
+        assert_eq!(run.outcome.regime, expected, "map, FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
     }
 }
 
@@ -197,31 +184,22 @@ fn the_printed_eq18_does_not_give_the_steady_split_and_the_rederived_one_does() 
     let (mu_b, dmu) = (0.4, 0.1);
     let mut s = with_wear_potential(table1(mu_b - dmu, mu_b, 200_000), 1e-2);
     s.name = "steady".into();
-    let run = ModelId::Map.model().run(&s, &mut Unobserved);
+    let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
     assert_eq!(run.outcome.regime, Regime::SteadyWear);
     let iterated = run.outcome.final_load_fraction_a.unwrap();
 
     let root_in_lower_half = |a: f64, b: f64, c: f64| {
         let d = (b * b - 4.0 * a * c).sqrt();
-        [(-b + d) / (2.0 * a), (-b - d) / (2.0 * a)]
-            .into_iter()
-            .find(|f| (0.0..=0.5).contains(f))
+        [(-b + d) / (2.0 * a), (-b - d) / (2.0 * a)].into_iter().find(|f| (0.0..=0.5).contains(f))
     };
     let rederived = root_in_lower_half(dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5).unwrap();
-    assert!(
-        (rederived - iterated).abs() < 1e-6,
-        "rederived Eq. 18: {rederived} vs map {iterated}"
-    );
+    assert!((rederived - iterated).abs() < 1e-6, "rederived Eq. 18: {rederived} vs map {iterated}");
     let printed = root_in_lower_half(2.0 * mu_b - dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5);
     assert!(
         printed.is_none_or(|f| (f - iterated).abs() > 0.05),
         "printed Eq. 18 root {printed:?} vs map {iterated}"
     );
-    assert_relative_eq!(
-        terminal::equal_wear_roots(&s.params())[0],
-        rederived,
-        max_relative = 1e-12
-    );
+    assert_relative_eq!(terminal::equal_wear_roots(&s.params())[0], rederived, max_relative = 1e-12);
 }
 
 #[test]
@@ -231,17 +209,10 @@ fn eq24_matches_the_time_constant_of_the_iterated_map() {
     s.b.constrained = true;
     let closed = constrained::solve(&s.params()).unwrap();
     let printed_eq24 = -(2.0 / 5e-4) * (0.1f64.ln() - (std::f64::consts::E - 1.0 + 0.1).ln());
-    assert_relative_eq!(
-        closed.time_constant_cycles().unwrap(),
-        printed_eq24,
-        max_relative = 1e-12
-    );
-    let run = ModelId::Map.model().run(&s, &mut Unobserved);
+    assert_relative_eq!(closed.time_constant_cycles().unwrap(), printed_eq24, max_relative = 1e-12);
+    let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
     let iterated = run.outcome.time_constant_cycles.unwrap();
-    assert!(
-        (iterated / printed_eq24 - 1.0).abs() < 1e-3,
-        "map {iterated} vs Eq. 24 {printed_eq24}"
-    );
+    assert!((iterated / printed_eq24 - 1.0).abs() < 1e-3, "map {iterated} vs Eq. 24 {printed_eq24}");
 }
 
 #[test]

@@ -48,11 +48,8 @@ fn without_arguments_the_built_in_table1_runs() {
 
 #[test]
 fn the_built_in_table1_is_the_file() {
-    let file = janus::scenario::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/table1.ron"
-    )))
-    .unwrap();
+    let file = janus::scenario::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/table1.ron")))
+        .unwrap();
     assert_eq!(file.scenario, janus::scenario::Scenario::table1());
 }
 
@@ -68,11 +65,7 @@ fn a_run_that_has_not_settled_fails_the_gate() {
 #[test]
 fn syntax_errors_name_file_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
-    let path = scenario_file(
-        dir.path(),
-        "broken.ron",
-        &GOOD.replace("cycles: 100000", "cycles: 100000 ]"),
-    );
+    let path = scenario_file(dir.path(), "broken.ron", &GOOD.replace("cycles: 100000", "cycles: 100000 ]"));
     let out = janus(&["validate", &path]);
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
@@ -82,11 +75,7 @@ fn syntax_errors_name_file_line_and_column() {
 #[test]
 fn unknown_fields_are_rejected_by_name() {
     let dir = tempfile::tempdir().unwrap();
-    let path = scenario_file(
-        dir.path(),
-        "typo.ron",
-        &GOOD.replace("friction: 0.90", "fricton: 0.90"),
-    );
+    let path = scenario_file(dir.path(), "typo.ron", &GOOD.replace("friction: 0.90", "fricton: 0.90"));
     let out = janus(&["validate", &path]);
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2));
@@ -100,24 +89,13 @@ fn unphysical_values_name_the_field_and_the_rule_and_nothing_is_written() {
     let bad = scenario_file(
         dir.path(),
         "bad.ron",
-        &GOOD
-            .replace("friction: 0.95", "friction: -0.2")
-            .replace("stroke: 50.0", "stroke: 0.0"),
+        &GOOD.replace("friction: 0.95", "friction: -0.2").replace("stroke: 50.0", "stroke: 0.0"),
     );
     let report = dir.path().join("report.json");
-    let out = janus(&[
-        "validate",
-        &good,
-        &bad,
-        "--report",
-        report.to_str().unwrap(),
-    ]);
+    let out = janus(&["validate", &good, &bad, "--report", report.to_str().unwrap()]);
     let stderr = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("b.friction must be >= 0, got -0.2"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("b.friction must be >= 0, got -0.2"), "{stderr}");
     assert!(stderr.contains("rig.stroke must be > 0, got 0"), "{stderr}");
     assert!(text(&out.stdout).is_empty(), "nothing may run");
     assert!(!report.exists(), "no report may be written");
@@ -149,8 +127,7 @@ fn the_json_report_has_the_documented_shape() {
         report.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     let scenarios = json["scenarios"].as_array().unwrap();
     assert_eq!(scenarios.len(), 2);
     let table1 = &scenarios[0];
@@ -159,13 +136,9 @@ fn the_json_report_has_the_documented_shape() {
     assert_eq!(table1["verdict"], "agree");
     for model in ["map", "closed_form"] {
         let m = &table1["models"][model];
-        for key in [
-            "regime",
-            "final_height_difference",
-            "final_load_fraction_a",
-            "time_constant_cycles",
-            "cycles",
-        ] {
+        for key in
+            ["regime", "final_height_difference", "final_load_fraction_a", "time_constant_cycles", "cycles"]
+        {
             assert!(m.get(key).is_some(), "models.{model}.{key} missing");
         }
     }

@@ -2,7 +2,7 @@
 //! state of Sect. 2.3 (criterion and steady split), which holds as n goes to infinity.
 
 use crate::analytic::{constrained, terminal};
-use crate::models::{Model, ModelId, ModelRun, Outcome};
+use crate::models::{Model, ModelFailure, ModelId, ModelRun, Outcome};
 use crate::observe::Observe;
 use crate::scenario::Scenario;
 
@@ -13,15 +13,16 @@ impl Model for ClosedForm {
         ModelId::ClosedForm
     }
 
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> ModelRun {
+    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
         observer.init(ModelId::ClosedForm, scenario);
         let run = ModelRun {
             model: ModelId::ClosedForm,
             outcome: outcome(scenario),
             trajectory: None,
+            self_checks: Vec::new(),
         };
         observer.finish(&run);
-        run
+        Ok(run)
     }
 }
 
@@ -38,6 +39,7 @@ fn outcome(scenario: &Scenario) -> Outcome {
                 time_constant_cycles: solution.time_constant_cycles(),
                 cycles: Some(scenario.cycles),
                 more_cycles_needed: None,
+                statistics: None,
             }
         }
         None => Outcome {
@@ -47,6 +49,7 @@ fn outcome(scenario: &Scenario) -> Outcome {
             time_constant_cycles: None,
             cycles: None,
             more_cycles_needed: None,
+            statistics: None,
         },
     }
 }

@@ -47,9 +47,7 @@ pub fn solve(p: &Params) -> Option<ConstrainedSolution> {
     let block = p.block(wearing);
     Some(ConstrainedSolution {
         wearing,
-        rate_per_cycle: block.wear_rate_mm3_per_n_mm
-            * p.stroke_mm
-            * p.load_transfer_stiffness_n_per_mm()
+        rate_per_cycle: block.wear_rate_mm3_per_n_mm * p.stroke_mm * p.load_transfer_stiffness_n_per_mm()
             / p.contact_area_mm2,
         initial_slip_fraction: 1.0 - p.traction_ratio(wearing) * initial_load_fraction_w,
         initial_load_fraction_a,
@@ -81,14 +79,12 @@ impl ConstrainedSolution {
     /// FN_a / FT after n cycles (linear in the height difference).
     pub fn load_fraction_a(&self, cycles: f64) -> f64 {
         let u = self.progress(cycles);
-        self.initial_load_fraction_a
-            + (self.final_load_fraction_a - self.initial_load_fraction_a) * u
+        self.initial_load_fraction_a + (self.final_load_fraction_a - self.initial_load_fraction_a) * u
     }
 
     /// Ns of Eq. 24: cycles until u = 1 - 1/e; `None` when nothing wears.
     pub fn time_constant_cycles(&self) -> Option<f64> {
         let s = self.initial_slip_fraction;
-        self.wears()
-            .then(|| ((E - 1.0 + s) / s).ln() / self.rate_per_cycle)
+        self.wears().then(|| ((E - 1.0 + s) / s).ln() / self.rate_per_cycle)
     }
 }

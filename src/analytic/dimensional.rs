@@ -38,16 +38,11 @@ pub fn stroke(p: &Params, worn_mm: [f64; 2]) -> Stroke {
         if block.constrained {
             continue;
         }
-        let deflection_mm =
-            (block.friction * load_n[i] / block.lateral_stiffness_n_per_mm).min(p.stroke_mm);
+        let deflection_mm = (block.friction * load_n[i] / block.lateral_stiffness_n_per_mm).min(p.stroke_mm);
         slip_mm[i] = p.stroke_mm - deflection_mm;
         wear_mm[i] = block.wear_rate_mm3_per_n_mm * load_n[i] * slip_mm[i] / p.contact_area_mm2;
     }
-    Stroke {
-        load_n,
-        slip_mm,
-        wear_mm,
-    }
+    Stroke { load_n, slip_mm, wear_mm }
 }
 
 /// Worn heights after `cycles` strokes from unworn blocks (Eq. 4: cycle i uses heights i-1).

@@ -43,11 +43,7 @@ impl Quadratic {
     }
 
     fn minus(self, o: Quadratic) -> Quadratic {
-        Quadratic {
-            c0: self.c0 - o.c0,
-            c1: self.c1 - o.c1,
-            c2: self.c2 - o.c2,
-        }
+        Quadratic { c0: self.c0 - o.c0, c1: self.c1 - o.c1, c2: self.c2 - o.c2 }
     }
 }
 
@@ -104,10 +100,7 @@ impl DimensionlessMap {
         if rb > 0.0 {
             breaks_f.push(1.0 - 1.0 / rb);
         }
-        let mut breaks_y: Vec<f64> = breaks_f
-            .iter()
-            .map(|f| (load_at_zero - f) / load_slope)
-            .collect();
+        let mut breaks_y: Vec<f64> = breaks_f.iter().map(|f| (load_at_zero - f) / load_slope).collect();
         breaks_y.sort_by(f64::total_cmp);
         breaks_y.dedup();
 
@@ -128,20 +121,10 @@ impl DimensionlessMap {
                 let (wear_a_f, wear_b_f) = wear_in_load_fraction(f, xa, xb, ra, rb);
                 let wear_a = wear_a_f.of_affine(load_at_zero, load_slope);
                 let wear_b = wear_b_f.of_affine(load_at_zero, load_slope);
-                Piece {
-                    y_lo: lo,
-                    y_hi: hi,
-                    increment: wear_a.minus(wear_b),
-                    wear_a,
-                    wear_b,
-                }
+                Piece { y_lo: lo, y_hi: hi, increment: wear_a.minus(wear_b), wear_a, wear_b }
             })
             .collect();
-        DimensionlessMap {
-            pieces,
-            load_at_zero,
-            load_slope,
-        }
+        DimensionlessMap { pieces, load_at_zero, load_slope }
     }
 
     /// Unworn blocks at cycle 0.
@@ -151,12 +134,7 @@ impl DimensionlessMap {
 
     /// A state to resume from (for example a recorded sample).
     pub fn state_at(&self, cycle: u64, height_difference: f64, heights: [f64; 2]) -> MapState {
-        MapState {
-            cycle,
-            height_difference,
-            heights,
-            piece: self.locate(height_difference),
-        }
+        MapState { cycle, height_difference, heights, piece: self.locate(height_difference) }
     }
 
     /// Block a's load fraction FN_a/FT at height difference y, clamped to [0, 1].
@@ -201,43 +179,24 @@ impl DimensionlessMap {
 
     fn locate(&self, y: f64) -> usize {
         assert!(!y.is_nan(), "the height difference became NaN");
-        self.pieces
-            .iter()
-            .position(|p| y >= p.y_lo && y < p.y_hi)
-            .unwrap_or(self.pieces.len() - 1)
+        self.pieces.iter().position(|p| y >= p.y_lo && y < p.y_hi).unwrap_or(self.pieces.len() - 1)
     }
 }
 
 /// dH_a and dH_b per cycle as quadratics in block a's load fraction f, with the clamps that hold
 /// at `f` (Eq. 12: Xs x load fraction x slip fraction).
 fn wear_in_load_fraction(f: f64, xa: f64, xb: f64, ra: f64, rb: f64) -> (Quadratic, Quadratic) {
-    let constant = |c: f64| Quadratic {
-        c0: c,
-        c1: 0.0,
-        c2: 0.0,
-    };
+    let constant = |c: f64| Quadratic { c0: c, c1: 0.0, c2: 0.0 };
     if f <= 0.0 {
         return (constant(0.0), constant(xb * (1.0 - rb).max(0.0)));
     }
     if f >= 1.0 {
         return (constant(xa * (1.0 - ra).max(0.0)), constant(0.0));
     }
-    let wear_a = if ra * f < 1.0 {
-        Quadratic {
-            c0: 0.0,
-            c1: xa,
-            c2: -xa * ra,
-        }
-    } else {
-        constant(0.0)
-    };
+    let wear_a = if ra * f < 1.0 { Quadratic { c0: 0.0, c1: xa, c2: -xa * ra } } else { constant(0.0) };
     // (1 - f)(1 - rb (1 - f)) = (1 - rb) + (2 rb - 1) f - rb f^2
     let wear_b = if rb * (1.0 - f) < 1.0 {
-        Quadratic {
-            c0: xb * (1.0 - rb),
-            c1: xb * (2.0 * rb - 1.0),
-            c2: -xb * rb,
-        }
+        Quadratic { c0: xb * (1.0 - rb), c1: xb * (2.0 * rb - 1.0), c2: -xb * rb }
     } else {
         constant(0.0)
     };

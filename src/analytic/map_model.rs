@@ -4,7 +4,7 @@
 
 use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
-use crate::models::{Model, ModelId, ModelRun};
+use crate::models::{Model, ModelFailure, ModelId, ModelRun};
 use crate::observe::Observe;
 use crate::scenario::{Params, Scenario};
 use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
@@ -21,7 +21,7 @@ impl Model for IteratedMap {
         ModelId::Map
     }
 
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> ModelRun {
+    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
         let params = scenario.params();
         let map = DimensionlessMap::new(&params);
         let schedule = SampleSchedule::default();
@@ -46,9 +46,10 @@ impl Model for IteratedMap {
             model: ModelId::Map,
             outcome: trajectory::outcome(&trajectory),
             trajectory: Some(trajectory),
+            self_checks: Vec::new(),
         };
         observer.finish(&run);
-        run
+        Ok(run)
     }
 }
 
@@ -80,11 +81,7 @@ fn resolve_time_constant_crossing(map: &DimensionlessMap, p: &Params, trajectory
         return;
     };
     let below = samples[k - 1];
-    let mut state = map.state_at(
-        below.cycle,
-        below.height_difference,
-        [below.height_a, below.height_b],
-    );
+    let mut state = map.state_at(below.cycle, below.height_difference, [below.height_a, below.height_b]);
     let mut previous = state;
     while !reached(state.height_difference) {
         previous = state;

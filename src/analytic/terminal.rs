@@ -45,11 +45,7 @@ pub fn terminal_state(p: &Params) -> TerminalState {
     };
     let still_wearing = wear_weight(p, Side::A, load_fraction_a) > 0.0;
     TerminalState {
-        regime: if still_wearing {
-            Regime::SteadyWear
-        } else {
-            Regime::ZeroWear
-        },
+        regime: if still_wearing { Regime::SteadyWear } else { Regime::ZeroWear },
         load_fraction_a,
         height_difference: height_difference_at(p, load_fraction_a),
     }
@@ -57,10 +53,7 @@ pub fn terminal_state(p: &Params) -> TerminalState {
 
 /// The steady-wear load fractions: the roots of the quadratic in the module docs, in [0, 1].
 pub fn equal_wear_roots(p: &Params) -> Vec<f64> {
-    let (ka, kb) = (
-        p.blocks[0].wear_rate_mm3_per_n_mm,
-        p.blocks[1].wear_rate_mm3_per_n_mm,
-    );
+    let (ka, kb) = (p.blocks[0].wear_rate_mm3_per_n_mm, p.blocks[1].wear_rate_mm3_per_n_mm);
     let (ra, rb) = (p.traction_ratio(Side::A), p.traction_ratio(Side::B));
     quadratic_roots(kb * rb - ka * ra, ka + kb - 2.0 * kb * rb, kb * (rb - 1.0))
         .into_iter()
@@ -78,8 +71,7 @@ pub fn initial_load_fraction_a(p: &Params) -> f64 {
 pub fn height_difference_at(p: &Params, load_fraction_a: f64) -> f64 {
     let k = p.reference_normal_stiffness_n_per_mm;
     let offsets_mm = p.blocks[0].height_offset_mm - p.blocks[1].height_offset_mm;
-    k / p.blocks[1].normal_stiffness_n_per_mm
-        - k * load_fraction_a / p.load_transfer_stiffness_n_per_mm()
+    k / p.blocks[1].normal_stiffness_n_per_mm - k * load_fraction_a / p.load_transfer_stiffness_n_per_mm()
         + k * offsets_mm / p.total_load_n
 }
 
@@ -90,9 +82,7 @@ fn wear_weight(p: &Params, side: Side, load_fraction: f64) -> f64 {
     if b.constrained {
         return 0.0;
     }
-    b.wear_rate_mm3_per_n_mm
-        * load_fraction
-        * (1.0 - p.traction_ratio(side) * load_fraction).max(0.0)
+    b.wear_rate_mm3_per_n_mm * load_fraction * (1.0 - p.traction_ratio(side) * load_fraction).max(0.0)
 }
 
 fn both_slip(p: &Params, f: f64) -> bool {

@@ -13,13 +13,11 @@ pub const EXIT_AGREE: u8 = 0;
 pub const EXIT_DISAGREE: u8 = 1;
 /// Exit status: bad input or usage (nothing was run or written).
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status: a simulation blew up (NaN, runaway velocity, a block through the slider).
+pub const EXIT_SIMULATION_FAILED: u8 = 3;
 
 #[derive(Debug, Parser)]
-#[command(
-    name = "janus",
-    version,
-    about = "Checks models of the Janus-blocks wear rig against each other"
-)]
+#[command(name = "janus", version, about = "Checks models of the Janus-blocks wear rig against each other")]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -29,7 +27,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the models on each scenario and check that they agree with the map.
     ///
-    /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage.
+    /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage, 3 a simulation
+    /// failed.
     Validate {
         /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
         scenarios: Vec<PathBuf>,
@@ -51,11 +50,9 @@ impl std::fmt::Display for ModelId {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Validate {
-            scenarios,
-            models,
-            report,
-        } => validate::run(&scenarios, &models, report.as_deref()),
+        Command::Validate { scenarios, models, report } => {
+            validate::run(&scenarios, &models, report.as_deref())
+        }
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -54,11 +54,7 @@ impl fmt::Display for ToleranceSpec {
 
 /// The checks of `run` against `reference`. A quantity the checked model does not provide (a
 /// closed form without a time constant) is not checked; one the reference lacks fails.
-pub(super) fn against_reference(
-    reference: &ModelRun,
-    run: &ModelRun,
-    t: PairTolerance,
-) -> Vec<Check> {
+pub(super) fn against_reference(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> Vec<Check> {
     let (r, o) = (&reference.outcome, &run.outcome);
     let prefix = run.model.key();
     let mut checks = vec![Check {

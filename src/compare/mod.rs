@@ -7,7 +7,7 @@ pub mod tolerance;
 
 pub use check::{Check, Quantity, ToleranceSpec};
 
-use crate::models::{Model, ModelId, ModelRun};
+use crate::models::{Model, ModelFailure, ModelId, ModelRun};
 use crate::observe::Observe;
 use crate::scenario::LoadedScenario;
 use serde::Serialize;
@@ -17,6 +17,8 @@ use serde::Serialize;
 pub enum Verdict {
     Agree,
     Disagree,
+    /// A model's simulation failed; nothing was classified.
+    SimulationFailed,
 }
 
 /// Everything known about one scenario after the comparison.
@@ -25,40 +27,38 @@ pub struct ScenarioResult {
     pub scenario: LoadedScenario,
     pub runs: Vec<ModelRun>,
     pub checks: Vec<Check>,
+    pub failure: Option<ModelFailure>,
     pub verdict: Verdict,
 }
 
-/// Runs `models` (which must include the map) on the scenario and compares them.
+/// Runs `models` on the scenario and compares each with the map (when the map ran).
 pub fn compare(
     scenario: &LoadedScenario,
     models: &[Box<dyn Model>],
     observer: &mut dyn Observe,
 ) -> ScenarioResult {
-    let runs: Vec<ModelRun> = models
-        .iter()
-        .map(|m| m.run(&scenario.scenario, observer))
-        .collect();
-    let reference = runs
-        .iter()
-        .find(|r| r.model == ModelId::Map)
-        .expect("the map always runs");
-    let checks: Vec<Check> = runs
-        .iter()
-        .filter_map(|run| {
-            let tolerance = tolerance::for_model(run.model, &scenario.scenario.tolerances)?;
-            Some(check::against_reference(reference, run, tolerance))
-        })
-        .flatten()
-        .collect();
-    let verdict = if !checks.is_empty() && checks.iter().all(|c| c.pass) {
+    let mut runs: Vec<ModelRun> = Vec::with_capacity(models.len());
+    let mut failure = None;
+    for model in models {
+        match model.run(&scenario.scenario, observer) {
+            Ok(run) => runs.push(run),
+            Err(e) => failure = failure.or(Some(e)),
+        }
+    }
+    let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
+    if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
+        for run in &runs {
+            if let Some(tolerance) = tolerance::for_model(run.model, &scenario.scenario.tolerances) {
+                checks.extend(check::against_reference(reference, run, tolerance));
+            }
+        }
+    }
+    let verdict = if failure.is_some() {
+        Verdict::SimulationFailed
+    } else if !checks.is_empty() && checks.iter().all(|c| c.pass) {
         Verdict::Agree
     } else {
         Verdict::Disagree
     };
-    ScenarioResult {
-        scenario: scenario.clone(),
-        runs,
-        checks,
-        verdict,
-    }
+    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict }
 }

@@ -24,17 +24,24 @@ pub struct PairTolerance {
 /// - time constant, 0.5 % relative: Eq. 24 is the continuous solution; the map counts whole
 ///   cycles (1/Ns, below 1e-3 for Ns > 1000) and steps the ODE with explicit Euler, which shifts
 ///   the crossing by O(lambda Ns) cycles, i.e. O(lambda) = O(Xs/2) relative.
-pub const CLOSED_FORM: PairTolerance = PairTolerance {
-    load_fraction: 1e-3,
-    height_difference: 1e-3,
-    time_constant: 5e-3,
-};
+pub const CLOSED_FORM: PairTolerance =
+    PairTolerance { load_fraction: 1e-3, height_difference: 1e-3, time_constant: 5e-3 };
+
+/// The rapier rig vs the map.
+/// - load fraction 0.005, height difference 0.01 absolute: the rig measures slips to 0.2 % and
+///   loads to 0.1 % (its self-checks), errors that shift the wear balance and so the terminal
+///   split; cycle jumping adds at most its error budget (2e-3 in dH by default).
+/// - time constant 2 % relative: the same per-stroke errors change the growth rate of the
+///   height difference by the same order, and the time constant is its inverse.
+pub const RAPIER: PairTolerance =
+    PairTolerance { load_fraction: 5e-3, height_difference: 1e-2, time_constant: 2e-2 };
 
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
 pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
     match model {
         ModelId::Map => None,
         ModelId::ClosedForm => Some(apply(CLOSED_FORM, &overrides.closed_form)),
+        ModelId::Rapier => Some(apply(RAPIER, &overrides.rapier)),
     }
 }
 

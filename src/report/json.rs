@@ -2,7 +2,7 @@
 
 use super::Export;
 use crate::compare::{Check, ScenarioResult, Verdict};
-use crate::models::Outcome;
+use crate::models::{ModelFailure, Outcome};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -21,6 +21,8 @@ struct ScenarioReport<'a> {
     verdict: Verdict,
     models: BTreeMap<&'static str, &'a Outcome>,
     checks: &'a [Check],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failure: Option<&'a ModelFailure>,
 }
 
 impl Export for Json {
@@ -32,12 +34,9 @@ impl Export for Json {
                     name: &r.scenario.scenario.name,
                     file: &r.scenario.origin,
                     verdict: r.verdict,
-                    models: r
-                        .runs
-                        .iter()
-                        .map(|run| (run.model.key(), &run.outcome))
-                        .collect(),
+                    models: r.runs.iter().map(|run| (run.model.key(), &run.outcome)).collect(),
                     checks: &r.checks,
+                    failure: r.failure.as_ref(),
                 })
                 .collect(),
         };

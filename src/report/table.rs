@@ -44,18 +44,25 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             o.cycles.map_or("n->inf".into(), |c| c.to_string()),
         )?;
         if let Some(more) = o.more_cycles_needed {
+            writeln!(out, "  {:<12} not settled: about {more} more cycles needed", "")?;
+        }
+        if let Some(st) = &o.statistics {
             writeln!(
                 out,
-                "  {:<12} not settled: about {more} more cycles needed",
-                ""
+                "  {:<12} {} strokes for {} cycles, estimated jump error {:.1e} in dH; {:.1} s, {:.1} strokes/s",
+                "",
+                st.strokes_simulated,
+                o.cycles.unwrap_or(0),
+                st.estimated_jump_error,
+                st.wall_time_s,
+                st.strokes_simulated as f64 / st.wall_time_s,
             )?;
         }
     }
-    writeln!(
-        out,
-        "  {:<40} {:>14} {:>14} {:>12}  result",
-        "check", "expected", "actual", "tolerance"
-    )?;
+    if let Some(f) = &r.failure {
+        writeln!(out, "  SIMULATION FAILED: {f}")?;
+    }
+    writeln!(out, "  {:<40} {:>14} {:>14} {:>12}  result", "check", "expected", "actual", "tolerance")?;
     for c in &r.checks {
         writeln!(
             out,
@@ -71,10 +78,7 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
     let verdict = match r.verdict {
         Verdict::Agree => "agree",
         Verdict::Disagree => "DISAGREE",
+        Verdict::SimulationFailed => "SIMULATION FAILED",
     };
-    writeln!(
-        out,
-        "  verdict: {verdict} ({passed} of {} checks pass)\n",
-        r.checks.len()
-    )
+    writeln!(out, "  verdict: {verdict} ({passed} of {} checks pass)\n", r.checks.len())
 }

@@ -10,17 +10,9 @@ pub enum ScenarioError {
         source: std::io::Error,
     },
     #[error("{origin}:{line}:{column}: {message}\n  (scenario files are RON; see scenarios/table1.ron for the expected shape)")]
-    Syntax {
-        origin: String,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    Syntax { origin: String, line: usize, column: usize, message: String },
     #[error("{origin}: invalid scenario:\n{}", list(problems))]
-    Invalid {
-        origin: String,
-        problems: Vec<Problem>,
-    },
+    Invalid { origin: String, problems: Vec<Problem> },
 }
 
 /// One violated rule: `b.friction must be >= 0, got -0.2`.
@@ -38,9 +30,5 @@ impl fmt::Display for Problem {
 }
 
 fn list(problems: &[Problem]) -> String {
-    problems
-        .iter()
-        .map(|p| format!("  - {p}"))
-        .collect::<Vec<_>>()
-        .join("\n")
+    problems.iter().map(|p| format!("  - {p}")).collect::<Vec<_>>().join("\n")
 }

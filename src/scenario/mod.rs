@@ -34,6 +34,9 @@ pub struct Scenario {
     /// Overrides of the comparator's default tolerances.
     #[serde(default)]
     pub tolerances: Tolerances,
+    /// Overrides of the rapier rig's defaults (`rapier_model::RapierSettings`).
+    #[serde(default)]
+    pub rapier: RapierOverrides,
 }
 
 /// The shared rig (paper Fig. 1, Table 1). Units: N, mm.
@@ -88,6 +91,8 @@ pub struct Block {
 pub struct Tolerances {
     /// closed forms vs the iterated map.
     pub closed_form: ToleranceOverrides,
+    /// the rapier rig vs the iterated map.
+    pub rapier: ToleranceOverrides,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -101,6 +106,27 @@ pub struct ToleranceOverrides {
     pub time_constant: Option<f64>,
 }
 
+/// How the rapier rig is run; absent values take `RapierSettings::default()`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RapierOverrides {
+    /// Physics step [s].
+    pub timestep: Option<f64>,
+    /// Duration of one stroke [s].
+    pub stroke_duration: Option<f64>,
+    /// Mass of each block [kg].
+    pub block_mass: Option<f64>,
+    /// Mass of the load platen [kg].
+    pub platen_mass: Option<f64>,
+    /// Natural frequency of the contacts [Hz].
+    pub contact_frequency: Option<f64>,
+    pub solver_iterations: Option<usize>,
+    /// Steps at rest after each stroke and wear update.
+    pub settle_steps: Option<u64>,
+    /// Estimated dH error cycle jumping may accumulate over the run.
+    pub jump_error_budget: Option<f64>,
+}
+
 /// A scenario together with where it came from (a path, or the built-in Table 1).
 #[derive(Debug, Clone)]
 pub struct LoadedScenario {
@@ -112,8 +138,8 @@ impl Scenario {
     /// Parses and validates RON text; `origin` names the source in error messages.
     pub fn from_ron(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         // Optional fields are written as plain values (`wear_rate: 1.1e-5`, not `Some(1.1e-5)`).
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let options =
+            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
         let scenario: Scenario = options.from_str(text).map_err(|e| ScenarioError::Syntax {
             origin: origin.to_string(),
             line: e.position.line,
@@ -124,10 +150,7 @@ impl Scenario {
         if problems.is_empty() {
             Ok(scenario)
         } else {
-            Err(ScenarioError::Invalid {
-                origin: origin.to_string(),
-                problems,
-            })
+            Err(ScenarioError::Invalid { origin: origin.to_string(), problems })
         }
     }
 
@@ -145,10 +168,8 @@ impl Scenario {
 /// Reads, parses and validates one scenario file.
 pub fn load(path: &Path) -> Result<LoadedScenario, ScenarioError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-        origin: origin.clone(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| ScenarioError::Read { origin: origin.clone(), source })?;
     let scenario = Scenario::from_ron(&text, &origin)?;
     Ok(LoadedScenario { origin, scenario })
 }

@@ -57,15 +57,11 @@ impl Params {
         let rig = &s.rig;
         let block = |b: &Block| BlockParams {
             friction: b.friction,
-            normal_stiffness_n_per_mm: b
-                .normal_stiffness_n_per_mm
-                .unwrap_or(rig.normal_stiffness_n_per_mm),
+            normal_stiffness_n_per_mm: b.normal_stiffness_n_per_mm.unwrap_or(rig.normal_stiffness_n_per_mm),
             lateral_stiffness_n_per_mm: b
                 .lateral_stiffness_n_per_mm
                 .unwrap_or(rig.lateral_stiffness_n_per_mm),
-            wear_rate_mm3_per_n_mm: b
-                .wear_rate_mm3_per_n_mm
-                .unwrap_or(rig.wear_rate_mm3_per_n_mm),
+            wear_rate_mm3_per_n_mm: b.wear_rate_mm3_per_n_mm.unwrap_or(rig.wear_rate_mm3_per_n_mm),
             height_offset_mm: b.height_offset_mm,
             constrained: b.constrained,
         };
@@ -84,10 +80,7 @@ impl Params {
 
     /// The same system with blocks a and b exchanged.
     pub fn swapped(&self) -> Params {
-        Params {
-            blocks: [self.blocks[1], self.blocks[0]],
-            ..*self
-        }
+        Params { blocks: [self.blocks[1], self.blocks[0]], ..*self }
     }
 
     /// FT/kN [mm]: the height difference that moves the whole load onto one block (Eq. 9).
@@ -116,10 +109,7 @@ impl Params {
     /// Series stiffness kN_a kN_b / (kN_a + kN_b) [N/mm]: how fast block a's load falls per mm
     /// of extra height difference h_a - h_b.
     pub fn load_transfer_stiffness_n_per_mm(&self) -> f64 {
-        let (ka, kb) = (
-            self.blocks[0].normal_stiffness_n_per_mm,
-            self.blocks[1].normal_stiffness_n_per_mm,
-        );
+        let (ka, kb) = (self.blocks[0].normal_stiffness_n_per_mm, self.blocks[1].normal_stiffness_n_per_mm);
         ka * kb / (ka + kb)
     }
 }

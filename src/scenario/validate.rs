@@ -4,17 +4,9 @@ use super::{Block, Problem, Scenario, ToleranceOverrides};
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     let mut out = Rules::default();
-    if s.name.is_empty()
-        || !s
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+    if s.name.is_empty() || !s.name.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
     {
-        out.fail(
-            "name",
-            "must be non-empty and use only A-Z a-z 0-9 _ - .",
-            format!("{:?}", s.name),
-        );
+        out.fail("name", "must be non-empty and use only A-Z a-z 0-9 _ - .", format!("{:?}", s.name));
     }
     let r = &s.rig;
     out.positive("rig.total_load", r.total_load_n);
@@ -26,20 +18,12 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     block(&mut out, "a", &s.a);
     block(&mut out, "b", &s.b);
     if s.a.constrained && s.b.constrained {
-        out.fail(
-            "b.constrained",
-            "cannot be true when a.constrained is: nothing would wear",
-            "true".into(),
-        );
+        out.fail("b.constrained", "cannot be true when a.constrained is: nothing would wear", "true".into());
     }
     if s.cycles < 1 {
         out.fail("cycles", "must be >= 1", s.cycles.to_string());
     }
-    tolerances(
-        &mut out,
-        "tolerances.closed_form",
-        &s.tolerances.closed_form,
-    );
+    tolerances(&mut out, "tolerances.closed_form", &s.tolerances.closed_form);
     out.0
 }
 
@@ -74,11 +58,7 @@ struct Rules(Vec<Problem>);
 
 impl Rules {
     fn fail(&mut self, field: &str, rule: &str, got: String) {
-        self.0.push(Problem {
-            field: field.into(),
-            rule: rule.into(),
-            got,
-        });
+        self.0.push(Problem { field: field.into(), rule: rule.into(), got });
     }
     fn finite(&mut self, field: &str, v: f64) -> bool {
         if !v.is_finite() {

@@ -5,7 +5,7 @@
 //!   the one at 90 % of the run: remaining = |v| / k, with v the last rate and k the decay per
 //!   cycle. The run is settled when that estimate is below [`SETTLE_HEIGHT_DIFFERENCE`], when
 //!   the wear imbalance is below what the model can resolve (its relative rate resolution times
-//!   the larger wear per cycle), or when dH has stopped changing altogether.
+//!   the largest wear per cycle of the run), or when dH has stopped changing altogether.
 //! - Regime of a settled run: steady wear when both blocks still wear alike in the last stroke
 //!   (the smaller wear at least half the larger), zero wear when one block has stopped wearing.
 //! - Time constant: the first cycle at which |dH - dH(0)| reaches (1 - 1/e) of its final value,
@@ -23,9 +23,7 @@ const STEADY_WEAR_RATIO: f64 = 0.5;
 
 /// The outcome a trajectory shows. Panics on an empty trajectory (models always record cycle 0).
 pub fn outcome(trajectory: &Trajectory) -> Outcome {
-    let last = trajectory
-        .last()
-        .expect("a trajectory holds at least its first sample");
+    let last = trajectory.last().expect("a trajectory holds at least its first sample");
     let settling = settling(trajectory);
     let (regime, time_constant_cycles, more_cycles_needed) = match settling {
         Settling::Settled => (regime_of(last), time_constant(trajectory), None),
@@ -38,6 +36,7 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
         time_constant_cycles,
         cycles: Some(last.cycle),
         more_cycles_needed,
+        statistics: None,
     }
 }
 
@@ -57,16 +56,11 @@ fn settling(trajectory: &Trajectory) -> Settling {
     let samples = trajectory.samples();
     let last = samples[samples.len() - 1];
     let rate_last = last.height_difference_rate();
-    let largest_wear = last.wear_per_cycle[0]
-        .abs()
-        .max(last.wear_per_cycle[1].abs());
+    let largest_wear = samples.iter().flat_map(|s| s.wear_per_cycle).map(f64::abs).fold(0.0, f64::max);
     if rate_last.abs() <= trajectory.relative_rate_resolution * largest_wear {
         return Settling::Settled;
     }
-    let baseline = samples
-        .iter()
-        .rev()
-        .find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64);
+    let baseline = samples.iter().rev().find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64);
     let Some(earlier) = baseline else {
         return Settling::Unsettled { more_cycles: None };
     };
@@ -77,21 +71,17 @@ fn settling(trajectory: &Trajectory) -> Settling {
         return Settling::Settled;
     }
     let rate_earlier = earlier.height_difference_rate();
-    let decaying =
-        rate_earlier.signum() == rate_last.signum() && rate_last.abs() < rate_earlier.abs();
+    let decaying = rate_earlier.signum() == rate_last.signum() && rate_last.abs() < rate_earlier.abs();
     if !decaying {
         return Settling::Unsettled { more_cycles: None };
     }
-    let decay_per_cycle =
-        (rate_earlier.abs() / rate_last.abs()).ln() / (last.cycle - earlier.cycle) as f64;
+    let decay_per_cycle = (rate_earlier.abs() / rate_last.abs()).ln() / (last.cycle - earlier.cycle) as f64;
     let remaining = rate_last.abs() / decay_per_cycle;
     if remaining <= SETTLE_HEIGHT_DIFFERENCE {
         Settling::Settled
     } else {
         let more = (remaining / SETTLE_HEIGHT_DIFFERENCE).ln() / decay_per_cycle;
-        Settling::Unsettled {
-            more_cycles: Some(more.ceil() as u64),
-        }
+        Settling::Unsettled { more_cycles: Some(more.ceil() as u64) }
     }
 }
 

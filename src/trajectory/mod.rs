@@ -33,17 +33,14 @@ impl Sample {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     samples: Vec<Sample>,
-    /// The smallest wear imbalance the model resolves, relative to the larger block's wear per
-    /// cycle: below it, d(H_a - H_b)/dn counts as zero.
+    /// The smallest wear imbalance the model resolves, relative to the largest wear per cycle
+    /// of the run: below it, d(H_a - H_b)/dn counts as zero.
     pub relative_rate_resolution: f64,
 }
 
 impl Trajectory {
     pub fn new(relative_rate_resolution: f64) -> Trajectory {
-        Trajectory {
-            samples: Vec::new(),
-            relative_rate_resolution,
-        }
+        Trajectory { samples: Vec::new(), relative_rate_resolution }
     }
 
     pub fn samples(&self) -> &[Sample] {
@@ -52,10 +49,7 @@ impl Trajectory {
 
     /// Adds a sample in cycle order (replacing one at the same cycle).
     pub fn insert(&mut self, sample: Sample) {
-        match self
-            .samples
-            .binary_search_by_key(&sample.cycle, |s| s.cycle)
-        {
+        match self.samples.binary_search_by_key(&sample.cycle, |s| s.cycle) {
             Ok(i) => self.samples[i] = sample,
             Err(i) => self.samples.insert(i, sample),
         }
@@ -80,10 +74,7 @@ pub struct SampleSchedule {
 
 impl Default for SampleSchedule {
     fn default() -> Self {
-        SampleSchedule {
-            dense_until: 100,
-            ratio: 1.01,
-        }
+        SampleSchedule { dense_until: 100, ratio: 1.01 }
     }
 }
 

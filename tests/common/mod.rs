@@ -20,6 +20,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         b: block(mu_b),
         cycles,
         tolerances: Tolerances::default(),
+        rapier: Default::default(),
     }
 }
 

@@ -1,0 +1,280 @@
+//! The Janus rig built in rapier3d (f64), in mm, tonne, s, N (so stiffness is N/mm):
+//!
+//! - a kinematic slider (a half-space, so it never runs out) driven along +x by position, one
+//!   stroke of L per cycle on a smooth profile that starts and ends at rest;
+//! - two blocks, cuboids with the scenario's footprint (side sqrt(A)), rotations locked and all
+//!   three translations free (locking z as well meets a rapier defect: docs/engine-findings.md);
+//!   each block's body origin is its top face, where the normal spring acts, and its collider
+//!   hangs below it, so wear (a shorter collider) lowers the contact face;
+//! - a load platen free to translate vertically only, pushed down by FT;
+//! - normal springs (platen to block top) and lateral springs (block to a ground anchor) applied
+//!   as explicit spring-damper forces every step, critically damped.
+//!
+//! Nothing here computes a load or a slip from the paper's formulas: loads come from the contact
+//! solver's impulses, slips from body positions.
+
+use super::settings::RapierSettings;
+use crate::scenario::{Params, Side};
+use rapier3d_f64::prelude::*;
+
+/// What one stroke measured, per block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrokeMeasurement {
+    /// Mean contact normal force against the slider over the stroke [N].
+    pub load_n: [f64; 2],
+    /// Slider travel minus block travel over the stroke [mm].
+    pub slip_mm: [f64; 2],
+    /// Largest block speed seen [mm/s] (to notice a blow-up).
+    pub peak_speed_mm_per_s: f64,
+}
+
+/// Why a simulation cannot go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RigFailure {
+    #[error("a body position or velocity became NaN or infinite")]
+    NotFinite,
+    #[error("block {0} moved at {1:.3e} mm/s, far beyond the slider speed: the simulation blew up")]
+    RunawayVelocity(&'static str, f64),
+    #[error("block {0} fell through the slider (its contact face is {1:.3} mm below the slider surface)")]
+    FellThrough(&'static str, f64),
+}
+
+pub struct Rig {
+    world: PhysicsWorld,
+    settings: RapierSettings,
+    params: Params,
+    slider: RigidBodyHandle,
+    slider_collider: ColliderHandle,
+    platen: RigidBodyHandle,
+    blocks: [RigidBodyHandle; 2],
+    block_colliders: [ColliderHandle; 2],
+    /// Current collider height of each block [mm].
+    block_heights_mm: [f64; 2],
+    lateral_anchor_mm: [f64; 2],
+    slider_x_mm: f64,
+    steps: u64,
+}
+
+/// Height of an unworn block's collider: room for the largest height difference the rig can
+/// reach (the whole load moved over, plus the offsets) three times over.
+fn nominal_block_height_mm(p: &Params) -> f64 {
+    let k_min = p.blocks[0].normal_stiffness_n_per_mm.min(p.blocks[1].normal_stiffness_n_per_mm);
+    let offsets = p.blocks[0].height_offset_mm.abs() + p.blocks[1].height_offset_mm.abs();
+    3.0 * (p.total_load_n / k_min + offsets)
+}
+
+/// Free length of each normal spring [mm], long enough to stay compressed.
+fn spring_free_length_mm(p: &Params) -> f64 {
+    nominal_block_height_mm(p)
+}
+
+impl Rig {
+    pub fn new(params: &Params, settings: &RapierSettings) -> Rig {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        settings.apply(&mut world.integration_parameters);
+
+        let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
+        let slider_collider = world.insert_collider(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Y))
+                .friction(1.0)
+                .friction_combine_rule(CoefficientCombineRule::Multiply)
+                .build(),
+            Some(slider),
+        );
+
+        let height = nominal_block_height_mm(params);
+        let half_side = 0.5 * params.contact_area_mm2.sqrt();
+        let spacing = 4.0 * half_side;
+        let mut blocks = [RigidBodyHandle::invalid(); 2];
+        let mut block_colliders = [ColliderHandle::invalid(); 2];
+        for side in Side::BOTH {
+            let z = if side == Side::A { -spacing } else { spacing };
+            let body = RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, height, z))
+                .lock_rotations()
+                .additional_mass(settings.block_mass_t)
+                .can_sleep(false)
+                .build();
+            blocks[side.index()] = world.insert_body(body);
+            block_colliders[side.index()] =
+                world.insert_collider(block_collider(params, side, height), Some(blocks[side.index()]));
+        }
+
+        let spring_length = spring_free_length_mm(params);
+        let mean_k =
+            0.5 * (params.blocks[0].normal_stiffness_n_per_mm + params.blocks[1].normal_stiffness_n_per_mm);
+        let platen_y = height + spring_length - 0.5 * params.total_load_n / mean_k;
+        let platen = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, platen_y, 0.0))
+                .enabled_translations(false, true, false)
+                .lock_rotations()
+                .additional_mass(settings.platen_mass_t)
+                .can_sleep(false)
+                .build(),
+        );
+
+        Rig {
+            world,
+            settings: *settings,
+            params: *params,
+            slider,
+            slider_collider,
+            platen,
+            blocks,
+            block_colliders,
+            block_heights_mm: [height; 2],
+            lateral_anchor_mm: [0.0; 2],
+            slider_x_mm: 0.0,
+            steps: 0,
+        }
+    }
+
+    /// Physics steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Sets each block's collider height to nominal minus its wear beyond the common part, then
+    /// lets the rig settle. Only the difference matters to the load split; dropping the common
+    /// part keeps blocks from wearing away however long the run.
+    pub fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure> {
+        let common = worn_mm[0].min(worn_mm[1]);
+        let nominal = nominal_block_height_mm(&self.params);
+        for side in Side::BOTH {
+            let i = side.index();
+            let height = nominal - (worn_mm[i] - common);
+            if height == self.block_heights_mm[i] {
+                continue;
+            }
+            // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
+            // applies only half a `set_shape` height change to the contact
+            // (docs/engine-findings.md).
+            self.world.remove_collider(self.block_colliders[i]);
+            self.block_colliders[i] =
+                self.world.insert_collider(block_collider(&self.params, side, height), Some(self.blocks[i]));
+            self.block_heights_mm[i] = height;
+        }
+        self.settle(self.settings.settle_steps)
+    }
+
+    /// Steps with the slider at rest.
+    pub fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
+        for _ in 0..steps {
+            self.step(self.slider_x_mm)?;
+        }
+        Ok(())
+    }
+
+    /// Normal force of each block on the slider now [N], from the last step's contact impulses.
+    pub fn contact_load_n(&self) -> [f64; 2] {
+        let dt = self.world.integration_parameters.dt;
+        self.block_colliders.map(|c| {
+            self.world
+                .narrow_phase
+                .contact_pair(c, self.slider_collider)
+                .map_or(0.0, |pair| pair.total_impulse().y.abs() / dt)
+        })
+    }
+
+    /// One stroke: relax the lateral springs, drive the slider through L, let the rig come to
+    /// rest, and measure.
+    pub fn stroke(&mut self) -> Result<StrokeMeasurement, RigFailure> {
+        let x0 = self.block_x_mm();
+        self.lateral_anchor_mm = x0;
+        let slider_start = self.slider_x_mm;
+        let stroke = self.params.stroke_mm;
+        let steps = self.settings.stroke_steps();
+        let mut impulse_sum = [0.0; 2];
+        let mut peak_speed = 0.0f64;
+        for k in 1..=steps {
+            let tau = k as f64 / steps as f64;
+            let target =
+                slider_start + stroke * (tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU);
+            self.step(target)?;
+            let load = self.contact_load_n();
+            impulse_sum[0] += load[0];
+            impulse_sum[1] += load[1];
+            for body in self.blocks {
+                peak_speed = peak_speed.max(self.world.bodies[body].linvel().length());
+            }
+        }
+        self.slider_x_mm = slider_start + stroke;
+        self.settle(self.settings.settle_steps)?;
+        let x1 = self.block_x_mm();
+        Ok(StrokeMeasurement {
+            load_n: impulse_sum.map(|s| s / steps as f64),
+            slip_mm: [stroke - (x1[0] - x0[0]), stroke - (x1[1] - x0[1])],
+            peak_speed_mm_per_s: peak_speed,
+        })
+    }
+
+    fn block_x_mm(&self) -> [f64; 2] {
+        self.blocks.map(|b| self.world.bodies[b].translation().x)
+    }
+
+    fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
+        self.world.bodies[self.slider].set_next_kinematic_translation(Vector::new(slider_x, 0.0, 0.0));
+        self.apply_spring_forces();
+        self.world.step();
+        self.steps += 1;
+        self.check_health()
+    }
+
+    fn apply_spring_forces(&mut self) {
+        let free_length = spring_free_length_mm(&self.params);
+        let (platen_y, platen_vy) = {
+            let p = &self.world.bodies[self.platen];
+            (p.translation().y, p.linvel().y)
+        };
+        let mut platen_force = -self.params.total_load_n;
+        for side in Side::BOTH {
+            let i = side.index();
+            let block = *self.params.block(side);
+            let body = &mut self.world.bodies[self.blocks[i]];
+            let (pos, vel) = (body.translation(), body.linvel());
+            let compression = free_length + block.height_offset_mm - (platen_y - pos.y);
+            let normal = block.normal_stiffness_n_per_mm * compression
+                + self.settings.damping(block.normal_stiffness_n_per_mm) * (vel.y - platen_vy);
+            let lateral = -block.lateral_stiffness_n_per_mm * (pos.x - self.lateral_anchor_mm[i])
+                - self.settings.damping(block.lateral_stiffness_n_per_mm) * vel.x;
+            body.reset_forces(false);
+            body.add_force(Vector::new(lateral, -normal, 0.0), true);
+            platen_force += normal;
+        }
+        let platen = &mut self.world.bodies[self.platen];
+        platen.reset_forces(false);
+        platen.add_force(Vector::new(0.0, platen_force, 0.0), true);
+    }
+
+    fn check_health(&self) -> Result<(), RigFailure> {
+        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.params.stroke_mm).max(1.0);
+        for side in Side::BOTH {
+            let i = side.index();
+            let body = &self.world.bodies[self.blocks[i]];
+            let (pos, vel) = (body.translation(), body.linvel());
+            if !(pos.is_finite() && vel.is_finite()) {
+                return Err(RigFailure::NotFinite);
+            }
+            if vel.length() > speed_limit {
+                return Err(RigFailure::RunawayVelocity(side.label(), vel.length()));
+            }
+            let face = pos.y - self.block_heights_mm[i];
+            if face < -0.5 * self.block_heights_mm[i] {
+                return Err(RigFailure::FellThrough(side.label(), -face));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn block_collider(p: &Params, side: Side, height_mm: f64) -> Collider {
+    let half_side = 0.5 * p.contact_area_mm2.sqrt();
+    ColliderBuilder::cuboid(half_side, 0.5 * height_mm, half_side)
+        .translation(Vector::new(0.0, -0.5 * height_mm, 0.0))
+        .density(0.0)
+        .friction(p.block(side).friction)
+        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .build()
+}

@@ -1,0 +1,83 @@
+//! Checks that the engine is configured well enough to be compared at all, run on the paper's
+//! Table 1 rig with the scenario's rapier settings, against the quasi-static formulas
+//! (Eqs. 1, 2, 5, 7). They go into the report and fail the verdict when violated.
+
+use super::rig::{Rig, RigFailure};
+use super::settings::RapierSettings;
+use crate::compare::{Check, Quantity, ToleranceSpec};
+use crate::scenario::Scenario;
+
+/// First-stroke slip, relative to Eq. 7's So.
+pub const SLIP_TOLERANCE: f64 = 2e-3;
+/// Load split with a 1 mm height difference, relative to Eq. 5.
+pub const LOAD_SPLIT_TOLERANCE: f64 = 1e-3;
+/// Creep of a block that should stick for the whole stroke, as a fraction of the stroke.
+pub const CREEP_TOLERANCE: f64 = 1e-4;
+
+fn check(name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
+    let pass = match tolerance {
+        ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
+        ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
+        ToleranceSpec::Equal => actual == expected,
+    };
+    Check {
+        name: format!("rapier.self_check.{name}"),
+        pass,
+        expected: Quantity::Number(expected),
+        actual: Quantity::Number(actual),
+        tolerance,
+    }
+}
+
+pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+    let mut checks = Vec::new();
+    let table1 = Scenario::table1();
+    let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<Rig, RigFailure> {
+        let mut s = table1.clone();
+        (s.a.friction, s.b.friction) = (mu_a, mu_b);
+        let p = s.params();
+        let mut rig = Rig::new(&p, settings);
+        rig.set_worn_heights([0.0, 0.0])?;
+        let stroke = rig.stroke()?;
+        for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {
+            // Eq. 7: So = L - mu FT / (2 kL)
+            let expected = p.stroke_mm - mu * p.total_load_n / (2.0 * p.blocks[0].lateral_stiffness_n_per_mm);
+            let name = format!("first_stroke_slip_mm_mu_{mu:.2}");
+            if !checks.iter().any(|c| c.name.ends_with(&name)) {
+                checks.push(check(&name, expected, slip, ToleranceSpec::Relative(SLIP_TOLERANCE)));
+            }
+        }
+        Ok(rig)
+    };
+    let mut rig = first_stroke(0.4, 0.9, &mut checks)?;
+    first_stroke(0.95, 0.9, &mut checks)?;
+
+    // Eq. 5 with h_a - h_b = 1 mm: 450 / 550 N.
+    let p = table1.params();
+    rig.set_worn_heights([1.0, 0.0])?;
+    let load = rig.contact_load_n();
+    let expected_a = 0.5 * (p.total_load_n - p.reference_normal_stiffness_n_per_mm * 1.0);
+    checks.push(check(
+        "load_split_n_a_at_1mm",
+        expected_a,
+        load[0],
+        ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE),
+    ));
+    checks.push(check(
+        "load_split_n_b_at_1mm",
+        p.total_load_n - expected_a,
+        load[1],
+        ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE),
+    ));
+
+    // Block a lifted off, block b under the whole load with mu FT = 900 N > kL L = 500 N.
+    rig.set_worn_heights([p.height_scale_mm() + 2.0, 0.0])?;
+    let stroke = rig.stroke()?;
+    checks.push(check(
+        "sticking_block_creep_mm",
+        0.0,
+        stroke.slip_mm[1],
+        ToleranceSpec::Absolute(CREEP_TOLERANCE * p.stroke_mm),
+    ));
+    Ok(checks)
+}
