@@ -1,14 +1,15 @@
-//! Cycle jumping: one simulated stroke stands for a batch of N cycles. Heights advance by the
-//! measured wear per cycle with the second-order Adams–Bashforth rule (the last two strokes'
-//! rates), so the error per batch falls as N^3 and batches can be long where the wear rate
-//! changes smoothly.
+//! Cycle jumping: one simulated stroke stands for a batch of N cycles. The map's cycles are
+//! discrete (cycle i wears by the rate at heights i-1, Eq. 4), so a batch adds the sum of N
+//! per-cycle wears, with the rate extrapolated linearly from the last two strokes (a discrete
+//! second-order Adams–Bashforth rule): N w + N (N - 1)/2 (w - w_prev)/N_prev. A batch of one cycle
+//! is then exactly one step of the map; longer batches err as N^3.
 //!
 //! Error control: when the next stroke has measured the rate at the predicted state, the batch
-//! just taken is checked against the trapezoidal rule through both ends; the local error of the
-//! Adams–Bashforth step is 5/6 of that difference (Milne's estimate), in dH = H_a - H_b. The next
+//! just taken is checked against the sum with the rate interpolated between both ends; the local
+//! error of the extrapolated sum is 5/6 of that difference (Milne's estimate), in dH. The next
 //! batch is sized so that its estimate takes its share of the run's error budget
 //! (budget x N / cycles); the shares add up to the budget over the run. The first batch is one
-//! cycle, explicit Euler; each batch at most doubles the previous one.
+//! cycle; each batch at most doubles the previous one. A budget of zero simulates every stroke.
 
 /// Picks batch sizes, advances worn heights, and adds up the estimated error.
 #[derive(Debug, Clone)]
@@ -39,15 +40,15 @@ impl CycleJumper {
         let batch = match self.history.as_slice() {
             [] => 1,
             [(n, r0, _)] => {
-                // Euler step: its error is half the rate change over the batch.
-                let error = 0.5 * *n as f64 * (rate - r0).abs();
+                // A constant-rate batch errs by (N - 1)/2 times the rate change over it.
+                let error = 0.5 * (*n as f64 - 1.0) * (rate - r0).abs();
                 self.next_length(*n, error, 2.0)
             }
             [(n, r1, _), (n_prev, r0, _), ..] => {
                 let (n, n_prev) = (*n as f64, *n_prev as f64);
-                let ab2 = n * (r1 + 0.5 * n / n_prev * (r1 - r0));
-                let trapezoid = 0.5 * n * (r1 + rate);
-                self.next_length(n as u64, 5.0 / 6.0 * (ab2 - trapezoid).abs(), 3.0)
+                let extrapolated = 0.5 * (n - 1.0) * n / n_prev * (r1 - r0);
+                let interpolated = 0.5 * (n - 1.0) * (rate - r1);
+                self.next_length(n as u64, 5.0 / 6.0 * (extrapolated - interpolated).abs(), 3.0)
             }
         }
         .min(remaining)
@@ -57,8 +58,9 @@ impl CycleJumper {
             // Wear cannot run backwards: an extrapolated rate below zero (a block that just began
             // to stick) counts as zero.
             Some((n_prev, _, previous)) => {
-                let ratio = 0.5 * batch as f64 / *n_prev as f64;
-                [0, 1].map(|i| batch as f64 * (wear_mm[i] + ratio * (wear_mm[i] - previous[i])).max(0.0))
+                let n = batch as f64;
+                let slope = 0.5 * (n - 1.0) / *n_prev as f64;
+                [0, 1].map(|i| n * (wear_mm[i] + slope * (wear_mm[i] - previous[i])).max(0.0))
             }
             None => wear_mm.map(|w| batch as f64 * w),
         };
@@ -71,6 +73,9 @@ impl CycleJumper {
     /// `order` in the batch length.
     fn next_length(&mut self, last: u64, error: f64, order: f64) -> u64 {
         self.estimated_error += error;
+        if self.budget == 0.0 {
+            return 1;
+        }
         let share = self.budget * last as f64 / self.total_cycles as f64;
         let growth = if error > 0.0 { (share / error).powf(1.0 / order).min(2.0) } else { 2.0 };
         ((last as f64 * growth).floor() as u64).max(1)

@@ -70,7 +70,7 @@ impl RapierSettings {
 
     /// Units mm / t / s / N, stiff contacts, friction solved in the stabilisation pass too
     /// (without it a sticking block creeps ~0.03 mm per stroke).
-    pub(super) fn apply(&self, ip: &mut IntegrationParameters) {
+    pub fn apply(&self, ip: &mut IntegrationParameters) {
         ip.dt = self.timestep_s;
         ip.length_unit = 1000.0;
         ip.contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);

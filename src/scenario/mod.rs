@@ -108,7 +108,7 @@ pub struct ToleranceOverrides {
 
 /// How the rapier rig is run; absent values take `RapierSettings::default()`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(rename = "Rapier", deny_unknown_fields, default)]
 pub struct RapierOverrides {
     /// Physics step [s].
     pub timestep: Option<f64>,
@@ -123,7 +123,7 @@ pub struct RapierOverrides {
     pub solver_iterations: Option<usize>,
     /// Steps at rest after each stroke and wear update.
     pub settle_steps: Option<u64>,
-    /// Estimated dH error cycle jumping may accumulate over the run.
+    /// Estimated dH error cycle jumping may accumulate over the run; 0 simulates every stroke.
     pub jump_error_budget: Option<f64>,
 }
 

@@ -1,6 +1,6 @@
 //! Physical-range rules for a parsed scenario. Each violation names the field and the rule.
 
-use super::{Block, Problem, Scenario, ToleranceOverrides};
+use super::{Block, Problem, RapierOverrides, Scenario, ToleranceOverrides};
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     let mut out = Rules::default();
@@ -24,7 +24,29 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         out.fail("cycles", "must be >= 1", s.cycles.to_string());
     }
     tolerances(&mut out, "tolerances.closed_form", &s.tolerances.closed_form);
+    tolerances(&mut out, "tolerances.rapier", &s.tolerances.rapier);
+    rapier(&mut out, &s.rapier);
     out.0
+}
+
+fn rapier(out: &mut Rules, r: &RapierOverrides) {
+    for (name, value) in [
+        ("rapier.timestep", r.timestep),
+        ("rapier.stroke_duration", r.stroke_duration),
+        ("rapier.block_mass", r.block_mass),
+        ("rapier.platen_mass", r.platen_mass),
+        ("rapier.contact_frequency", r.contact_frequency),
+    ] {
+        if let Some(v) = value {
+            out.positive(name, v);
+        }
+    }
+    if let Some(v) = r.jump_error_budget {
+        out.non_negative("rapier.jump_error_budget", v);
+    }
+    if r.solver_iterations == Some(0) {
+        out.fail("rapier.solver_iterations", "must be >= 1", "0".into());
+    }
 }
 
 fn block(out: &mut Rules, side: &str, b: &Block) {
