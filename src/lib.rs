@@ -7,6 +7,7 @@ pub mod compare;
 pub mod models;
 pub mod observe;
 pub mod rapier_model;
+pub mod record;
 pub mod report;
 pub mod scenario;
 pub mod trajectory;

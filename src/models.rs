@@ -5,11 +5,11 @@ use crate::compare::Check;
 use crate::observe::Observe;
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Which terminal state a run reached (paper Sect. 2.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Regime {
     /// Both blocks keep wearing at a fixed load split.
@@ -31,7 +31,7 @@ impl fmt::Display for Regime {
 }
 
 /// What a model says about one scenario. Heights are dimensionless (Eq. 9).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     pub regime: Regime,
     /// H_a - H_b at the end of the run (or as n -> infinity for a closed form without n).
@@ -51,27 +51,41 @@ pub struct Outcome {
     pub statistics: Option<RunStatistics>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunStatistics {
     pub strokes_simulated: u64,
     pub physics_steps: u64,
     /// Sum of the cycle-jumping local error estimates, in dH.
     pub estimated_jump_error: f64,
-    pub wall_time_s: f64,
 }
 
-/// A model run that could not finish: a simulation that blew up is reported, never classified.
-#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
-#[error("{} failed at cycle {cycle}: {reason}", model.name())]
+/// A model run that could not finish: a simulation that blew up, or the user's Ctrl-C. It is
+/// reported, never classified.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[error("{} {} at cycle {cycle}: {reason}", model.name(), if *interrupted { "stopped" } else { "failed" })]
 pub struct ModelFailure {
-    #[serde(skip)]
     pub model: ModelId,
     pub cycle: u64,
     pub reason: String,
+    /// Stopped by the user rather than failed.
+    pub interrupted: bool,
+}
+
+impl ModelFailure {
+    pub fn simulation(model: ModelId, cycle: u64, reason: String) -> ModelFailure {
+        ModelFailure { model, cycle, reason, interrupted: false }
+    }
+
+    pub fn interrupted(model: ModelId, cycle: u64) -> ModelFailure {
+        ModelFailure { model, cycle, reason: "interrupted (Ctrl-C)".into(), interrupted: true }
+    }
 }
 
 /// The models `janus validate` knows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum, Serialize, Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum ModelId {
     /// The iterated per-cycle map (Eqs. 1–12): the reference every other model is checked against.
     Map,
@@ -119,6 +133,9 @@ pub struct ModelRun {
     pub trajectory: Option<Trajectory>,
     /// The model's checks of itself (the rapier rig's engine configuration), part of the verdict.
     pub self_checks: Vec<Check>,
+    /// How long the run took [s]; printed by `validate`, kept out of reports and recordings so
+    /// that identical runs record identically.
+    pub wall_time_s: f64,
 }
 
 pub trait Model {

@@ -28,7 +28,13 @@ impl Model for PrintedEq18 {
             more_cycles_needed: None,
             statistics: None,
         };
-        Ok(ModelRun { model: ModelId::ClosedForm, outcome, trajectory: None, self_checks: Vec::new() })
+        Ok(ModelRun {
+            model: ModelId::ClosedForm,
+            outcome,
+            trajectory: None,
+            self_checks: Vec::new(),
+            wall_time_s: 0.0,
+        })
     }
 }
 

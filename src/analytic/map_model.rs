@@ -36,6 +36,9 @@ impl Model for IteratedMap {
         };
         record(&state, &mut trajectory);
         while state.cycle < scenario.cycles {
+            if crate::observe::interrupted() {
+                return Err(ModelFailure::interrupted(ModelId::Map, state.cycle));
+            }
             let cycles = schedule.next_after(state.cycle).min(scenario.cycles) - state.cycle;
             map.advance(&mut state, cycles);
             record(&state, &mut trajectory);
@@ -47,6 +50,7 @@ impl Model for IteratedMap {
             outcome: trajectory::outcome(&trajectory),
             trajectory: Some(trajectory),
             self_checks: Vec::new(),
+            wall_time_s: 0.0,
         };
         observer.finish(&run);
         Ok(run)

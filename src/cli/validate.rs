@@ -1,65 +1,49 @@
-use super::{EXIT_AGREE, EXIT_DISAGREE, EXIT_SIMULATION_FAILED};
-use crate::compare::{self, ScenarioResult, Verdict};
+use super::{conclude, print_result};
+use crate::compare::{self, ScenarioResult};
 use crate::models::ModelId;
-use crate::observe::Progress;
-use crate::report::{self, json::Json, table::Table, Export};
+use crate::observe::{install_interrupt_handler, interrupted, Observers, Progress};
+use crate::record::{recording_path, Recorder};
 use crate::scenario::{self, LoadedScenario, Scenario, TABLE1_ORIGIN};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// `janus validate`: everything is checked before anything runs, so bad input writes nothing.
-pub(super) fn run(paths: &[PathBuf], models: &[ModelId], report_path: Option<&Path>) -> Result<u8, String> {
+pub(super) fn run(
+    paths: &[PathBuf],
+    models: &[ModelId],
+    report_path: Option<&Path>,
+    rrd_path: Option<&Path>,
+) -> Result<u8, String> {
     let models: Vec<_> = model_selection(models)?.into_iter().map(ModelId::model).collect();
     let scenarios = load_all(paths)?;
-    if let Some(path) = report_path {
+    for path in report_path.into_iter().chain(rrd_path) {
         check_writable_dir(path)?;
     }
+    install_interrupt_handler();
 
     let mut results: Vec<ScenarioResult> = Vec::with_capacity(scenarios.len());
-    let stdout = std::io::stdout();
     for scenario in &scenarios {
         let mut progress = Progress::new();
-        let result = compare::compare(scenario, &models, &mut progress);
-        let mut out = stdout.lock();
-        Table.export(std::slice::from_ref(&result), &mut out).map_err(|e| format!("cannot print: {e}"))?;
-        out.flush().map_err(|e| format!("cannot print: {e}"))?;
+        let result = match rrd_path {
+            None => compare::compare(scenario, &models, &mut progress),
+            Some(base) => {
+                let path = recording_path(base, &scenario.scenario.name, scenarios.len() > 1);
+                let mut recorder = Recorder::create(&path, scenario).map_err(|e| e.to_string())?;
+                let result =
+                    compare::compare(scenario, &models, &mut Observers(vec![&mut progress, &mut recorder]));
+                recorder.finish(&result, &print_result(&result)?).map_err(|e| e.to_string())?;
+                result
+            }
+        };
+        if rrd_path.is_none() {
+            print_result(&result)?;
+        }
+        print_timing(&result);
         results.push(result);
+        if interrupted() {
+            break;
+        }
     }
-    if let Some(path) = report_path {
-        report::write_file(path, &Json, &results)
-            .map_err(|e| format!("{}: cannot write the report: {e}", path.display()))?;
-    }
-    let failed: Vec<&str> = results
-        .iter()
-        .filter(|r| r.verdict == Verdict::SimulationFailed)
-        .map(|r| r.scenario.scenario.name.as_str())
-        .collect();
-    if !failed.is_empty() {
-        println!(
-            "{} of {} scenario(s) failed to simulate: {}",
-            failed.len(),
-            results.len(),
-            failed.join(", ")
-        );
-        return Ok(EXIT_SIMULATION_FAILED);
-    }
-    let disagreeing: Vec<&str> = results
-        .iter()
-        .filter(|r| r.verdict == Verdict::Disagree)
-        .map(|r| r.scenario.scenario.name.as_str())
-        .collect();
-    if disagreeing.is_empty() {
-        println!("all {} scenario(s) agree", results.len());
-        Ok(EXIT_AGREE)
-    } else {
-        println!(
-            "{} of {} scenario(s) disagree: {}",
-            disagreeing.len(),
-            results.len(),
-            disagreeing.join(", ")
-        );
-        Ok(EXIT_DISAGREE)
-    }
+    conclude(&results, report_path)
 }
 
 fn model_selection(models: &[ModelId]) -> Result<Vec<ModelId>, String> {
@@ -107,4 +91,22 @@ fn check_writable_dir(path: &Path) -> Result<(), String> {
             dir.display()
         ))
     }
+}
+
+/// Wall time per model, and strokes per second where a rig was simulated.
+fn print_timing(result: &ScenarioResult) {
+    let parts: Vec<String> = result
+        .runs
+        .iter()
+        .map(|run| match &run.outcome.statistics {
+            Some(st) => format!(
+                "{} {:.1} s ({:.1} strokes/s)",
+                run.model.name(),
+                run.wall_time_s,
+                st.strokes_simulated as f64 / run.wall_time_s
+            ),
+            None => format!("{} {:.2} s", run.model.name(), run.wall_time_s),
+        })
+        .collect();
+    println!("  wall time: {}\n", parts.join(", "));
 }

@@ -1,10 +1,10 @@
 use super::tolerance::PairTolerance;
 use crate::models::{ModelRun, Regime};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// One comparison of a model with the reference.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Check {
     /// `<model>.<quantity>`, e.g. `closed_form.final_load_fraction_a`.
     pub name: String,
@@ -16,7 +16,7 @@ pub struct Check {
     pub tolerance: ToleranceSpec,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Quantity {
     Regime(Regime),
@@ -24,7 +24,7 @@ pub enum Quantity {
     Missing,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ToleranceSpec {
     Equal,

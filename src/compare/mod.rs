@@ -10,15 +10,17 @@ pub use check::{Check, Quantity, ToleranceSpec};
 use crate::models::{Model, ModelFailure, ModelId, ModelRun};
 use crate::observe::Observe;
 use crate::scenario::LoadedScenario;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     Agree,
     Disagree,
     /// A model's simulation failed; nothing was classified.
     SimulationFailed,
+    /// The user stopped the run.
+    Interrupted,
 }
 
 /// Everything known about one scenario after the comparison.
@@ -40,11 +42,27 @@ pub fn compare(
     let mut runs: Vec<ModelRun> = Vec::with_capacity(models.len());
     let mut failure = None;
     for model in models {
+        let started = std::time::Instant::now();
         match model.run(&scenario.scenario, observer) {
-            Ok(run) => runs.push(run),
-            Err(e) => failure = failure.or(Some(e)),
+            Ok(run) => runs.push(ModelRun { wall_time_s: started.elapsed().as_secs_f64(), ..run }),
+            Err(e) => {
+                let stop = e.interrupted;
+                failure = failure.or(Some(e));
+                if stop {
+                    break;
+                }
+            }
         }
     }
+    judge(scenario, runs, failure)
+}
+
+/// The checks and the verdict for finished runs (also used to re-check a recording).
+pub fn judge(
+    scenario: &LoadedScenario,
+    runs: Vec<ModelRun>,
+    failure: Option<ModelFailure>,
+) -> ScenarioResult {
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
     if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
         for run in &runs {
@@ -53,12 +71,11 @@ pub fn compare(
             }
         }
     }
-    let verdict = if failure.is_some() {
-        Verdict::SimulationFailed
-    } else if !checks.is_empty() && checks.iter().all(|c| c.pass) {
-        Verdict::Agree
-    } else {
-        Verdict::Disagree
+    let verdict = match &failure {
+        Some(f) if f.interrupted => Verdict::Interrupted,
+        Some(_) => Verdict::SimulationFailed,
+        None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
+        None => Verdict::Disagree,
     };
     ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict }
 }

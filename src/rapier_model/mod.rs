@@ -12,7 +12,7 @@ use crate::observe::Observe;
 use crate::scenario::{Params, Scenario, Side};
 use crate::trajectory::{self, Sample, Trajectory};
 use jump::CycleJumper;
-use rig::{Rig, RigFailure, StrokeMeasurement};
+use rig::{Rig, RigFailure, RigFrame, StrokeMeasurement};
 use settings::RapierSettings;
 use wear::{Archard, WearHook};
 
@@ -32,10 +32,9 @@ impl Model for RapierRig {
         let params = scenario.params();
         let settings = RapierSettings::from_overrides(&scenario.rapier);
         observer.init(ModelId::Rapier, scenario);
-        let started = std::time::Instant::now();
         let mut cycle = 0;
         let fail =
-            |cycle: u64, e: RigFailure| ModelFailure { model: ModelId::Rapier, cycle, reason: e.to_string() };
+            |cycle: u64, e: RigFailure| ModelFailure::simulation(ModelId::Rapier, cycle, e.to_string());
 
         let self_checks = self_check::run(&settings).map_err(|e| fail(0, e))?;
         let mut rig = Rig::new(&params, &settings);
@@ -46,7 +45,18 @@ impl Model for RapierRig {
         let mut strokes = 0;
         rig.set_worn_heights(worn_mm).map_err(|e| fail(0, e))?;
         loop {
-            let stroke = rig.stroke().map_err(|e| fail(cycle, e))?;
+            if crate::observe::interrupted() {
+                return Err(ModelFailure::interrupted(ModelId::Rapier, cycle));
+            }
+            let watched = observer.watch_stroke(ModelId::Rapier, cycle, scenario.cycles);
+            let stroke = if watched {
+                let mut watch = |frame: &RigFrame| observer.rig_frame(ModelId::Rapier, cycle, frame);
+                rig.stroke(Some(&mut watch))
+            } else {
+                rig.stroke(None)
+            }
+            .map_err(|e| fail(cycle, e))?;
+            observer.rig_frame(ModelId::Rapier, cycle, &rig.frame());
             strokes += 1;
             let wear_mm = Side::BOTH.map(|side| hook.wear_per_cycle_mm(side, &stroke));
             let sample = sample_of(&params, cycle, worn_mm, &stroke, wear_mm);
@@ -67,9 +77,14 @@ impl Model for RapierRig {
             strokes_simulated: strokes,
             physics_steps: rig.steps(),
             estimated_jump_error: jumper.estimated_error(),
-            wall_time_s: started.elapsed().as_secs_f64(),
         });
-        let run = ModelRun { model: ModelId::Rapier, outcome, trajectory: Some(trajectory), self_checks };
+        let run = ModelRun {
+            model: ModelId::Rapier,
+            outcome,
+            trajectory: Some(trajectory),
+            self_checks,
+            wall_time_s: 0.0,
+        };
         observer.finish(&run);
         Ok(run)
     }

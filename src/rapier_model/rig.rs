@@ -28,6 +28,26 @@ pub struct StrokeMeasurement {
     pub peak_speed_mm_per_s: f64,
 }
 
+/// The rig's geometry at one moment, for recordings [mm].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigFrame {
+    /// Physics steps taken so far.
+    pub step: u64,
+    pub slider_x_mm: f64,
+    pub platen_y_mm: f64,
+    pub blocks: [BlockFrame; 2],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockFrame {
+    /// Centre of the block's top face (its body origin).
+    pub top_mm: [f64; 3],
+    pub height_mm: f64,
+    pub half_side_mm: f64,
+    /// Where the lateral spring is tied to ground.
+    pub anchor_x_mm: f64,
+}
+
 /// Why a simulation cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RigFailure {
@@ -178,9 +198,32 @@ impl Rig {
         })
     }
 
+    /// The geometry now.
+    pub fn frame(&self) -> RigFrame {
+        let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
+        let block = |i: usize| {
+            let t = self.world.bodies[self.blocks[i]].translation();
+            BlockFrame {
+                top_mm: [t.x, t.y, t.z],
+                height_mm: self.block_heights_mm[i],
+                half_side_mm: half_side,
+                anchor_x_mm: self.lateral_anchor_mm[i],
+            }
+        };
+        RigFrame {
+            step: self.steps,
+            slider_x_mm: self.world.bodies[self.slider].translation().x,
+            platen_y_mm: self.world.bodies[self.platen].translation().y,
+            blocks: [block(0), block(1)],
+        }
+    }
+
     /// One stroke: relax the lateral springs, drive the slider through L, let the rig come to
-    /// rest, and measure.
-    pub fn stroke(&mut self) -> Result<StrokeMeasurement, RigFailure> {
+    /// rest, and measure. `watch`, if given, sees the rig after every step.
+    pub fn stroke(
+        &mut self,
+        mut watch: Option<&mut dyn FnMut(&RigFrame)>,
+    ) -> Result<StrokeMeasurement, RigFailure> {
         let x0 = self.block_x_mm();
         self.lateral_anchor_mm = x0;
         let slider_start = self.slider_x_mm;
@@ -193,6 +236,9 @@ impl Rig {
             let target =
                 slider_start + stroke * (tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU);
             self.step(target)?;
+            if let Some(watch) = watch.as_mut() {
+                watch(&self.frame());
+            }
             let load = self.contact_load_n();
             impulse_sum[0] += load[0];
             impulse_sum[1] += load[1];

@@ -38,7 +38,7 @@ pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
         let p = s.params();
         let mut rig = Rig::new(&p, settings);
         rig.set_worn_heights([0.0, 0.0])?;
-        let stroke = rig.stroke()?;
+        let stroke = rig.stroke(None)?;
         for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {
             // Eq. 7: So = L - mu FT / (2 kL)
             let expected = p.stroke_mm - mu * p.total_load_n / (2.0 * p.blocks[0].lateral_stiffness_n_per_mm);
@@ -72,7 +72,7 @@ pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
 
     // Block a lifted off, block b under the whole load with mu FT = 900 N > kL L = 500 N.
     rig.set_worn_heights([p.height_scale_mm() + 2.0, 0.0])?;
-    let stroke = rig.stroke()?;
+    let stroke = rig.stroke(None)?;
     checks.push(check(
         "sticking_block_creep_mm",
         0.0,

@@ -49,18 +49,17 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         if let Some(st) = &o.statistics {
             writeln!(
                 out,
-                "  {:<12} {} strokes for {} cycles, estimated jump error {:.1e} in dH; {:.1} s, {:.1} strokes/s",
+                "  {:<12} {} strokes simulated for {} cycles ({} physics steps), estimated jump error {:.1e} in dH",
                 "",
                 st.strokes_simulated,
                 o.cycles.unwrap_or(0),
+                st.physics_steps,
                 st.estimated_jump_error,
-                st.wall_time_s,
-                st.strokes_simulated as f64 / st.wall_time_s,
             )?;
         }
     }
     if let Some(f) = &r.failure {
-        writeln!(out, "  SIMULATION FAILED: {f}")?;
+        writeln!(out, "  {}: {f}", if f.interrupted { "INTERRUPTED" } else { "SIMULATION FAILED" })?;
     }
     writeln!(out, "  {:<40} {:>14} {:>14} {:>12}  result", "check", "expected", "actual", "tolerance")?;
     for c in &r.checks {
@@ -79,6 +78,7 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         Verdict::Agree => "agree",
         Verdict::Disagree => "DISAGREE",
         Verdict::SimulationFailed => "SIMULATION FAILED",
+        Verdict::Interrupted => "INTERRUPTED",
     };
     writeln!(out, "  verdict: {verdict} ({passed} of {} checks pass)\n", r.checks.len())
 }

@@ -1,0 +1,195 @@
+//! Reading a recording back (`janus replay`): every model's samples are rebuilt from the plots,
+//! their outcomes re-derived exactly as `validate` derived them, and the checks re-run.
+
+use super::layout::{self, QUANTITIES};
+use crate::compare::{self, Check, ScenarioResult};
+use crate::models::{ModelFailure, ModelId, ModelRun, Outcome, RunStatistics};
+use crate::scenario::{LoadedScenario, Scenario};
+use crate::trajectory::{self, Trajectory};
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use rerun::{Scalars, TextDocument};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What a recording keeps besides the plots: what cannot be re-derived from them. Stored as RON,
+/// whose floats read back exactly.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Recorded {
+    pub format: String,
+    /// Where the scenario came from when it was validated.
+    pub origin: String,
+    pub models: Vec<RecordedModel>,
+    pub failure: Option<ModelFailure>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordedModel {
+    pub model: ModelId,
+    /// For models with a trajectory: the resolution its outcome is read with.
+    pub relative_rate_resolution: Option<f64>,
+    pub statistics: Option<RunStatistics>,
+    pub self_checks: Vec<Check>,
+    /// Only for models without a trajectory (the closed forms): their outcome as computed.
+    pub outcome: Option<Outcome>,
+    /// Set if the plots of this model could not be written.
+    pub recording_error: Option<String>,
+}
+
+impl Recorded {
+    pub(super) fn new(origin: &str) -> Recorded {
+        Recorded { format: layout::FORMAT.into(), origin: origin.into(), models: Vec::new(), failure: None }
+    }
+}
+
+impl RecordedModel {
+    pub(super) fn of(run: &ModelRun) -> RecordedModel {
+        RecordedModel {
+            model: run.model,
+            relative_rate_resolution: run.trajectory.as_ref().map(|t| t.relative_rate_resolution),
+            statistics: run.outcome.statistics,
+            self_checks: run.self_checks.clone(),
+            outcome: run.trajectory.is_none().then(|| run.outcome.clone()),
+            recording_error: None,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    #[error("{path}: cannot read: {source}")]
+    Read { path: String, source: std::io::Error },
+    #[error("{path}: not a readable Rerun recording ({message}); is it a complete .rrd file?")]
+    Damaged { path: String, message: String },
+    #[error("{path}: not a janus recording: {message}")]
+    NotJanus { path: String, message: String },
+}
+
+/// The text documents and scalar series of a recording, by entity path.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Contents {
+    pub texts: BTreeMap<String, String>,
+    /// (cycle, value) pairs in file order.
+    pub series: BTreeMap<String, Vec<(i64, f64)>>,
+}
+
+/// Decodes a recording with Rerun's own decoder.
+pub fn read_contents(path: &Path) -> Result<Contents, ReplayError> {
+    let shown = path.display().to_string();
+    let damaged = |message: String| ReplayError::Damaged { path: shown.clone(), message };
+    let file =
+        std::fs::File::open(path).map_err(|source| ReplayError::Read { path: shown.clone(), source })?;
+    let messages =
+        DecoderApp::decode_eager(std::io::BufReader::new(file)).map_err(|e| damaged(e.to_string()))?;
+    let mut contents = Contents::default();
+    let mut decoded = 0;
+    for message in messages {
+        let message = message.map_err(|e| damaged(e.to_string()))?;
+        decoded += 1;
+        let LogMsg::ArrowMsg(_, arrow) = message else { continue };
+        let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| damaged(e.to_string()))?;
+        collect(&chunk, &mut contents);
+    }
+    if decoded == 0 {
+        return Err(damaged("no Rerun data in it".into()));
+    }
+    Ok(contents)
+}
+
+/// Re-derives the validation result recorded in `path`.
+pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
+    let shown = path.display().to_string();
+    let damaged = |message: String| ReplayError::Damaged { path: shown.clone(), message };
+    let not_janus = |message: &str| ReplayError::NotJanus { path: shown.clone(), message: message.into() };
+    let Contents { texts, series } = read_contents(path)?;
+
+    let recorded: Recorded = texts
+        .get(layout::RECORDED)
+        .ok_or_else(|| not_janus("it has no janus/recorded document (a recording cut short?)"))
+        .and_then(|t| ron::from_str(t).map_err(|e| not_janus(&format!("janus/recorded: {e}"))))?;
+    if recorded.format != layout::FORMAT {
+        return Err(not_janus(&format!(
+            "format {:?}, this janus reads {:?}",
+            recorded.format,
+            layout::FORMAT
+        )));
+    }
+    let ron = texts.get(layout::SCENARIO).ok_or_else(|| not_janus("it has no janus/scenario document"))?;
+    let scenario = Scenario::from_ron(ron, &format!("{shown}:{}", layout::SCENARIO))
+        .map_err(|e| not_janus(&e.to_string()))?;
+
+    let mut runs = Vec::new();
+    for m in &recorded.models {
+        let outcome = match (m.relative_rate_resolution, &m.outcome) {
+            (Some(resolution), _) => {
+                let t = trajectory_of(m.model, resolution, &series).map_err(|e| damaged(e))?;
+                let mut outcome = trajectory::outcome(&t);
+                outcome.statistics = m.statistics;
+                outcome
+            }
+            (None, Some(outcome)) => outcome.clone(),
+            (None, None) => {
+                return Err(not_janus(&format!("model {} has neither plots nor an outcome", m.model.name())))
+            }
+        };
+        runs.push(ModelRun {
+            model: m.model,
+            outcome,
+            trajectory: None,
+            self_checks: m.self_checks.clone(),
+            wall_time_s: 0.0,
+        });
+    }
+    let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
+    Ok(compare::judge(&loaded, runs, recorded.failure))
+}
+
+fn collect(chunk: &Chunk, contents: &mut Contents) {
+    let path = chunk.entity_path().to_string();
+    let path = path.trim_start_matches('/').to_string();
+    let text = TextDocument::descriptor_text().component;
+    for rows in chunk.iter_slices::<String>(text) {
+        if let Some(t) = rows.first() {
+            contents.texts.insert(path.clone(), t.to_string());
+        }
+    }
+    let scalars = Scalars::descriptor_scalars().component;
+    if let Some(cycles) = chunk.timelines().get(&layout::CYCLE_TIMELINE.into()) {
+        let values = chunk.iter_slices::<f64>(scalars);
+        let points = contents.series.entry(path).or_default();
+        for (&cycle, row) in cycles.times_raw().iter().zip(values) {
+            if let Some(&v) = row.first() {
+                points.push((cycle, v));
+            }
+        }
+    }
+}
+
+/// Rebuilds a model's samples from its eight plots (one value per quantity per cycle).
+fn trajectory_of(
+    model: ModelId,
+    resolution: f64,
+    series: &BTreeMap<String, Vec<(i64, f64)>>,
+) -> Result<Trajectory, String> {
+    let mut columns: Vec<BTreeMap<i64, f64>> = Vec::new();
+    for q in &QUANTITIES {
+        let path = layout::series_path(q.name, model);
+        let points = series.get(&path).ok_or_else(|| format!("the series {path} is missing"))?;
+        columns.push(points.iter().copied().collect());
+    }
+    let mut trajectory = Trajectory::new(resolution);
+    for &cycle in columns[0].keys() {
+        let mut values = [0.0; 8];
+        for (v, column) in values.iter_mut().zip(&columns) {
+            *v = *column
+                .get(&cycle)
+                .ok_or_else(|| format!("{} has no value at cycle {cycle}", model.name()))?;
+        }
+        trajectory.insert(layout::sample_from(cycle as u64, values));
+    }
+    if trajectory.first().is_none() {
+        return Err(format!("{} has no samples", model.name()));
+    }
+    Ok(trajectory)
+}

@@ -1,0 +1,219 @@
+use super::layout::{self, QUANTITIES};
+use super::replay::{Recorded, RecordedModel};
+use crate::compare::ScenarioResult;
+use crate::models::{ModelId, ModelRun};
+use crate::observe::Observe;
+use crate::rapier_model::rig::RigFrame;
+use crate::scenario::{LoadedScenario, Scenario};
+use crate::trajectory::Sample;
+use rerun::{
+    Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, TextDocument, TimeColumn,
+};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RecordingError {
+    #[error("{path}: cannot write the recording: {message}")]
+    Write { path: String, message: String },
+}
+
+/// Where the recording of `scenario_name` goes: `base` itself when one scenario is recorded,
+/// otherwise `<stem>-<scenario name>.rrd` beside it (`out.rrd` -> `out-table1.rrd`).
+pub fn recording_path(base: &Path, scenario_name: &str, several: bool) -> PathBuf {
+    if !several {
+        return base.to_path_buf();
+    }
+    let stem = base.file_stem().map_or("janus".into(), |s| s.to_string_lossy().into_owned());
+    base.with_file_name(format!("{stem}-{scenario_name}.rrd"))
+}
+
+/// Block a blue, block b orange, the rest grey.
+const RGB_A: [u8; 3] = [66, 133, 244];
+const RGB_B: [u8; 3] = [244, 160, 0];
+const RGB_RIG: [u8; 3] = [150, 150, 150];
+
+fn color([r, g, b]: [u8; 3]) -> Color {
+    Color::from_rgb(r, g, b)
+}
+
+/// Records one scenario's runs as they finish (an observer), then its verdict. The file is
+/// written under `<path>.partial` and renamed when complete.
+pub struct Recorder {
+    stream: RecordingStream,
+    path: PathBuf,
+    partial: PathBuf,
+    frames: Vec<(u64, RigFrame)>,
+    watch_marks: Vec<u64>,
+    recorded: Recorded,
+}
+
+impl Recorder {
+    pub fn create(path: &Path, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
+        let partial = path.with_extension("rrd.partial");
+        let fail = |e: &dyn std::fmt::Display| RecordingError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let stream = RecordingStreamBuilder::new(layout::APPLICATION_ID)
+            .recording_id(format!("janus-{}", scenario.scenario.name))
+            .save(&partial)
+            .map_err(|e| fail(&e))?;
+        stream.set_log_time_enabled(false);
+        let text = scenario_ron(&scenario.scenario);
+        stream.log_static(layout::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
+        Ok(Recorder {
+            stream,
+            path: path.to_path_buf(),
+            partial,
+            frames: Vec::new(),
+            watch_marks: Vec::new(),
+            recorded: Recorded::new(&scenario.origin),
+        })
+    }
+
+    /// Logs the verdict, the checks and what replay needs, and closes the file.
+    pub fn finish(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
+        let fail = |e: &dyn std::fmt::Display| RecordingError::Write {
+            path: self.path.display().to_string(),
+            message: e.to_string(),
+        };
+        self.recorded.failure = result.failure.clone();
+        let recorded = ron::ser::to_string_pretty(&self.recorded, ron::ser::PrettyConfig::default())
+            .map_err(|e| fail(&e))?;
+        self.stream.log_static(layout::RECORDED, &TextDocument::new(recorded)).map_err(|e| fail(&e))?;
+        self.stream.log_static(layout::VERDICT_TABLE, &TextDocument::new(table)).map_err(|e| fail(&e))?;
+        for c in &result.checks {
+            let text = format!(
+                "{}\nexpected {}\nactual {}\ntolerance {}",
+                if c.pass { "pass" } else { "FAIL" },
+                c.expected,
+                c.actual,
+                c.tolerance
+            );
+            self.stream
+                .log_static(format!("{}/{}", layout::CHECKS, c.name), &TextDocument::new(text))
+                .map_err(|e| fail(&e))?;
+        }
+        self.stream.flush_blocking().map_err(|e| fail(&e))?;
+        let Recorder { stream, path, partial, .. } = self;
+        drop(stream); // writes the footer
+        std::fs::rename(&partial, &path)
+            .map_err(|e| RecordingError::Write { path: path.display().to_string(), message: e.to_string() })
+    }
+
+    fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
+        let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
+        for q in &QUANTITIES {
+            let values: Vec<f64> = samples.iter().map(q.get).collect();
+            self.stream.send_columns(
+                layout::series_path(q.name, model),
+                [TimeColumn::new_sequence(layout::CYCLE_TIMELINE, cycles.clone())],
+                Scalars::new(values).columns_of_unit_batches()?,
+            )?;
+        }
+        Ok(())
+    }
+
+    fn send_rig(&self) -> rerun::RecordingStreamResult<()> {
+        if self.frames.is_empty() {
+            return Ok(());
+        }
+        let rows = self.frames.len();
+        let index = || {
+            [
+                TimeColumn::new_sequence(layout::CYCLE_TIMELINE, self.frames.iter().map(|(c, _)| *c as i64)),
+                TimeColumn::new_sequence(
+                    layout::STEP_TIMELINE,
+                    self.frames.iter().map(|(_, f)| f.step as i64),
+                ),
+            ]
+        };
+        let f32s = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
+        let (mut centers, mut halves, mut strips) = (Vec::new(), Vec::new(), Vec::new());
+        for (_, f) in &self.frames {
+            for b in &f.blocks {
+                let [x, y, z] = b.top_mm;
+                centers.push(f32s([x, y - 0.5 * b.height_mm, z]));
+                halves.push(f32s([b.half_side_mm, 0.5 * b.height_mm, b.half_side_mm]));
+                // Normal spring: block top to platen; lateral spring: anchor to block side.
+                strips.push(vec![f32s([x, y, z]), f32s([x, f.platen_y_mm, z])]);
+                let mid = y - 0.5 * b.height_mm;
+                strips.push(vec![f32s([b.anchor_x_mm - 40.0, mid, z]), f32s([x - b.half_side_mm, mid, z])]);
+            }
+        }
+        let (a, b) = (color(RGB_A), color(RGB_B));
+        let colors: Vec<Color> = (0..rows).flat_map(|_| [a, b]).collect();
+        let strip_colors: Vec<Color> = (0..rows).flat_map(|_| [a, a, b, b]).collect();
+        self.stream.send_columns(
+            format!("{}/blocks", layout::RIG),
+            index(),
+            Boxes3D::from_centers_and_half_sizes(centers, halves)
+                .with_colors(colors)
+                .columns(std::iter::repeat_n(2, rows))?,
+        )?;
+        self.stream.send_columns(
+            format!("{}/springs", layout::RIG),
+            index(),
+            LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
+        )?;
+        let platen: Vec<[f32; 3]> =
+            self.frames.iter().map(|(_, f)| f32s([0.0, f.platen_y_mm + 2.0, 0.0])).collect();
+        let slider: Vec<[f32; 3]> =
+            self.frames.iter().map(|(_, f)| f32s([f.slider_x_mm, -2.5, 0.0])).collect();
+        self.stream.send_columns(
+            format!("{}/platen", layout::RIG),
+            index(),
+            Boxes3D::from_centers_and_half_sizes(platen, vec![[20.0f32, 2.0, 30.0]; rows])
+                .with_colors(vec![color(RGB_RIG); rows])
+                .columns_of_unit_batches()?,
+        )?;
+        self.stream.send_columns(
+            format!("{}/slider", layout::RIG),
+            index(),
+            Boxes3D::from_centers_and_half_sizes(slider, vec![[150.0f32, 2.5, 40.0]; rows])
+                .with_colors(vec![color(RGB_RIG); rows])
+                .columns_of_unit_batches()?,
+        )
+    }
+}
+
+impl Observe for Recorder {
+    fn init(&mut self, _model: ModelId, scenario: &Scenario) {
+        self.frames.clear();
+        // Watch the first stroke, the first ones past 10 % and 50 % of the run, and the last.
+        self.watch_marks = vec![0, scenario.cycles / 10, scenario.cycles / 2, scenario.cycles];
+    }
+
+    fn watch_stroke(&mut self, _model: ModelId, cycle: u64, _total_cycles: u64) -> bool {
+        let due = self.watch_marks.first().is_some_and(|&mark| cycle >= mark);
+        if due {
+            self.watch_marks.retain(|&mark| mark > cycle);
+        }
+        due
+    }
+
+    fn rig_frame(&mut self, _model: ModelId, cycle: u64, frame: &RigFrame) {
+        self.frames.push((cycle, *frame));
+    }
+
+    fn finish(&mut self, run: &ModelRun) {
+        let mut entry = RecordedModel::of(run);
+        let sent = match &run.trajectory {
+            Some(t) => self.send_plots(run.model, t.samples()).and_then(|()| self.send_rig()),
+            None => Ok(()),
+        };
+        if let Err(e) = sent {
+            entry.recording_error = Some(e.to_string());
+        }
+        self.recorded.models.push(entry);
+        self.frames.clear();
+    }
+}
+
+/// The scenario as RON that `Scenario::from_ron` reads back to the same value.
+pub(super) fn scenario_ron(s: &Scenario) -> String {
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    options
+        .to_string_pretty(s, ron::ser::PrettyConfig::default().struct_names(true))
+        .expect("a scenario serialises")
+}

@@ -1,0 +1,190 @@
+//! Recordings: `validate --rrd` then `replay` gives the same report; damaged files are refused;
+//! identical runs record identically; Ctrl-C leaves a complete recording.
+
+use janus::record::replay::read_contents;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn janus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// The table without `validate`'s wall-time lines and the blank line after each (replay has
+/// nothing to time).
+fn table(stdout: &[u8]) -> String {
+    let text = text(stdout);
+    let mut lines: Vec<&str> = Vec::new();
+    let mut skip_blank = false;
+    for line in text.lines() {
+        if line.trim_start().starts_with("wall time:") {
+            skip_blank = true;
+        } else if !(skip_blank && line.is_empty()) {
+            lines.push(line);
+            skip_blank = false;
+        }
+    }
+    lines.join("\n")
+}
+
+/// The exact value of `"<key>": <number>` after `"<section>": {` in pretty JSON text (serde_json's
+/// own float parser may be off by an ulp).
+fn json_number_after(json: &str, section: &str, key: &str) -> f64 {
+    let start = json.find(&format!("\"{section}\": {{")).unwrap();
+    let rest = &json[start..];
+    let at = rest.find(&format!("\"{key}\": ")).unwrap() + key.len() + 4;
+    let end = rest[at..].find([',', '\n']).unwrap();
+    rest[at..at + end].trim().parse().unwrap()
+}
+
+fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, first, second) =
+        (dir.path().join("run.rrd"), dir.path().join("v.json"), dir.path().join("r.json"));
+    let validated = janus(&[
+        "validate",
+        scenario,
+        "--models",
+        models,
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--report",
+        first.to_str().unwrap(),
+    ]);
+    assert_eq!(validated.status.code(), Some(expected_status), "{}", text(&validated.stdout));
+    let replayed = janus(&["replay", rrd.to_str().unwrap(), "--report", second.to_str().unwrap()]);
+    assert_eq!(replayed.status.code(), validated.status.code(), "{}", text(&replayed.stderr));
+    assert_eq!(table(&replayed.stdout), table(&validated.stdout));
+    let parse = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (v, r) = (parse(&first), parse(&second));
+    // Field by field, so a difference names its place.
+    let vs = &v["scenarios"][0];
+    let rs = &r["scenarios"][0];
+    for key in ["name", "file", "verdict", "checks"] {
+        assert_eq!(vs[key], rs[key], "scenarios[0].{key}");
+    }
+    for (model, outcome) in vs["models"].as_object().unwrap() {
+        for (field, value) in outcome.as_object().unwrap() {
+            assert_eq!(value, &rs["models"][model][field], "models.{model}.{field}");
+        }
+    }
+    assert_eq!(v, r);
+}
+
+#[test]
+fn replaying_an_agreeing_recording_gives_the_same_report() {
+    replay_matches_validate("scenarios/table1.ron", "map,closed-form,rapier", 0);
+}
+
+#[test]
+fn replaying_a_disagreeing_recording_gives_the_same_report_and_status() {
+    replay_matches_validate("tests/fixtures/too_short.ron", "map,closed-form", 1);
+}
+
+#[test]
+fn the_plotted_height_difference_ends_at_the_reported_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, report) = (dir.path().join("t.rrd"), dir.path().join("t.json"));
+    let out = janus(&[
+        "validate",
+        "scenarios/table1.ron",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let contents = read_contents(&rrd).unwrap();
+    let json = std::fs::read_to_string(&report).unwrap();
+    for model in ["map", "rapier"] {
+        let series = &contents.series[&format!("plots/height_difference/{model}")];
+        let last = series.iter().max_by_key(|(cycle, _)| *cycle).unwrap().1;
+        assert_eq!(last, json_number_after(&json, model, "final_height_difference"), "{model}");
+    }
+    assert!(contents.series.keys().any(|k| k == "plots/load_fraction_a/rapier"));
+    assert!(contents.texts.contains_key("janus/scenario") && contents.texts.contains_key("janus/verdict"));
+    assert!(contents.texts.keys().any(|k| k.starts_with("checks/rapier.self_check.")));
+}
+
+#[test]
+fn identical_runs_record_identical_contents() {
+    let dir = tempfile::tempdir().unwrap();
+    let paths = [dir.path().join("one.rrd"), dir.path().join("two.rrd")];
+    for p in &paths {
+        let out = janus(&["validate", "scenarios/steady_wear.ron", "--rrd", p.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0));
+    }
+    assert_eq!(read_contents(&paths[0]).unwrap(), read_contents(&paths[1]).unwrap());
+}
+
+#[test]
+fn several_scenarios_get_one_recording_each() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = dir.path().join("out.rrd");
+    let out = janus(&[
+        "validate",
+        "scenarios/table1.ron",
+        "scenarios/steady_wear.ron",
+        "--models",
+        "map,closed-form",
+        "--rrd",
+        base.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    for name in ["out-table1.rrd", "out-steady_wear.rrd"] {
+        let replayed = janus(&["replay", dir.path().join(name).to_str().unwrap()]);
+        assert_eq!(replayed.status.code(), Some(0), "{name}: {}", text(&replayed.stderr));
+    }
+    assert!(!base.exists());
+}
+
+#[test]
+fn damaged_or_foreign_files_are_refused_with_status_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.rrd");
+    assert_eq!(
+        janus(&["validate", "--models", "map,closed-form", "--rrd", good.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let bytes = std::fs::read(&good).unwrap();
+    let cases =
+        [("garbage.rrd", b"not a recording at all".to_vec()), ("cut.rrd", bytes[..bytes.len() / 2].to_vec())];
+    for (name, content) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, content).unwrap();
+        let out = janus(&["replay", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        assert!(text(&out.stderr).contains(name), "{name}: {}", text(&out.stderr));
+    }
+}
+
+#[test]
+fn ctrl_c_finishes_the_recording_and_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, report) = (dir.path().join("i.rrd"), dir.path().join("i.json"));
+    let child = Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "scenarios/below_criterion.ron", "--models", "map,rapier"])
+        .args(["--rrd", rrd.to_str().unwrap(), "--report", report.to_str().unwrap()])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stdout));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["scenarios"][0]["verdict"], "interrupted");
+    let replayed = janus(&["replay", rrd.to_str().unwrap()]);
+    assert_eq!(replayed.status.code(), Some(130), "{}", text(&replayed.stderr));
+}
