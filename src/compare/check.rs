@@ -86,7 +86,7 @@ pub(super) fn against_reference(reference: &ModelRun, run: &ModelRun, t: PairTol
     ];
     for (quantity, expected, actual, tolerance) in numeric {
         let Some(actual) = actual else { continue };
-        let pass = expected.is_some_and(|e| within(e, actual, tolerance));
+        let pass = expected.is_some_and(|e| tolerance.holds(e, actual));
         checks.push(Check {
             name: format!("{prefix}.{quantity}"),
             pass,
@@ -98,10 +98,13 @@ pub(super) fn against_reference(reference: &ModelRun, run: &ModelRun, t: PairTol
     checks
 }
 
-fn within(expected: f64, actual: f64, tolerance: ToleranceSpec) -> bool {
-    match tolerance {
-        ToleranceSpec::Equal => expected == actual,
-        ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
-        ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
+impl ToleranceSpec {
+    /// Whether `actual` is within this tolerance of `expected`.
+    pub fn holds(self, expected: f64, actual: f64) -> bool {
+        match self {
+            ToleranceSpec::Equal => expected == actual,
+            ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
+            ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
+        }
     }
 }

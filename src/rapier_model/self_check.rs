@@ -15,14 +15,9 @@ pub const LOAD_SPLIT_TOLERANCE: f64 = 1e-3;
 pub const CREEP_TOLERANCE: f64 = 1e-4;
 
 fn check(name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
-    let pass = match tolerance {
-        ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
-        ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
-        ToleranceSpec::Equal => actual == expected,
-    };
     Check {
         name: format!("rapier.self_check.{name}"),
-        pass,
+        pass: tolerance.holds(expected, actual),
         expected: Quantity::Number(expected),
         actual: Quantity::Number(actual),
         tolerance,

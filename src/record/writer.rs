@@ -156,24 +156,19 @@ impl Recorder {
             index(),
             LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
         )?;
-        let platen: Vec<[f32; 3]> =
-            self.frames.iter().map(|(_, f)| f32s([0.0, f.platen_y_mm + 2.0, 0.0])).collect();
-        let slider: Vec<[f32; 3]> =
-            self.frames.iter().map(|(_, f)| f32s([f.slider_x_mm, -2.5, 0.0])).collect();
-        self.stream.send_columns(
-            format!("{}/platen", layout::RIG),
-            index(),
-            Boxes3D::from_centers_and_half_sizes(platen, vec![[20.0f32, 2.0, 30.0]; rows])
-                .with_colors(vec![color(RGB_RIG); rows])
-                .columns_of_unit_batches()?,
-        )?;
-        self.stream.send_columns(
-            format!("{}/slider", layout::RIG),
-            index(),
-            Boxes3D::from_centers_and_half_sizes(slider, vec![[150.0f32, 2.5, 40.0]; rows])
-                .with_colors(vec![color(RGB_RIG); rows])
-                .columns_of_unit_batches()?,
-        )
+        // The platen and a stretch of the slider: one grey box each.
+        let grey_boxes = |name: &str, half_size: [f32; 3], center: &dyn Fn(&RigFrame) -> [f64; 3]| {
+            let centers: Vec<[f32; 3]> = self.frames.iter().map(|(_, f)| f32s(center(f))).collect();
+            self.stream.send_columns(
+                format!("{}/{name}", layout::RIG),
+                index(),
+                Boxes3D::from_centers_and_half_sizes(centers, vec![half_size; rows])
+                    .with_colors(vec![color(RGB_RIG); rows])
+                    .columns_of_unit_batches()?,
+            )
+        };
+        grey_boxes("platen", [20.0, 2.0, 30.0], &|f| [0.0, f.platen_y_mm + 2.0, 0.0])?;
+        grey_boxes("slider", [150.0, 2.5, 40.0], &|f| [f.slider_x_mm, -2.5, 0.0])
     }
 }
 
