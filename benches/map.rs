@@ -33,6 +33,17 @@ fn bare_quadratic_loop(increment: Quadratic, wear_a: Quadratic, wear_b: Quadrati
     y + ha - hb
 }
 
+/// The same step with the add of y folded into a three-term sum, ((y + c0) + c1 y) + c2 y^2: one
+/// dependent add shorter, but each of the three adds rounds at ulp(y), so near a fixed point the
+/// step can go backwards by an ulp. Measured to show what the precise form costs.
+fn three_term_sum_loop(increment: Quadratic, cycles: u64) -> f64 {
+    let mut y = 0.0f64;
+    for _ in 0..cycles {
+        y = ((y + increment.c0) + increment.c1 * y) + increment.c2 * (y * y);
+    }
+    y
+}
+
 fn map(c: &mut Criterion) {
     let p = Scenario::table1().params();
     let xs = [p.wear_potential(Side::A), p.wear_potential(Side::B)];
@@ -61,6 +72,9 @@ fn map(c: &mut Criterion) {
     });
     group.bench_function("hand_bare_quadratic", |b| {
         b.iter(|| bare_quadratic_loop(black_box(increment), black_box(wa), black_box(wb), CYCLES))
+    });
+    group.bench_function("hand_three_term_sum", |b| {
+        b.iter(|| three_term_sum_loop(black_box(increment), CYCLES))
     });
     group.bench_function("dimensional_eqs1_5", |b| b.iter(|| dimensional::iterate(black_box(&p), CYCLES)));
     group.finish();
