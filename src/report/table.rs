@@ -61,11 +61,12 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
     if let Some(f) = &r.failure {
         writeln!(out, "  {}: {f}", if f.interrupted { "INTERRUPTED" } else { "SIMULATION FAILED" })?;
     }
-    writeln!(out, "  {:<40} {:>14} {:>14} {:>12}  result", "check", "expected", "actual", "tolerance")?;
+    let width = r.checks.iter().map(|c| c.name.len()).max().unwrap_or(0).max(40);
+    writeln!(out, "  {:<width$} {:>14} {:>14} {:>12}  result", "check", "expected", "actual", "tolerance")?;
     for c in &r.checks {
         writeln!(
             out,
-            "  {:<40} {:>14} {:>14} {:>12}  {}",
+            "  {:<width$} {:>14} {:>14} {:>12}  {}",
             c.name,
             c.expected.to_string(),
             c.actual.to_string(),
