@@ -34,7 +34,7 @@ pub enum Command {
     /// Run the models on each scenario and check that they agree with the map.
     ///
     /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage, 3 a simulation
-    /// failed.
+    /// failed, 130 stopped by Ctrl-C (recordings and the report are still written whole).
     Validate {
         /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
         scenarios: Vec<PathBuf>,
