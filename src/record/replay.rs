@@ -8,6 +8,7 @@ use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{self, Trajectory};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
+use rerun::StoreKind;
 use rerun::{Scalars, TextDocument};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -87,7 +88,11 @@ pub fn read_contents(path: &Path) -> Result<Contents, ReplayError> {
     for message in messages {
         let message = message.map_err(|e| damaged(e.to_string()))?;
         decoded += 1;
-        let LogMsg::ArrowMsg(_, arrow) = message else { continue };
+        // Only the recording's own data: the viewer layout (a blueprint store) is not read.
+        let LogMsg::ArrowMsg(store, arrow) = message else { continue };
+        if store.kind() != StoreKind::Recording {
+            continue;
+        }
         let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| damaged(e.to_string()))?;
         collect(&chunk, &mut contents);
     }

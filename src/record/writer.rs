@@ -6,6 +6,9 @@ use crate::observe::Observe;
 use crate::rapier_model::rig::RigFrame;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::Sample;
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView, Vertical,
+};
 use rerun::{
     Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, TextDocument, TimeColumn,
 };
@@ -59,6 +62,7 @@ impl Recorder {
             .save(&partial)
             .map_err(|e| fail(&e))?;
         stream.set_log_time_enabled(false);
+        layout_views().send(&stream, BlueprintActivation::default()).map_err(|e| fail(&e))?;
         let text = scenario_ron(&scenario.scenario);
         stream.log_static(layout::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
         Ok(Recorder {
@@ -167,7 +171,11 @@ impl Recorder {
                     .columns_of_unit_batches()?,
             )
         };
-        grey_boxes("platen", [20.0, 2.0, 30.0], &|f| [0.0, f.platen_y_mm + 2.0, 0.0])?;
+        // The platen only moves vertically and has no x of its own that matters: draw it over the
+        // blocks, which the re-anchored lateral springs let drift along x from stroke to stroke.
+        grey_boxes("platen", [20.0, 2.0, 30.0], &|f| {
+            [0.5 * (f.blocks[0].top_mm[0] + f.blocks[1].top_mm[0]), f.platen_y_mm + 2.0, 0.0]
+        })?;
         grey_boxes("slider", [150.0, 2.5, 40.0], &|f| [f.slider_x_mm, -2.5, 0.0])
     }
 }
@@ -203,6 +211,19 @@ impl Observe for Recorder {
         self.recorded.models.push(entry);
         self.frames.clear();
     }
+}
+
+/// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
+/// quantity on the right, each showing every model's series of it overlaid.
+fn layout_views() -> Blueprint {
+    let plots = QUANTITIES.iter().map(|q| {
+        TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into()
+    });
+    let left = Vertical::new([
+        Spatial3DView::new("rig").with_origin(layout::RIG).into(),
+        TextDocumentView::new("verdict").with_origin(layout::VERDICT_TABLE).into(),
+    ]);
+    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]))
 }
 
 /// The scenario as RON that `Scenario::from_ron` reads back to the same value.
