@@ -7,7 +7,8 @@ use crate::rapier_model::rig::RigFrame;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::Sample;
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView,
+    Vertical,
 };
 use rerun::{
     Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, TextDocument, TimeColumn,
@@ -216,9 +217,9 @@ impl Observe for Recorder {
 /// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
 /// quantity on the right, each showing every model's series of it overlaid.
 fn layout_views() -> Blueprint {
-    let plots = QUANTITIES.iter().map(|q| {
-        TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into()
-    });
+    let plots = QUANTITIES
+        .iter()
+        .map(|q| TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into());
     let left = Vertical::new([
         Spatial3DView::new("rig").with_origin(layout::RIG).into(),
         TextDocumentView::new("verdict").with_origin(layout::VERDICT_TABLE).into(),
