@@ -133,9 +133,6 @@ pub struct ModelRun {
     pub trajectory: Option<Trajectory>,
     /// The model's checks of itself (the rapier rig's engine configuration), part of the verdict.
     pub self_checks: Vec<Check>,
-    /// How long the run took [s]; printed by `validate`, kept out of reports and recordings so
-    /// that identical runs record identically.
-    pub wall_time_s: f64,
 }
 
 pub trait Model {

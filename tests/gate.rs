@@ -28,13 +28,7 @@ impl Model for PrintedEq18 {
             more_cycles_needed: None,
             statistics: None,
         };
-        Ok(ModelRun {
-            model: ModelId::ClosedForm,
-            outcome,
-            trajectory: None,
-            self_checks: Vec::new(),
-            wall_time_s: 0.0,
-        })
+        Ok(ModelRun { model: ModelId::ClosedForm, outcome, trajectory: None, self_checks: Vec::new() })
     }
 }
 

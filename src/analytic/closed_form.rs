@@ -20,7 +20,6 @@ impl Model for ClosedForm {
             outcome: outcome(scenario),
             trajectory: None,
             self_checks: Vec::new(),
-            wall_time_s: 0.0,
         };
         observer.finish(&run);
         Ok(run)

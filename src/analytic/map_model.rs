@@ -50,7 +50,6 @@ impl Model for IteratedMap {
             outcome: trajectory::outcome(&trajectory),
             trajectory: Some(trajectory),
             self_checks: Vec::new(),
-            wall_time_s: 0.0,
         };
         observer.finish(&run);
         Ok(run)

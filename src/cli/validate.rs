@@ -1,7 +1,7 @@
 use super::{conclude, print_result};
 use crate::compare::{self, ScenarioResult};
 use crate::models::ModelId;
-use crate::observe::{install_interrupt_handler, interrupted, Observers, Progress};
+use crate::observe::{install_interrupt_handler, interrupted, Observe, Observers, Progress};
 use crate::record::{recording_path, Recorder};
 use crate::scenario::{self, LoadedScenario, Scenario, TABLE1_ORIGIN};
 use std::path::{Path, PathBuf};
@@ -23,19 +23,21 @@ pub(super) fn run(
     let mut results: Vec<ScenarioResult> = Vec::with_capacity(scenarios.len());
     for scenario in &scenarios {
         let mut progress = Progress::new();
-        let result = match rrd_path {
-            None => compare::compare(scenario, &models, &mut progress),
+        let mut recorder = match rrd_path {
             Some(base) => {
                 let path = recording_path(base, &scenario.scenario.name, scenarios.len() > 1);
-                let mut recorder = Recorder::create(&path, scenario).map_err(|e| e.to_string())?;
-                let result =
-                    compare::compare(scenario, &models, &mut Observers(vec![&mut progress, &mut recorder]));
-                recorder.finish(&result, &print_result(&result)?).map_err(|e| e.to_string())?;
-                result
+                Some(Recorder::create(&path, scenario).map_err(|e| e.to_string())?)
             }
+            None => None,
         };
-        if rrd_path.is_none() {
-            print_result(&result)?;
+        let mut observers: Vec<&mut dyn Observe> = vec![&mut progress];
+        if let Some(recorder) = recorder.as_mut() {
+            observers.push(recorder);
+        }
+        let result = compare::compare(scenario, &models, &mut Observers(observers));
+        let table = print_result(&result)?;
+        if let Some(recorder) = recorder {
+            recorder.finish(&result, &table).map_err(|e| e.to_string())?;
         }
         print_timing(&result);
         results.push(result);
@@ -96,16 +98,18 @@ fn check_writable_dir(path: &Path) -> Result<(), String> {
 /// Wall time per model, and strokes per second where a rig was simulated.
 fn print_timing(result: &ScenarioResult) {
     let parts: Vec<String> = result
-        .runs
+        .wall_times_s
         .iter()
-        .map(|run| match &run.outcome.statistics {
-            Some(st) => format!(
-                "{} {:.1} s ({:.1} strokes/s)",
-                run.model.name(),
-                run.wall_time_s,
-                st.strokes_simulated as f64 / run.wall_time_s
-            ),
-            None => format!("{} {:.2} s", run.model.name(), run.wall_time_s),
+        .map(|&(model, seconds)| {
+            let statistics = result.runs.iter().find(|r| r.model == model).and_then(|r| r.outcome.statistics);
+            match statistics {
+                Some(st) => format!(
+                    "{} {seconds:.1} s ({:.1} strokes/s)",
+                    model.name(),
+                    st.strokes_simulated as f64 / seconds
+                ),
+                None => format!("{} {seconds:.2} s", model.name()),
+            }
         })
         .collect();
     println!("  wall time: {}\n", parts.join(", "));

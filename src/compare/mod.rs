@@ -31,6 +31,9 @@ pub struct ScenarioResult {
     pub checks: Vec<Check>,
     pub failure: Option<ModelFailure>,
     pub verdict: Verdict,
+    /// How long each model ran [s], when the models ran here (not on replay). Printed by
+    /// `validate`, kept out of reports and recordings so identical runs record identically.
+    pub wall_times_s: Vec<(ModelId, f64)>,
 }
 
 /// Runs `models` on the scenario and compares each with the map (when the map ran).
@@ -40,11 +43,14 @@ pub fn compare(
     observer: &mut dyn Observe,
 ) -> ScenarioResult {
     let mut runs: Vec<ModelRun> = Vec::with_capacity(models.len());
+    let mut wall_times_s = Vec::with_capacity(models.len());
     let mut failure = None;
     for model in models {
         let started = std::time::Instant::now();
-        match model.run(&scenario.scenario, observer) {
-            Ok(run) => runs.push(ModelRun { wall_time_s: started.elapsed().as_secs_f64(), ..run }),
+        let run = model.run(&scenario.scenario, observer);
+        wall_times_s.push((model.id(), started.elapsed().as_secs_f64()));
+        match run {
+            Ok(run) => runs.push(run),
             Err(e) => {
                 let stop = e.interrupted;
                 failure = failure.or(Some(e));
@@ -54,7 +60,7 @@ pub fn compare(
             }
         }
     }
-    judge(scenario, runs, failure)
+    ScenarioResult { wall_times_s, ..judge(scenario, runs, failure) }
 }
 
 /// The checks and the verdict for finished runs (also used to re-check a recording).
@@ -77,5 +83,5 @@ pub fn judge(
         None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
         None => Verdict::Disagree,
     };
-    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict }
+    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, wall_times_s: Vec::new() }
 }

@@ -42,7 +42,6 @@ impl Model for RapierRig {
         let mut jumper = CycleJumper::new(settings.jump_error_budget, scenario.cycles);
         let mut trajectory = Trajectory::new(RAPIER_RATE_RESOLUTION);
         let mut worn_mm = [0.0; 2];
-        let mut strokes = 0;
         rig.set_worn_heights(worn_mm).map_err(|e| fail(0, e))?;
         loop {
             if crate::observe::interrupted() {
@@ -57,7 +56,6 @@ impl Model for RapierRig {
             }
             .map_err(|e| fail(cycle, e))?;
             observer.rig_frame(ModelId::Rapier, cycle, &rig.frame());
-            strokes += 1;
             let wear_mm = Side::BOTH.map(|side| hook.wear_per_cycle_mm(side, &stroke));
             let sample = sample_of(&params, cycle, worn_mm, &stroke, wear_mm);
             observer.sample(ModelId::Rapier, &sample);
@@ -74,17 +72,11 @@ impl Model for RapierRig {
 
         let mut outcome = trajectory::outcome(&trajectory);
         outcome.statistics = Some(RunStatistics {
-            strokes_simulated: strokes,
+            strokes_simulated: trajectory.samples().len() as u64,
             physics_steps: rig.steps(),
             estimated_jump_error: jumper.estimated_error(),
         });
-        let run = ModelRun {
-            model: ModelId::Rapier,
-            outcome,
-            trajectory: Some(trajectory),
-            self_checks,
-            wall_time_s: 0.0,
-        };
+        let run = ModelRun { model: ModelId::Rapier, outcome, trajectory: Some(trajectory), self_checks };
         observer.finish(&run);
         Ok(run)
     }

@@ -138,13 +138,7 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
                 return Err(not_janus(&format!("model {} has neither plots nor an outcome", m.model.name())))
             }
         };
-        runs.push(ModelRun {
-            model: m.model,
-            outcome,
-            trajectory: None,
-            self_checks: m.self_checks.clone(),
-            wall_time_s: 0.0,
-        });
+        runs.push(ModelRun { model: m.model, outcome, trajectory: None, self_checks: m.self_checks.clone() });
     }
     let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
     Ok(compare::judge(&loaded, runs, recorded.failure))
