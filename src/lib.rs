@@ -1,11 +1,15 @@
 //! janus: checks a rigid-body engine's model of the "Janus blocks" wear rig against the paper's
-//! reduced model. Data flows scenario -> models -> trajectories -> comparison -> report.
+//! reduced model. Data flows one way, one module per step (README, "Data flows one way"):
+//! scenario -> models (run by `execute`) -> trajectories -> comparison -> report, with `observe`
+//! (progress, `record`) watching the runs and `cli` wiring it together. `outcome` is the shared
+//! vocabulary and imports nothing of the crate.
 
 pub mod analytic;
 pub mod cli;
 pub mod compare;
-pub mod models;
+pub mod execute;
 pub mod observe;
+pub mod outcome;
 pub mod rapier_model;
 pub mod record;
 pub mod report;

@@ -8,8 +8,7 @@ use common::{table1, with_wear_potential};
 use janus::analytic::dimensional::{self, load_split_n};
 use janus::analytic::dimensionless::DimensionlessMap;
 use janus::analytic::{constrained, terminal};
-use janus::models::{ModelId, Regime};
-use janus::observe::Unobserved;
+use janus::outcome::{ModelId, Regime};
 use janus::scenario::{Params, Scenario, Side};
 use proptest::prelude::*;
 
@@ -109,7 +108,7 @@ proptest! {
     fn the_map_settles_at_the_closed_form_terminal_state(s in arbitrary_scenario(1e-2)) {
         let mut s = s;
         s.cycles = 200_000;
-        let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
+        let run = common::run(ModelId::Map, &s);
         prop_assume!(run.outcome.regime != Regime::Undecided); // near-critical rigs settle slowly
         let terminal = terminal::terminal_state(&s.params());
         prop_assert_eq!(run.outcome.regime, terminal.regime);
@@ -173,7 +172,7 @@ fn criterion_follows_full_load_traction_not_the_printed_ratio() {
         assert_eq!(t.regime, expected, "FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
         let mut s = with_wear_potential(s, 1e-2);
         s.cycles = 300_000;
-        let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
+        let run = common::run(ModelId::Map, &s);
         assert_eq!(run.outcome.regime, expected, "map, FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
     }
 }
@@ -184,7 +183,7 @@ fn the_printed_eq18_does_not_give_the_steady_split_and_the_rederived_one_does() 
     let (mu_b, dmu) = (0.4, 0.1);
     let mut s = with_wear_potential(table1(mu_b - dmu, mu_b, 200_000), 1e-2);
     s.name = "steady".into();
-    let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
+    let run = common::run(ModelId::Map, &s);
     assert_eq!(run.outcome.regime, Regime::SteadyWear);
     let iterated = run.outcome.final_load_fraction_a.unwrap();
 
@@ -210,7 +209,7 @@ fn eq24_matches_the_time_constant_of_the_iterated_map() {
     let closed = constrained::solve(&s.params()).unwrap();
     let printed_eq24 = -(2.0 / 5e-4) * (0.1f64.ln() - (std::f64::consts::E - 1.0 + 0.1).ln());
     assert_relative_eq!(closed.time_constant_cycles().unwrap(), printed_eq24, max_relative = 1e-12);
-    let run = ModelId::Map.model().run(&s, &mut Unobserved).unwrap();
+    let run = common::run(ModelId::Map, &s);
     let iterated = run.outcome.time_constant_cycles.unwrap();
     assert!((iterated / printed_eq24 - 1.0).abs() < 1e-3, "map {iterated} vs Eq. 24 {printed_eq24}");
 }

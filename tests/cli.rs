@@ -1,19 +1,9 @@
 //! `janus validate` as a user runs it: exit statuses, messages for bad input, the JSON report.
 
+mod common;
+
+use common::{janus, text};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn janus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("janus runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 fn scenario_file(dir: &Path, name: &str, body: &str) -> String {
     let path = dir.join(name);
@@ -134,7 +124,7 @@ fn the_json_report_has_the_documented_shape() {
     assert_eq!(table1["name"], "table1");
     assert_eq!(table1["file"], "scenarios/table1.ron");
     assert_eq!(table1["verdict"], "agree");
-    for model in ["map", "closed_form"] {
+    for model in ["map", "closed-form"] {
         let m = &table1["models"][model];
         for key in
             ["regime", "final_height_difference", "final_load_fraction_a", "time_constant_cycles", "cycles"]
@@ -143,9 +133,9 @@ fn the_json_report_has_the_documented_shape() {
         }
     }
     assert_eq!(table1["models"]["map"]["regime"], "zero_wear");
-    assert!(table1["models"]["closed_form"]["time_constant_cycles"].is_null());
+    assert!(table1["models"]["closed-form"]["time_constant_cycles"].is_null());
     let constrained = &scenarios[1];
-    assert!(constrained["models"]["closed_form"]["time_constant_cycles"].is_number());
+    assert!(constrained["models"]["closed-form"]["time_constant_cycles"].is_number());
     for check in constrained["checks"].as_array().unwrap() {
         for key in ["name", "pass", "expected", "actual", "tolerance"] {
             assert!(check.get(key).is_some(), "check.{key} missing");
@@ -155,5 +145,85 @@ fn the_json_report_has_the_documented_shape() {
         .as_array()
         .unwrap()
         .iter()
-        .any(|c| c["name"] == "closed_form.time_constant_cycles"));
+        .any(|c| c["name"] == "closed-form.time_constant_cycles"));
+}
+
+#[test]
+fn a_report_that_cannot_be_written_after_the_run_exits_4_and_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    // The path is an existing directory: the run goes ahead, the final rename fails.
+    let report = dir.path().join("taken");
+    std::fs::create_dir(&report).unwrap();
+    let out = janus(&["validate", "--models", "map,closed-form", "--report", report.to_str().unwrap()]);
+    let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+    assert_eq!(out.status.code(), Some(4), "{stdout}{stderr}");
+    assert!(stdout.contains("verdict: agree"), "the table is still printed: {stdout}");
+    assert!(stderr.contains("cannot write the report"), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["taken"], "no temporary file may be left");
+}
+
+#[test]
+fn a_recording_that_cannot_be_written_exits_4_and_leaves_no_partial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("taken.rrd");
+    std::fs::create_dir(&rrd).unwrap();
+    std::fs::write(rrd.join("keep"), "").unwrap(); // a non-empty directory cannot be renamed over
+    let out = janus(&["validate", "--models", "map,closed-form", "--rrd", rrd.to_str().unwrap()]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert!(stderr.contains("cannot write the recording"), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["taken.rrd"], "no partial recording may be left");
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "--models", "map,closed-form"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is printed
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+}
+
+#[test]
+fn the_readme_exit_status_table_lists_exactly_the_statuses_janus_uses() {
+    use janus::cli::exit;
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let start = readme.find("| exit status |").expect("README has the exit status table");
+    let listed: Vec<u8> = readme[start..]
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.trim_matches('|').split('|').next().unwrap().trim().parse().unwrap())
+        .collect();
+    let used = [
+        exit::AGREE,
+        exit::DISAGREE,
+        exit::BAD_INPUT,
+        exit::SIMULATION_FAILED,
+        exit::WRITE_FAILED,
+        exit::INTERRUPTED,
+    ];
+    assert_eq!(listed, used);
+}
+
+#[test]
+fn bad_input_messages_say_what_to_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = scenario_file(dir.path(), "bad.ron", &GOOD.replace("friction: 0.95", "friction: -0.2"));
+    let out = janus(&["validate", &bad]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("fix the fields named above"), "{}", text(&out.stderr));
+    let missing = janus(&["validate", "scenarios/no_such.ron"]);
+    assert!(text(&missing.stderr).contains("check the path"), "{}", text(&missing.stderr));
+    let out = janus(&["validate", "--report", "no/such/dir/r.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("create it first"), "{}", text(&out.stderr));
 }

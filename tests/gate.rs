@@ -1,11 +1,14 @@
 //! The comparator must be able to fail: a closed form that is wrong on purpose (the paper's
 //! printed Eq. 18, with its sign slip) disagrees with the map.
 
-use janus::compare::{compare, Verdict};
-use janus::models::{Model, ModelFailure, ModelId, ModelRun, Outcome, Regime};
-use janus::observe::{Observe, Unobserved};
-use janus::scenario::{load, Scenario};
-use std::path::Path;
+mod common;
+
+use janus::cli::models::model;
+use janus::compare::{judge, Verdict};
+use janus::execute::{run_models, Model, Start, StopFlag};
+use janus::observe::Unobserved;
+use janus::outcome::{ModelFailure, ModelId, Outcome, Regime};
+use janus::scenario::{LoadedScenario, Scenario};
 
 /// The steady split as the paper prints it (Eq. 18): (2 mu_b - dmu) f^2 + (1 - 2 mu_b) f + (mu_b - 1/2) = 0.
 struct PrintedEq18;
@@ -14,34 +17,30 @@ impl Model for PrintedEq18 {
     fn id(&self) -> ModelId {
         ModelId::ClosedForm
     }
-    fn run(&self, s: &Scenario, _: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
+    fn start(&self, s: &Scenario) -> Result<Start, ModelFailure> {
         let (mu_b, dmu) = (s.b.friction, s.b.friction - s.a.friction);
         let (a, b, c) = (2.0 * mu_b - dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5);
         let f = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
         let f = if (0.0..=0.5).contains(&f) { f } else { (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a) };
-        let outcome = Outcome {
-            regime: Regime::SteadyWear,
+        Ok(Start::Closed(Outcome {
             final_height_difference: Some(1.0 - 2.0 * f),
             final_load_fraction_a: Some(f),
-            time_constant_cycles: None,
-            cycles: None,
-            more_cycles_needed: None,
-            statistics: None,
-        };
-        Ok(ModelRun { model: ModelId::ClosedForm, outcome, trajectory: None, self_checks: Vec::new() })
+            ..Outcome::new(Regime::SteadyWear)
+        }))
     }
 }
 
 #[test]
 fn the_printed_eq18_fails_the_comparison_and_the_rederived_one_passes() {
-    let scenario =
-        load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/steady_wear.ron"))).unwrap();
-    let wrong: Vec<Box<dyn Model>> = vec![ModelId::Map.model(), Box::new(PrintedEq18)];
-    let result = compare(&scenario, &wrong, &mut Unobserved);
+    let scenario = common::scenario("scenarios/steady_wear.ron");
+    let compare = |models: Vec<Box<dyn Model>>, scenario: &LoadedScenario| {
+        judge(scenario, run_models(&scenario.scenario, &models, &mut Unobserved, &StopFlag::new()))
+    };
+    let result = compare(vec![model(ModelId::Map), Box::new(PrintedEq18)], &scenario);
     assert_eq!(result.verdict, Verdict::Disagree);
     let failed: Vec<&str> = result.checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
-    assert!(failed.contains(&"closed_form.final_load_fraction_a"), "{failed:?}");
+    assert!(failed.contains(&"closed-form.final_load_fraction_a"), "{failed:?}");
 
-    let right: Vec<Box<dyn Model>> = vec![ModelId::Map.model(), ModelId::ClosedForm.model()];
-    assert_eq!(compare(&scenario, &right, &mut Unobserved).verdict, Verdict::Agree);
+    let right = compare(vec![model(ModelId::Map), model(ModelId::ClosedForm)], &scenario);
+    assert_eq!(right.verdict, Verdict::Agree);
 }

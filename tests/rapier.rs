@@ -1,14 +1,12 @@
 //! The rapier rig: cycle jumping against simulating every stroke, and blow-ups reported as such.
 
-use janus::models::{Model, ModelId};
-use janus::observe::Unobserved;
-use janus::rapier_model::RapierRig;
-use janus::scenario::load;
-use std::path::Path;
-use std::process::Command;
+mod common;
+
+use common::run;
+use janus::outcome::ModelId;
 
 fn fixture(name: &str) -> janus::scenario::Scenario {
-    load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name)).unwrap().scenario
+    common::scenario(&format!("tests/fixtures/{name}")).scenario
 }
 
 #[test]
@@ -17,8 +15,8 @@ fn a_jumped_run_matches_an_unjumped_run_within_its_error_estimate() {
     let mut every_stroke = jumped_scenario.clone();
     every_stroke.rapier.jump_error_budget = Some(0.0); // every stroke simulated
 
-    let jumped = RapierRig.run(&jumped_scenario, &mut Unobserved).unwrap();
-    let unjumped = RapierRig.run(&every_stroke, &mut Unobserved).unwrap();
+    let jumped = run(ModelId::Rapier, &jumped_scenario);
+    let unjumped = run(ModelId::Rapier, &every_stroke);
     let (js, us) = (jumped.outcome.statistics.unwrap(), unjumped.outcome.statistics.unwrap());
     assert_eq!(us.strokes_simulated, every_stroke.cycles + 1, "one stroke per cycle, plus the last state");
     assert_eq!(us.estimated_jump_error, 0.0);
@@ -53,8 +51,8 @@ fn the_unjumped_rig_reproduces_the_map() {
     let mut s = fixture("fast_wear.ron");
     s.cycles = 200;
     s.rapier.jump_error_budget = Some(0.0);
-    let rig = RapierRig.run(&s, &mut Unobserved).unwrap().trajectory.unwrap();
-    let map = ModelId::Map.model().run(&s, &mut Unobserved).unwrap().trajectory.unwrap();
+    let rig = run(ModelId::Rapier, &s).trajectory.unwrap();
+    let map = run(ModelId::Map, &s).trajectory.unwrap();
     for m in map.samples() {
         let r = rig.samples().iter().find(|r| r.cycle == m.cycle).unwrap();
         assert!(
@@ -69,13 +67,24 @@ fn the_unjumped_rig_reproduces_the_map() {
 
 #[test]
 fn a_blow_up_is_reported_with_its_cycle_and_exit_status_3() {
-    let out = Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(["validate", "tests/fixtures/unstable_timestep.ron", "--models", "map,rapier"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let out = common::janus(&["validate", "tests/fixtures/unstable_timestep.ron", "--models", "map,rapier"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(3), "{stdout}");
     assert!(stdout.contains("SIMULATION FAILED: rapier failed at cycle"), "{stdout}");
     assert!(!stdout.contains("rapier       zero_wear"), "a failed run is never classified: {stdout}");
+}
+
+#[test]
+fn the_rig_runs_away_from_the_unstable_symmetric_state_as_the_map_does() {
+    // Identical blocks, mu = 0.95: the symmetric steady state is unstable (growth 0.9 Xs per
+    // cycle, tests/edge_cases.rs). A 1 um offset on a gives f0 = 0.50005; at Xs = 0.05 it grows
+    // by e^(0.045 n), so within ~200 cycles one block takes the whole load.
+    let mut s = fixture("fast_wear.ron");
+    s.a.friction = 0.95;
+    s.a.height_offset_mm = 1e-3;
+    let (rig, map) = (run(ModelId::Rapier, &s).outcome, run(ModelId::Map, &s).outcome);
+    assert_eq!(map.regime, janus::outcome::Regime::ZeroWear);
+    assert_eq!(rig.regime, map.regime, "rig {rig:?}");
+    let (r, m) = (rig.final_load_fraction_a.unwrap(), map.final_load_fraction_a.unwrap());
+    assert!((r - m).abs() < 5e-3, "final FN_a/FT: rig {r} vs map {m}");
 }

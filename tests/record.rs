@@ -1,21 +1,12 @@
 //! Recordings: `validate --rrd` then `replay` gives the same report; damaged files are refused;
 //! identical runs record identically; Ctrl-C leaves a complete recording.
 
+mod common;
+
+use common::{janus, text};
 use janus::record::replay::read_contents;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn janus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use std::process::{Command, Stdio};
 
 /// The table without `validate`'s wall-time lines and the blank line after each (replay has
 /// nothing to time).
@@ -169,22 +160,49 @@ fn damaged_or_foreign_files_are_refused_with_status_2() {
 
 #[test]
 fn ctrl_c_finishes_the_recording_and_the_report() {
+    use std::io::BufRead;
     let dir = tempfile::tempdir().unwrap();
     let (rrd, report) = (dir.path().join("i.rrd"), dir.path().join("i.json"));
-    let child = Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(["validate", "scenarios/below_criterion.ron", "--models", "map,rapier"])
-        .args(["--rrd", rrd.to_str().unwrap(), "--report", report.to_str().unwrap()])
+    // Two scenarios: the signal goes out once the second one's recording has been created, so it
+    // lands as that scenario starts (before or during its map's billion cycles, about 5 s:
+    // either way the scenario is interrupted; tests/executor.rs pins down "at the next sample").
+    let mut child = Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "scenarios/steady_wear.ron", "scenarios/fig4_low_wear.ron"])
+        .args([
+            "--models",
+            "map,closed-form",
+            "--rrd",
+            rrd.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let mut stdout = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut printed = String::new();
+    while !printed.contains("verdict:") {
+        assert!(stdout.read_line(&mut printed).unwrap() > 0, "janus ended before a verdict: {printed}");
+    }
+    let second_started = dir.path().join("i-fig4_low_wear.rrd.partial");
+    while !second_started.exists() {
+        assert!(child.try_wait().unwrap().is_none(), "janus ended before the second scenario");
+        std::thread::yield_now();
+    }
     let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(sent.success());
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stdout));
+    std::io::Read::read_to_string(&mut stdout, &mut printed).unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{printed}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    assert_eq!(json["scenarios"][0]["verdict"], "interrupted");
-    let replayed = janus(&["replay", rrd.to_str().unwrap()]);
+    assert_eq!(json["scenarios"][0]["verdict"], "agree");
+    assert_eq!(json["scenarios"][1]["verdict"], "interrupted");
+    for (model, outcome) in json["scenarios"][1]["models"].as_object().unwrap() {
+        assert_eq!(outcome["termination"], "interrupted", "{model}");
+    }
+    assert!(printed.contains("interrupted during fig4_low_wear"), "{printed}");
+    let second = dir.path().join("i-fig4_low_wear.rrd");
+    let replayed = janus(&["replay", second.to_str().unwrap()]);
     assert_eq!(replayed.status.code(), Some(130), "{}", text(&replayed.stderr));
 }

@@ -1,9 +1,10 @@
 //! The closed forms as a model: Eqs. 23–24 where one block is constrained, otherwise the terminal
 //! state of Sect. 2.3 (criterion and steady split), which holds as n goes to infinity.
 
+use crate::analytic::dimensionless::DimensionlessMap;
 use crate::analytic::{constrained, terminal};
-use crate::models::{Model, ModelFailure, ModelId, ModelRun, Outcome};
-use crate::observe::Observe;
+use crate::execute::{Model, Start};
+use crate::outcome::{ModelFailure, ModelId, Outcome};
 use crate::scenario::Scenario;
 
 pub struct ClosedForm;
@@ -13,43 +14,32 @@ impl Model for ClosedForm {
         ModelId::ClosedForm
     }
 
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
-        observer.init(ModelId::ClosedForm, scenario);
-        let run = ModelRun {
-            model: ModelId::ClosedForm,
-            outcome: outcome(scenario),
-            trajectory: None,
-            self_checks: Vec::new(),
-        };
-        observer.finish(&run);
-        Ok(run)
+    fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        Ok(Start::Closed(outcome(scenario)))
     }
 }
 
 fn outcome(scenario: &Scenario) -> Outcome {
     let p = scenario.params();
     let terminal = terminal::terminal_state(&p);
-    match constrained::solve(&p) {
+    let mut outcome = match constrained::solve(&p) {
         Some(solution) => {
             let n = scenario.cycles as f64;
             Outcome {
-                regime: terminal.regime,
                 final_height_difference: Some(solution.height_difference(n)),
                 final_load_fraction_a: Some(solution.load_fraction_a(n)),
                 time_constant_cycles: solution.time_constant_cycles(),
                 cycles: Some(scenario.cycles),
-                more_cycles_needed: None,
-                statistics: None,
+                ..Outcome::new(terminal.regime)
             }
         }
         None => Outcome {
-            regime: terminal.regime,
             final_height_difference: Some(terminal.height_difference),
             final_load_fraction_a: Some(terminal.load_fraction_a),
-            time_constant_cycles: None,
-            cycles: None,
-            more_cycles_needed: None,
-            statistics: None,
+            ..Outcome::new(terminal.regime)
         },
-    }
+    };
+    let growth = DimensionlessMap::new(&p).growth_rate_per_cycle(terminal.height_difference);
+    outcome.set_fixed_point_growth_rate(Some(growth));
+    outcome
 }

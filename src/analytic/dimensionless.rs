@@ -42,6 +42,11 @@ impl Quadratic {
         }
     }
 
+    /// d/dx at x.
+    fn slope(&self, x: f64) -> f64 {
+        self.c1 + 2.0 * self.c2 * x
+    }
+
     fn minus(self, o: Quadratic) -> Quadratic {
         Quadratic { c0: self.c0 - o.c0, c1: self.c1 - o.c1, c2: self.c2 - o.c2 }
     }
@@ -140,6 +145,12 @@ impl DimensionlessMap {
     /// Block a's load fraction FN_a/FT at height difference y, clamped to [0, 1].
     pub fn load_fraction_a(&self, height_difference: f64) -> f64 {
         (self.load_at_zero - self.load_slope * height_difference).clamp(0.0, 1.0)
+    }
+
+    /// d(y_{n+1})/d(y_n) - 1 at height difference y: the per-cycle growth of a small
+    /// perturbation of a fixed point at y (positive: the fixed point repels, it is unstable).
+    pub fn growth_rate_per_cycle(&self, height_difference: f64) -> f64 {
+        self.pieces[self.locate(height_difference)].increment.slope(height_difference)
     }
 
     /// Runs up to `cycles` cycles and returns how many ran. It returns early, with the state moved

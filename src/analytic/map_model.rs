@@ -1,11 +1,11 @@
 //! The iterated map as a model: runs [`DimensionlessMap`] for the scenario's cycles, sampling on
-//! a [`SampleSchedule`] and at every clamp change, then replays the one stretch that holds the
-//! time-constant crossing cycle by cycle so that the crossing is exact.
+//! a [`SampleSchedule`] and at every clamp change, then replays the stretches that hold the
+//! time-constant crossing and the runaway cycle by cycle so that both are exact.
 
 use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
-use crate::models::{Model, ModelFailure, ModelId, ModelRun};
-use crate::observe::Observe;
+use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
+use crate::outcome::{ModelFailure, ModelId};
 use crate::scenario::{Params, Scenario};
 use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
 
@@ -21,38 +21,60 @@ impl Model for IteratedMap {
         ModelId::Map
     }
 
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
+    fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let params = scenario.params();
         let map = DimensionlessMap::new(&params);
-        let schedule = SampleSchedule::default();
-        observer.init(ModelId::Map, scenario);
+        Ok(Start::Iterating(Box::new(MapRun {
+            params,
+            state: map.start(),
+            map,
+            schedule: SampleSchedule::default(),
+            last_cycle: scenario.cycles,
+            sampled_start: false,
+        })))
+    }
+}
 
-        let mut trajectory = Trajectory::new(MAP_RATE_RESOLUTION);
-        let mut state = map.start();
-        let mut record = |state: &MapState, trajectory: &mut Trajectory| {
-            let sample = sample_of(&params, state);
-            observer.sample(ModelId::Map, &sample);
-            trajectory.insert(sample);
-        };
-        record(&state, &mut trajectory);
-        while state.cycle < scenario.cycles {
-            if crate::observe::interrupted() {
-                return Err(ModelFailure::interrupted(ModelId::Map, state.cycle));
-            }
-            let cycles = schedule.next_after(state.cycle).min(scenario.cycles) - state.cycle;
-            map.advance(&mut state, cycles);
-            record(&state, &mut trajectory);
+struct MapRun {
+    params: Params,
+    map: DimensionlessMap,
+    state: MapState,
+    schedule: SampleSchedule,
+    last_cycle: u64,
+    sampled_start: bool,
+}
+
+impl Stepper for MapRun {
+    fn relative_rate_resolution(&self) -> f64 {
+        MAP_RATE_RESOLUTION
+    }
+
+    fn next_sample(&mut self, _rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {
+        if !self.sampled_start {
+            self.sampled_start = true;
+        } else if self.state.cycle >= self.last_cycle {
+            return Ok(None);
+        } else {
+            let cycles = self.schedule.next_after(self.state.cycle).min(self.last_cycle) - self.state.cycle;
+            // Returns early at a clamp change, which is then sampled.
+            self.map.advance(&mut self.state, cycles);
         }
-        resolve_time_constant_crossing(&map, &params, &mut trajectory);
+        Ok(Some(sample_of(&self.params, &self.state)))
+    }
 
-        let run = ModelRun {
-            model: ModelId::Map,
-            outcome: trajectory::outcome(&trajectory),
-            trajectory: Some(trajectory),
-            self_checks: Vec::new(),
-        };
-        observer.finish(&run);
-        Ok(run)
+    fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
+        // The exact cycles of the time-constant crossing and of the runaway.
+        if let Some(threshold) = trajectory::time_constant_threshold(trajectory) {
+            let start = trajectory.samples()[0].height_difference;
+            resolve_crossing(&self.map, &self.params, trajectory, |y| (y - start).abs() >= threshold);
+        }
+        let map = &self.map;
+        resolve_crossing(map, &self.params, trajectory, |y| trajectory::has_run_away(map.load_fraction_a(y)));
+        Ok(Finished::default())
+    }
+
+    fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {
+        self.map.growth_rate_per_cycle(height_difference)
     }
 }
 
@@ -71,18 +93,21 @@ fn sample_of(p: &Params, state: &MapState) -> Sample {
     }
 }
 
-/// Adds the samples just before and at the time-constant crossing, replayed from the last sample
-/// below it (the map is deterministic, so the replay retraces the run exactly).
-fn resolve_time_constant_crossing(map: &DimensionlessMap, p: &Params, trajectory: &mut Trajectory) {
-    let Some(threshold) = trajectory::time_constant_threshold(trajectory) else {
-        return;
-    };
+/// Adds the samples just before and at the first cycle where `reached(dH)` holds, replayed from
+/// the last sample before it (the map is deterministic, so the replay retraces the run exactly).
+fn resolve_crossing(
+    map: &DimensionlessMap,
+    p: &Params,
+    trajectory: &mut Trajectory,
+    reached: impl Fn(f64) -> bool,
+) {
     let samples = trajectory.samples();
-    let start = samples[0].height_difference;
-    let reached = |y: f64| (y - start).abs() >= threshold;
     let Some(k) = samples.iter().position(|s| reached(s.height_difference)) else {
         return;
     };
+    if k == 0 {
+        return;
+    }
     let below = samples[k - 1];
     let mut state = map.state_at(below.cycle, below.height_difference, [below.height_a, below.height_b]);
     let mut previous = state;

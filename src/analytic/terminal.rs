@@ -19,7 +19,7 @@
 //! steady root lies on the way; with the paper's FT/(L kL) = 2 that is mu_b >= 1/2 (Eq. 19).
 
 use crate::analytic::dimensional::load_split_n;
-use crate::models::Regime;
+use crate::outcome::Regime;
 use crate::scenario::{Params, Side};
 
 /// Where a run ends, as n goes to infinity.
@@ -53,7 +53,7 @@ pub fn terminal_state(p: &Params) -> TerminalState {
 
 /// The steady-wear load fractions: the roots of the quadratic in the module docs, in [0, 1].
 pub fn equal_wear_roots(p: &Params) -> Vec<f64> {
-    let (ka, kb) = (p.blocks[0].wear_rate_mm3_per_n_mm, p.blocks[1].wear_rate_mm3_per_n_mm);
+    let [ka, kb] = relative_wear_rates(p);
     let (ra, rb) = (p.traction_ratio(Side::A), p.traction_ratio(Side::B));
     quadratic_roots(kb * rb - ka * ra, ka + kb - 2.0 * kb * rb, kb * (rb - 1.0))
         .into_iter()
@@ -82,7 +82,22 @@ fn wear_weight(p: &Params, side: Side, load_fraction: f64) -> f64 {
     if b.constrained {
         return 0.0;
     }
-    b.wear_rate_mm3_per_n_mm * load_fraction * (1.0 - p.traction_ratio(side) * load_fraction).max(0.0)
+    relative_wear_rates(p)[side.index()]
+        * load_fraction
+        * (1.0 - p.traction_ratio(side) * load_fraction).max(0.0)
+}
+
+/// K_a and K_b over the larger of the two. The terminal state depends only on their ratio, and
+/// the absolute rates can be so small (1e-308 passes validation) that products of them underflow
+/// and the quadratic's roots are lost; the ratio keeps every product near 1.
+fn relative_wear_rates(p: &Params) -> [f64; 2] {
+    let rates = p.blocks.map(|b| b.wear_rate_mm3_per_n_mm);
+    let largest = rates[0].max(rates[1]);
+    if largest > 0.0 {
+        rates.map(|k| k / largest)
+    } else {
+        [0.0; 2]
+    }
 }
 
 fn both_slip(p: &Params, f: f64) -> bool {
@@ -119,4 +134,41 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
         return vec![0.0];
     }
     vec![q / a, c / q]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quadratic_roots;
+
+    fn sorted(mut roots: Vec<f64>) -> Vec<f64> {
+        roots.sort_by(f64::total_cmp);
+        roots
+    }
+
+    #[test]
+    fn roots_of_a_quadratic_with_two_real_roots() {
+        // (x - 2)(x + 3) = x^2 + x - 6
+        assert_eq!(sorted(quadratic_roots(1.0, 1.0, -6.0)), [-3.0, 2.0]);
+    }
+
+    #[test]
+    fn a_vanishing_leading_coefficient_leaves_the_linear_root() {
+        assert_eq!(quadratic_roots(0.0, 2.0, -1.0), [0.5]);
+        assert!(quadratic_roots(0.0, 0.0, 1.0).is_empty());
+    }
+
+    #[test]
+    fn no_real_roots_gives_none_and_a_double_root_appears_twice() {
+        assert!(quadratic_roots(1.0, 0.0, 1.0).is_empty());
+        assert_eq!(quadratic_roots(1.0, -2.0, 1.0), [1.0, 1.0]);
+    }
+
+    #[test]
+    fn the_small_root_is_accurate_where_the_textbook_formula_cancels() {
+        // x^2 - 1e8 x + 1 = 0: roots 1e8 and 1e-8 (to 1e-16 relative); the textbook
+        // (-b - sqrt(b^2 - 4ac)) / 2a loses every digit of the small one.
+        let roots = sorted(quadratic_roots(1.0, -1e8, 1.0));
+        assert!((roots[0] - 1e-8).abs() <= 1e-22, "{roots:?}");
+        assert!((roots[1] - 1e8).abs() <= 1e-6, "{roots:?}");
+    }
 }

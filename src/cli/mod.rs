@@ -1,26 +1,24 @@
-//! The `janus` command line.
+//! The `janus` command line: parses arguments, chooses the models, wires the pipeline (scenario
+//! -> executor -> comparison -> report, the recorder and progress bar watching) and maps what
+//! happened to an exit status (`exit`).
 
+mod error;
+pub mod exit;
+pub mod models;
+mod output;
 mod replay;
 mod validate;
 
+pub use error::CliError;
+
 use crate::compare::{ScenarioResult, Verdict};
-use crate::models::ModelId;
+use crate::execute::StopFlag;
+use crate::outcome::ModelId;
 use crate::report::{self, json::Json, table::Table, Export};
 use clap::{Parser, Subcommand};
-use std::io::Write;
+use output::Stdout;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-
-/// Exit status: every scenario agrees.
-pub const EXIT_AGREE: u8 = 0;
-/// Exit status: some scenario disagrees.
-pub const EXIT_DISAGREE: u8 = 1;
-/// Exit status: bad input or usage (nothing was run or written).
-pub const EXIT_BAD_INPUT: u8 = 2;
-/// Exit status: a simulation blew up (NaN, runaway velocity, a block through the slider).
-pub const EXIT_SIMULATION_FAILED: u8 = 3;
-/// Exit status: stopped by Ctrl-C (128 + SIGINT, as shells report it).
-pub const EXIT_INTERRUPTED: u8 = 130;
 
 #[derive(Debug, Parser)]
 #[command(name = "janus", version, about = "Checks models of the Janus-blocks wear rig against each other")]
@@ -33,8 +31,9 @@ pub struct Cli {
 pub enum Command {
     /// Run the models on each scenario and check that they agree with the map.
     ///
-    /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage, 3 a simulation
-    /// failed, 130 stopped by Ctrl-C (recordings and the report are still written whole).
+    /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage (nothing run or
+    /// written), 3 a simulation failed, 4 a report or recording could not be written, 130 stopped
+    /// by Ctrl-C (recordings and the report are still written whole).
     Validate {
         /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
         scenarios: Vec<PathBuf>,
@@ -61,12 +60,6 @@ pub enum Command {
     },
 }
 
-impl std::fmt::Display for ModelId {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -76,28 +69,41 @@ pub fn main() -> ExitCode {
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
     };
     match result {
-        Ok(code) => ExitCode::from(code),
-        Err(message) => {
-            eprintln!("janus: {message}");
-            ExitCode::from(EXIT_BAD_INPUT)
+        Ok(status) => ExitCode::from(status),
+        Err(e) => {
+            eprintln!("janus: {e}");
+            ExitCode::from(e.exit_status())
         }
     }
 }
 
-/// Prints one scenario's table on stdout and returns it.
-fn print_result(result: &ScenarioResult) -> Result<String, String> {
+/// One scenario's table as printed.
+fn table_text(result: &ScenarioResult) -> String {
     let mut text = Vec::new();
-    Table.export(std::slice::from_ref(result), &mut text).map_err(|e| format!("cannot print: {e}"))?;
-    let mut out = std::io::stdout().lock();
-    out.write_all(&text).and_then(|()| out.flush()).map_err(|e| format!("cannot print: {e}"))?;
-    Ok(String::from_utf8_lossy(&text).into_owned())
+    Table.export(std::slice::from_ref(result), &mut text).expect("writing to memory cannot fail");
+    String::from_utf8(text).expect("the table is UTF-8")
 }
 
-/// Writes the JSON report, prints the summary line and picks the exit status.
-fn conclude(results: &[ScenarioResult], report_path: Option<&Path>) -> Result<u8, String> {
+/// Writes the JSON report, prints the summary line and picks the exit status. `write_errors` are
+/// the recordings that could not be written (already reported on stderr); `not_run` names the
+/// scenarios a stop request kept from starting.
+fn conclude(
+    results: &[ScenarioResult],
+    report_path: Option<&Path>,
+    mut write_errors: Vec<String>,
+    not_run: &[&str],
+    out: &mut Stdout,
+) -> u8 {
     if let Some(path) = report_path {
-        report::write_file(path, &Json, results)
-            .map_err(|e| format!("{}: cannot write the report: {e}", path.display()))?;
+        if let Err(e) = report::write_file(path, &Json, results) {
+            let message = format!(
+                "{}: cannot write the report: {e} (no file was left there; the table above has \
+                 the results: free space or fix permissions, then run again)",
+                path.display()
+            );
+            eprintln!("janus: {message}");
+            write_errors.push(message);
+        }
     }
     let named = |verdict: Verdict| -> Vec<&str> {
         results.iter().filter(|r| r.verdict == verdict).map(|r| r.scenario.scenario.name.as_str()).collect()
@@ -105,17 +111,67 @@ fn conclude(results: &[ScenarioResult], report_path: Option<&Path>) -> Result<u8
     let n = results.len();
     let (interrupted, failed, disagreeing) =
         (named(Verdict::Interrupted), named(Verdict::SimulationFailed), named(Verdict::Disagree));
-    if !interrupted.is_empty() {
-        println!("interrupted during {}; {n} scenario(s) reported", interrupted.join(", "));
-        Ok(EXIT_INTERRUPTED)
+    let summary = if !write_errors.is_empty() {
+        format!("{} file(s) could not be written (see the errors above)", write_errors.len())
+    } else if !interrupted.is_empty() || !not_run.is_empty() {
+        let during = if interrupted.is_empty() {
+            String::new()
+        } else {
+            format!(" during {}", interrupted.join(", "))
+        };
+        let skipped =
+            if not_run.is_empty() { String::new() } else { format!("; not run: {}", not_run.join(", ")) };
+        format!("interrupted{during}; {n} scenario(s) reported{skipped}")
     } else if !failed.is_empty() {
-        println!("{} of {n} scenario(s) failed to simulate: {}", failed.len(), failed.join(", "));
-        Ok(EXIT_SIMULATION_FAILED)
+        format!("{} of {n} scenario(s) failed to simulate: {}", failed.len(), failed.join(", "))
     } else if !disagreeing.is_empty() {
-        println!("{} of {n} scenario(s) disagree: {}", disagreeing.len(), disagreeing.join(", "));
-        Ok(EXIT_DISAGREE)
+        format!("{} of {n} scenario(s) disagree: {}", disagreeing.len(), disagreeing.join(", "))
     } else {
-        println!("all {n} scenario(s) agree");
-        Ok(EXIT_AGREE)
+        format!("all {n} scenario(s) agree")
+    };
+    let verdicts: Vec<Verdict> = results.iter().map(|r| r.verdict).collect();
+    let status = exit_status(!write_errors.is_empty(), !not_run.is_empty(), &verdicts);
+    out.print(&format!("{summary}\n"));
+    status
+}
+
+/// The exit status for a run (`exit`'s precedence: 4, 130, 3, 1, 0).
+fn exit_status(write_failed: bool, interrupted: bool, verdicts: &[Verdict]) -> u8 {
+    let any = |v: Verdict| verdicts.contains(&v);
+    if write_failed {
+        exit::WRITE_FAILED
+    } else if interrupted || any(Verdict::Interrupted) {
+        exit::INTERRUPTED
+    } else if any(Verdict::SimulationFailed) {
+        exit::SIMULATION_FAILED
+    } else if any(Verdict::Disagree) || verdicts.is_empty() {
+        exit::DISAGREE
+    } else {
+        exit::AGREE
     }
+}
+
+/// Refuses, before anything runs, an output path whose directory does not exist.
+fn writable_dir(path: &Path) -> Result<(), CliError> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if dir.is_dir() {
+        Ok(())
+    } else {
+        Err(CliError::Usage(format!(
+            "{}: cannot write there: directory {} does not exist (create it first); nothing was run",
+            path.display(),
+            dir.display()
+        )))
+    }
+}
+
+/// A stop flag the first Ctrl-C sets: runs stop at their next sample, so recordings and reports
+/// are finished rather than cut off.
+fn stop_on_ctrl_c() -> StopFlag {
+    let stop = StopFlag::new();
+    let handle = stop.clone();
+    // Fails only if a handler is already installed (a second call in one process); the first
+    // one then keeps stopping runs through its own flag, so nothing is lost by going on.
+    let _ = ctrlc::set_handler(move || handle.request());
+    stop
 }

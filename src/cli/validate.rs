@@ -1,7 +1,10 @@
-use super::{conclude, print_result};
+use super::error::CliError;
+use super::output::Stdout;
+use super::{conclude, models, stop_on_ctrl_c, table_text, writable_dir};
 use crate::compare::{self, ScenarioResult};
-use crate::models::ModelId;
-use crate::observe::{install_interrupt_handler, interrupted, Observe, Observers, Progress};
+use crate::execute;
+use crate::observe::{Observe, Observers, Progress};
+use crate::outcome::ModelId;
 use crate::record::{recording_path, Recorder};
 use crate::scenario::{self, LoadedScenario, Scenario, TABLE1_ORIGIN};
 use std::path::{Path, PathBuf};
@@ -9,108 +12,92 @@ use std::path::{Path, PathBuf};
 /// `janus validate`: everything is checked before anything runs, so bad input writes nothing.
 pub(super) fn run(
     paths: &[PathBuf],
-    models: &[ModelId],
+    model_ids: &[ModelId],
     report_path: Option<&Path>,
     rrd_path: Option<&Path>,
-) -> Result<u8, String> {
-    let models: Vec<_> = model_selection(models)?.into_iter().map(ModelId::model).collect();
+) -> Result<u8, CliError> {
+    let models = models::selection(model_ids)?;
     let scenarios = load_all(paths)?;
     for path in report_path.into_iter().chain(rrd_path) {
-        check_writable_dir(path)?;
+        writable_dir(path)?;
     }
-    install_interrupt_handler();
-
+    let stop = stop_on_ctrl_c();
+    let mut out = Stdout::default();
+    let mut write_errors = Vec::new();
     let mut results: Vec<ScenarioResult> = Vec::with_capacity(scenarios.len());
     for scenario in &scenarios {
         let mut progress = Progress::new();
-        let mut recorder = match rrd_path {
-            Some(base) => {
-                let path = recording_path(base, &scenario.scenario.name, scenarios.len() > 1);
-                Some(Recorder::create(&path, scenario).map_err(|e| e.to_string())?)
-            }
-            None => None,
-        };
+        let mut recorder = rrd_path.and_then(|base| {
+            let path = recording_path(base, &scenario.scenario.name, scenarios.len() > 1);
+            Recorder::create(&path, scenario)
+                .map_err(|e| {
+                    eprintln!("janus: {e}");
+                    write_errors.push(e.to_string());
+                })
+                .ok()
+        });
         let mut observers: Vec<&mut dyn Observe> = vec![&mut progress];
         if let Some(recorder) = recorder.as_mut() {
             observers.push(recorder);
         }
-        let result = compare::compare(scenario, &models, &mut Observers(observers));
-        let table = print_result(&result)?;
+        let runs = execute::run_models(&scenario.scenario, &models, &mut Observers(observers), &stop);
+        let result = compare::judge(scenario, runs);
+        let table = table_text(&result);
+        out.print(&table);
         if let Some(recorder) = recorder {
-            recorder.finish(&result, &table).map_err(|e| e.to_string())?;
+            if let Err(e) = recorder.close(&result, &table) {
+                eprintln!("janus: {e}");
+                write_errors.push(e.to_string());
+            }
         }
-        print_timing(&result);
+        out.print(&timing(&result));
         results.push(result);
-        if interrupted() {
+        if stop.requested() {
             break;
         }
     }
-    conclude(&results, report_path)
-}
-
-fn model_selection(models: &[ModelId]) -> Result<Vec<ModelId>, String> {
-    let mut models = models.to_vec();
-    models.sort();
-    models.dedup();
-    if !models.contains(&ModelId::Map) {
-        return Err(
-            "--models must include map: it is the reference the other models are checked against".into()
-        );
-    }
-    if models.len() < 2 {
-        return Err("--models names only the map: name at least one model to check against it (e.g. --models map,closed-form)".into());
-    }
-    Ok(models)
+    let not_run: Vec<&str> = scenarios[results.len()..].iter().map(|s| s.scenario.name.as_str()).collect();
+    Ok(conclude(&results, report_path, write_errors, &not_run, &mut out))
 }
 
 /// Loads every scenario, reporting all bad files at once.
-fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, String> {
+fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, CliError> {
     if paths.is_empty() {
         return Ok(vec![LoadedScenario { origin: TABLE1_ORIGIN.into(), scenario: Scenario::table1() }]);
     }
     let (loaded, errors): (Vec<_>, Vec<_>) = paths.iter().map(|p| scenario::load(p)).partition(Result::is_ok);
     if !errors.is_empty() {
-        let messages: Vec<String> = errors.into_iter().map(|e| e.unwrap_err().to_string()).collect();
-        return Err(format!("{}\nnothing was run.", messages.join("\njanus: ")));
+        return Err(CliError::Scenarios(errors.into_iter().filter_map(Result::err).collect()));
     }
-    let loaded: Vec<LoadedScenario> = loaded.into_iter().map(Result::unwrap).collect();
+    let loaded: Vec<LoadedScenario> = loaded.into_iter().filter_map(Result::ok).collect();
     let mut names: Vec<&str> = loaded.iter().map(|l| l.scenario.name.as_str()).collect();
     names.sort();
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
-        return Err(format!("two scenario files use the name {:?}; names must be unique in one run", w[0]));
+        return Err(CliError::Usage(format!(
+            "two scenario files use the name {:?}; names must be unique in one run (reports and \
+             recordings are keyed by them): rename one",
+            w[0]
+        )));
     }
     Ok(loaded)
 }
 
-fn check_writable_dir(path: &Path) -> Result<(), String> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if dir.is_dir() {
-        Ok(())
-    } else {
-        Err(format!(
-            "{}: cannot write the report: directory {} does not exist",
-            path.display(),
-            dir.display()
-        ))
-    }
-}
-
 /// Wall time per model, and strokes per second where a rig was simulated.
-fn print_timing(result: &ScenarioResult) {
+fn timing(result: &ScenarioResult) -> String {
     let parts: Vec<String> = result
-        .wall_times_s
+        .runs
         .iter()
-        .map(|&(model, seconds)| {
-            let statistics = result.runs.iter().find(|r| r.model == model).and_then(|r| r.outcome.statistics);
-            match statistics {
+        .filter_map(|run| {
+            let seconds = run.wall_time_s?;
+            Some(match run.outcome.statistics {
                 Some(st) => format!(
                     "{} {seconds:.1} s ({:.1} strokes/s)",
-                    model.name(),
+                    run.model,
                     st.strokes_simulated as f64 / seconds
                 ),
-                None => format!("{} {seconds:.2} s", model.name()),
-            }
+                None => format!("{} {seconds:.2} s", run.model),
+            })
         })
         .collect();
-    println!("  wall time: {}\n", parts.join(", "));
+    format!("  wall time: {}\n\n", parts.join(", "))
 }

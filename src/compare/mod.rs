@@ -1,15 +1,15 @@
-//! Runs the selected models on one scenario and checks each against the map, the reference:
-//! regime equal, final load fraction and height difference within absolute tolerances, time
-//! constant within a relative one. The verdict is `agree` only if every check passes.
+//! Checks each model's finished run against the map, the reference: regime equal, final load
+//! fraction and height difference within absolute tolerances, time constant within a relative
+//! one. The verdict is `agree` only if every check passes. Running the models is the executor's
+//! job (`crate::execute`); this step only compares.
 
-mod check;
+mod against_map;
 pub mod tolerance;
 
-pub use check::{Check, Quantity, ToleranceSpec};
-
-use crate::models::{Model, ModelFailure, ModelId, ModelRun};
-use crate::observe::Observe;
-use crate::scenario::LoadedScenario;
+use crate::execute::Runs;
+use crate::outcome::{Check, ModelFailure, ModelId};
+use crate::scenario::{LoadedScenario, Side};
+use crate::trajectory::ModelRun;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -31,57 +31,61 @@ pub struct ScenarioResult {
     pub checks: Vec<Check>,
     pub failure: Option<ModelFailure>,
     pub verdict: Verdict,
-    /// How long each model ran [s], when the models ran here (not on replay). Printed by
-    /// `validate`, kept out of reports and recordings so identical runs record identically.
-    pub wall_times_s: Vec<(ModelId, f64)>,
-}
-
-/// Runs `models` on the scenario and compares each with the map (when the map ran).
-pub fn compare(
-    scenario: &LoadedScenario,
-    models: &[Box<dyn Model>],
-    observer: &mut dyn Observe,
-) -> ScenarioResult {
-    let mut runs: Vec<ModelRun> = Vec::with_capacity(models.len());
-    let mut wall_times_s = Vec::with_capacity(models.len());
-    let mut failure = None;
-    for model in models {
-        let started = std::time::Instant::now();
-        let run = model.run(&scenario.scenario, observer);
-        wall_times_s.push((model.id(), started.elapsed().as_secs_f64()));
-        match run {
-            Ok(run) => runs.push(run),
-            Err(e) => {
-                let stop = e.interrupted;
-                failure = failure.or(Some(e));
-                if stop {
-                    break;
-                }
-            }
-        }
-    }
-    ScenarioResult { wall_times_s, ..judge(scenario, runs, failure) }
+    /// What a reader needs to know to read the checks (for example a comparison outside the
+    /// assumptions of one of the models).
+    pub notes: Vec<String>,
 }
 
 /// The checks and the verdict for finished runs (also used to re-check a recording).
-pub fn judge(
-    scenario: &LoadedScenario,
-    runs: Vec<ModelRun>,
-    failure: Option<ModelFailure>,
-) -> ScenarioResult {
+pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
+    let Runs { runs, failure, stopped } = runs;
+    let tolerances = &scenario.scenario.tolerances;
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
+    let mut notes = Vec::new();
     if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
         for run in &runs {
-            if let Some(tolerance) = tolerance::for_model(run.model, &scenario.scenario.tolerances) {
-                checks.extend(check::against_reference(reference, run, tolerance));
+            if let Some(tolerance) = tolerance::for_model(run.model, tolerances) {
+                checks.extend(against_map::checks(reference, run, tolerance));
             }
         }
     }
+    if runs.iter().any(|r| r.model == ModelId::ClosedForm) {
+        notes.extend(large_wear_per_cycle_note(
+            scenario,
+            tolerance::for_model(ModelId::ClosedForm, tolerances),
+        ));
+    }
     let verdict = match &failure {
-        Some(f) if f.interrupted => Verdict::Interrupted,
+        _ if stopped => Verdict::Interrupted,
         Some(_) => Verdict::SimulationFailed,
         None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
         None => Verdict::Disagree,
     };
-    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, wall_times_s: Vec::new() }
+    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, notes }
+}
+
+/// The closed forms are continuous in n (Eq. 20 onwards) while the map steps whole cycles; they
+/// differ by O(Xs/2) relative, the explicit-Euler error of one cycle. When that exceeds the
+/// time-constant tolerance, a failing closed-form check says more about that assumption than
+/// about either model, and the report says so.
+fn large_wear_per_cycle_note(
+    scenario: &LoadedScenario,
+    tolerance: Option<tolerance::PairTolerance>,
+) -> Option<String> {
+    let p = scenario.scenario.params();
+    let (side, xs) = Side::BOTH
+        .map(|side| (side, p.wear_potential(side)))
+        .into_iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let tolerance = tolerance?.time_constant;
+    (0.5 * xs > tolerance).then(|| {
+        format!(
+            "Xs = {xs:.3e} (block {}) is not small: the closed forms treat wear per cycle as \
+             infinitesimal (Eqs. 20-24), the map takes whole cycles, so they differ by about \
+             Xs/2 = {:.1e} relative, more than the {:.1e} closed-form tolerance",
+            side.label(),
+            0.5 * xs,
+            tolerance
+        )
+    })
 }

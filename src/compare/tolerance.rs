@@ -1,6 +1,6 @@
 //! Default tolerances of each comparison against the map, and why each value.
 
-use crate::models::ModelId;
+use crate::outcome::ModelId;
 use crate::scenario::{ToleranceOverrides, Tolerances};
 use serde::Serialize;
 

@@ -1,28 +1,34 @@
-//! Watching model runs as they happen (argmin's observer pattern): the progress bar and the
-//! recorder plug in here. A model calls `init` once, `sample` for each recorded sample, and
-//! `finish` with its result. A model that simulates a rig also offers it frame by frame: after
-//! every stroke, and after every step of the strokes the observer asks to watch (its mode).
+//! Watching model runs as they happen, in the shape of argmin's observers: the executor
+//! (`crate::execute`) calls `init` once per model run, `sample` for every recorded sample and
+//! `finish` with the result; the progress bar and the recorder plug in here. A model that
+//! simulates a rig also offers its geometry: at rest after every stroke, and after every physics
+//! step of the strokes an observer asks to watch (`watch_stroke` is its mode: how often it wants
+//! step-level frames).
 
-mod interrupt;
+mod frame;
 mod progress;
 
-pub use interrupt::{install_interrupt_handler, interrupted};
+pub use frame::{BlockFrame, RigFrame};
 pub use progress::Progress;
 
-use crate::models::{ModelId, ModelRun};
-use crate::rapier_model::rig::RigFrame;
+use crate::outcome::ModelId;
 use crate::scenario::Scenario;
-use crate::trajectory::Sample;
+use crate::trajectory::{ModelRun, Sample};
 
+/// An observer of model runs. Every method has an empty default, so an observer implements only
+/// what it watches.
 pub trait Observe {
+    /// A model starts a run of `scenario`.
     fn init(&mut self, _model: ModelId, _scenario: &Scenario) {}
+    /// A sample was recorded (samples arrive in increasing cycle order).
     fn sample(&mut self, _model: ModelId, _sample: &Sample) {}
-    /// Whether to see every step of the stroke that starts at `cycle` (of `total_cycles`).
+    /// Whether to see every physics step of the stroke that starts at `cycle` (of `total_cycles`).
     fn watch_stroke(&mut self, _model: ModelId, _cycle: u64, _total_cycles: u64) -> bool {
         false
     }
     /// The rig during a watched stroke, or at rest after any stroke (`cycle` is the stroke's).
     fn rig_frame(&mut self, _model: ModelId, _cycle: u64, _frame: &RigFrame) {}
+    /// The run ended (completed or interrupted); `run` is what it produced.
     fn finish(&mut self, _run: &ModelRun) {}
 }
 

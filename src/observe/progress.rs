@@ -1,7 +1,7 @@
 use super::Observe;
-use crate::models::{ModelId, ModelRun};
+use crate::outcome::ModelId;
 use crate::scenario::Scenario;
-use crate::trajectory::Sample;
+use crate::trajectory::{ModelRun, Sample};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// A progress bar per model run on stderr; hidden when stderr is not a terminal.

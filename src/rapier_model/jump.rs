@@ -86,3 +86,62 @@ impl CycleJumper {
         self.estimated_error
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::CycleJumper;
+
+    /// Worn heights after running the jumper on exactly known per-cycle wear `wear(n)` [mm]
+    /// (height scale 1 mm), as (cycles covered, worn heights, strokes taken).
+    fn jump_through(budget: f64, cycles: u64, wear: impl Fn(u64) -> [f64; 2]) -> (u64, [f64; 2], u64) {
+        let mut jumper = CycleJumper::new(budget, cycles);
+        let (mut cycle, mut worn, mut strokes) = (0, [0.0; 2], 0);
+        while cycle < cycles {
+            let (batch, next) = jumper.advance(worn, wear(cycle), 1.0, cycles - cycle);
+            assert!(batch >= 1 && batch <= cycles - cycle);
+            (cycle, worn, strokes) = (cycle + batch, next, strokes + 1);
+        }
+        (cycle, worn, strokes)
+    }
+
+    #[test]
+    fn a_zero_budget_simulates_every_stroke() {
+        let (cycle, worn, strokes) = jump_through(0.0, 50, |_| [1e-3, 2e-3]);
+        assert_eq!((cycle, strokes), (50, 50));
+        assert!((worn[0] - 0.05).abs() < 1e-15 && (worn[1] - 0.1).abs() < 1e-15, "{worn:?}");
+    }
+
+    #[test]
+    fn constant_wear_is_jumped_exactly_with_batches_that_double() {
+        let (cycle, worn, strokes) = jump_through(1e-3, 1 << 20, |_| [1e-6, 3e-6]);
+        assert_eq!(cycle, 1 << 20);
+        // 1, 1, 2, 4, ... doubling: about log2 of the run, not one stroke per cycle.
+        assert!(strokes <= 25, "{strokes} strokes");
+        let n = (1u64 << 20) as f64;
+        assert!((worn[0] / (1e-6 * n) - 1.0).abs() < 1e-12 && (worn[1] / (3e-6 * n) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn linearly_changing_wear_is_summed_exactly() {
+        // w(n) = w0 + c n: the discrete AB2 sum is exact for a linear rate (the estimate is zero).
+        let wear = |n: u64| [1e-6 + 1e-12 * n as f64, 0.0];
+        let cycles = 10_000;
+        let (_, worn, _) = jump_through(1e-3, cycles, wear);
+        let exact: f64 = (0..cycles).map(|n| wear(n)[0]).sum();
+        assert!((worn[0] / exact - 1.0).abs() < 1e-9, "{} vs {exact}", worn[0]);
+    }
+
+    #[test]
+    fn the_error_estimate_stays_within_the_budget_on_curved_wear() {
+        let mut jumper = CycleJumper::new(1e-4, 20_000);
+        let wear = |n: u64| [1e-5 * (-(n as f64) / 3000.0).exp(), 0.0];
+        let (mut cycle, mut worn) = (0, [0.0; 2]);
+        while cycle < 20_000 {
+            let (batch, next) = jumper.advance(worn, wear(cycle), 1.0, 20_000 - cycle);
+            (cycle, worn) = (cycle + batch, next);
+        }
+        let exact: f64 = (0..20_000).map(|n| wear(n)[0]).sum();
+        assert!(jumper.estimated_error() <= 1e-4 * 1.5, "estimate {:e}", jumper.estimated_error());
+        assert!((worn[0] - exact).abs() <= 1e-4, "error {:e}", (worn[0] - exact).abs());
+    }
+}

@@ -1,5 +1,9 @@
 //! The Janus rig in rapier3d as a model: the rig (`rig`), the wear hook (`wear`), cycle jumping
 //! (`jump`), the engine self-checks (`self_check`) and the run settings (`settings`).
+//!
+//! Each sample is one simulated stroke: the rig measures both blocks' loads and slips, the wear
+//! hook turns them into wear per cycle, and cycle jumping carries the worn heights over the batch
+//! of cycles that stroke stands for before the next stroke is simulated.
 
 mod jump;
 pub mod rig;
@@ -7,12 +11,14 @@ pub mod self_check;
 pub mod settings;
 pub mod wear;
 
-use crate::models::{Model, ModelFailure, ModelId, ModelRun, RunStatistics};
-use crate::observe::Observe;
+use crate::analytic::dimensionless::DimensionlessMap;
+use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
+use crate::observe::RigFrame;
+use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics};
 use crate::scenario::{Params, Scenario, Side};
-use crate::trajectory::{self, Sample, Trajectory};
+use crate::trajectory::{Sample, Trajectory};
 use jump::CycleJumper;
-use rig::{Rig, RigFailure, RigFrame, StrokeMeasurement};
+use rig::{RapierRig, RigFailure, StrokeMeasurement};
 use settings::RapierSettings;
 use wear::{Archard, WearHook};
 
@@ -21,64 +27,103 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RAPIER_RATE_RESOLUTION: f64 = 2e-3;
 
-pub struct RapierRig;
+pub struct RapierModel;
 
-impl Model for RapierRig {
+impl Model for RapierModel {
     fn id(&self) -> ModelId {
         ModelId::Rapier
     }
 
-    fn run(&self, scenario: &Scenario, observer: &mut dyn Observe) -> Result<ModelRun, ModelFailure> {
+    fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let params = scenario.params();
         let settings = RapierSettings::from_overrides(&scenario.rapier);
-        observer.init(ModelId::Rapier, scenario);
-        let mut cycle = 0;
-        let fail =
-            |cycle: u64, e: RigFailure| ModelFailure::simulation(ModelId::Rapier, cycle, e.to_string());
+        let self_checks = self_check::run(&settings).map_err(|e| failure(0, e))?;
+        let mut rig = RapierRig::new(&params, &settings);
+        rig.set_worn_heights([0.0; 2]).map_err(|e| failure(0, e))?;
+        Ok(Start::Iterating(Box::new(RapierRun {
+            hook: Archard::new(&params),
+            jumper: CycleJumper::new(settings.jump_error_budget, scenario.cycles),
+            map: DimensionlessMap::new(&params),
+            params,
+            rig,
+            self_checks,
+            cycle: 0,
+            last_cycle: scenario.cycles,
+            worn_mm: [0.0; 2],
+            pending_jump: None,
+            done: false,
+        })))
+    }
+}
 
-        let self_checks = self_check::run(&settings).map_err(|e| fail(0, e))?;
-        let mut rig = Rig::new(&params, &settings);
-        let hook = Archard::new(&params);
-        let mut jumper = CycleJumper::new(settings.jump_error_budget, scenario.cycles);
-        let mut trajectory = Trajectory::new(RAPIER_RATE_RESOLUTION);
-        let mut worn_mm = [0.0; 2];
-        rig.set_worn_heights(worn_mm).map_err(|e| fail(0, e))?;
-        loop {
-            if crate::observe::interrupted() {
-                return Err(ModelFailure::interrupted(ModelId::Rapier, cycle));
-            }
-            let watched = observer.watch_stroke(ModelId::Rapier, cycle, scenario.cycles);
-            let stroke = if watched {
-                let mut watch = |frame: &RigFrame| observer.rig_frame(ModelId::Rapier, cycle, frame);
-                rig.stroke(Some(&mut watch))
-            } else {
-                rig.stroke(None)
-            }
-            .map_err(|e| fail(cycle, e))?;
-            observer.rig_frame(ModelId::Rapier, cycle, &rig.frame());
-            let wear_mm = Side::BOTH.map(|side| hook.wear_per_cycle_mm(side, &stroke));
-            let sample = sample_of(&params, cycle, worn_mm, &stroke, wear_mm);
-            observer.sample(ModelId::Rapier, &sample);
-            trajectory.insert(sample);
-            if cycle >= scenario.cycles {
-                break;
-            }
-            let (batch, worn) =
-                jumper.advance(worn_mm, wear_mm, params.height_scale_mm(), scenario.cycles - cycle);
-            worn_mm = worn;
-            cycle += batch;
-            rig.set_worn_heights(worn_mm).map_err(|e| fail(cycle, e))?;
+fn failure(cycle: u64, e: RigFailure) -> ModelFailure {
+    ModelFailure { model: ModelId::Rapier, cycle, reason: e.to_string() }
+}
+
+struct RapierRun {
+    params: Params,
+    rig: RapierRig,
+    hook: Archard,
+    jumper: CycleJumper,
+    /// The reduced map of the same scenario, for the stability of a steady-wear end state.
+    map: DimensionlessMap,
+    self_checks: Vec<Check>,
+    /// The cycle the next stroke starts at.
+    cycle: u64,
+    last_cycle: u64,
+    worn_mm: [f64; 2],
+    /// (cycles, worn heights at their end) of the batch the last stroke stands for.
+    pending_jump: Option<(u64, [f64; 2])>,
+    done: bool,
+}
+
+impl Stepper for RapierRun {
+    fn relative_rate_resolution(&self) -> f64 {
+        RAPIER_RATE_RESOLUTION
+    }
+
+    fn next_sample(&mut self, watch: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {
+        if self.done {
+            return Ok(None);
         }
+        if let Some((batch, worn_mm)) = self.pending_jump.take() {
+            self.cycle += batch;
+            self.worn_mm = worn_mm;
+            self.rig.set_worn_heights(worn_mm).map_err(|e| failure(self.cycle, e))?;
+        }
+        let cycle = self.cycle;
+        let stroke = if watch.watch_stroke(cycle) {
+            self.rig.stroke(Some(&mut |frame: &RigFrame| watch.frame(cycle, frame)))
+        } else {
+            self.rig.stroke(None)
+        }
+        .map_err(|e| failure(cycle, e))?;
+        watch.frame(cycle, &self.rig.frame());
+        let wear_mm = Side::BOTH.map(|side| self.hook.wear_per_cycle_mm(side, &stroke));
+        let sample = sample_of(&self.params, cycle, self.worn_mm, &stroke, wear_mm);
+        if cycle >= self.last_cycle {
+            self.done = true;
+        } else {
+            let remaining = self.last_cycle - cycle;
+            let scale = self.params.height_scale_mm();
+            self.pending_jump = Some(self.jumper.advance(self.worn_mm, wear_mm, scale, remaining));
+        }
+        Ok(Some(sample))
+    }
 
-        let mut outcome = trajectory::outcome(&trajectory);
-        outcome.statistics = Some(RunStatistics {
-            strokes_simulated: trajectory.samples().len() as u64,
-            physics_steps: rig.steps(),
-            estimated_jump_error: jumper.estimated_error(),
-        });
-        let run = ModelRun { model: ModelId::Rapier, outcome, trajectory: Some(trajectory), self_checks };
-        observer.finish(&run);
-        Ok(run)
+    fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
+        Ok(Finished {
+            statistics: Some(RunStatistics {
+                strokes_simulated: trajectory.samples().len() as u64,
+                physics_steps: self.rig.steps(),
+                estimated_jump_error: self.jumper.estimated_error(),
+            }),
+            self_checks: std::mem::take(&mut self.self_checks),
+        })
+    }
+
+    fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {
+        self.map.growth_rate_per_cycle(height_difference)
     }
 }
 

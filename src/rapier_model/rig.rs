@@ -14,6 +14,7 @@
 //! solver's impulses, slips from body positions.
 
 use super::settings::RapierSettings;
+use crate::observe::{BlockFrame, RigFrame};
 use crate::scenario::{Params, Side};
 use rapier3d_f64::prelude::*;
 
@@ -28,26 +29,6 @@ pub struct StrokeMeasurement {
     pub peak_speed_mm_per_s: f64,
 }
 
-/// The rig's geometry at one moment, for recordings [mm].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigFrame {
-    /// Physics steps taken so far.
-    pub step: u64,
-    pub slider_x_mm: f64,
-    pub platen_y_mm: f64,
-    pub blocks: [BlockFrame; 2],
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlockFrame {
-    /// Centre of the block's top face (its body origin).
-    pub top_mm: [f64; 3],
-    pub height_mm: f64,
-    pub half_side_mm: f64,
-    /// Where the lateral spring is tied to ground.
-    pub anchor_x_mm: f64,
-}
-
 /// Why a simulation cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RigFailure {
@@ -59,7 +40,8 @@ pub enum RigFailure {
     FellThrough(&'static str, f64),
 }
 
-pub struct Rig {
+/// The rig in a rapier world, with the handles janus steers it by.
+pub struct RapierRig {
     world: PhysicsWorld,
     settings: RapierSettings,
     params: Params,
@@ -88,8 +70,8 @@ fn spring_free_length_mm(p: &Params) -> f64 {
     nominal_block_height_mm(p)
 }
 
-impl Rig {
-    pub fn new(params: &Params, settings: &RapierSettings) -> Rig {
+impl RapierRig {
+    pub fn new(params: &Params, settings: &RapierSettings) -> RapierRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         settings.apply(&mut world.integration_parameters);
@@ -135,7 +117,7 @@ impl Rig {
                 .build(),
         );
 
-        Rig {
+        RapierRig {
             world,
             settings: *settings,
             params: *params,

@@ -2,9 +2,9 @@
 //! Table 1 rig with the scenario's rapier settings, against the quasi-static formulas
 //! (Eqs. 1, 2, 5, 7). They go into the report and fail the verdict when violated.
 
-use super::rig::{Rig, RigFailure};
+use super::rig::{RapierRig, RigFailure};
 use super::settings::RapierSettings;
-use crate::compare::{Check, Quantity, ToleranceSpec};
+use crate::outcome::{Check, ToleranceSpec};
 use crate::scenario::Scenario;
 
 /// First-stroke slip, relative to Eq. 7's So.
@@ -15,23 +15,17 @@ pub const LOAD_SPLIT_TOLERANCE: f64 = 1e-3;
 pub const CREEP_TOLERANCE: f64 = 1e-4;
 
 fn check(name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
-    Check {
-        name: format!("rapier.self_check.{name}"),
-        pass: tolerance.holds(expected, actual),
-        expected: Quantity::Number(expected),
-        actual: Quantity::Number(actual),
-        tolerance,
-    }
+    Check::number(format!("rapier.self_check.{name}"), expected, actual, tolerance)
 }
 
 pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
     let mut checks = Vec::new();
     let table1 = Scenario::table1();
-    let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<Rig, RigFailure> {
+    let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<RapierRig, RigFailure> {
         let mut s = table1.clone();
         (s.a.friction, s.b.friction) = (mu_a, mu_b);
         let p = s.params();
-        let mut rig = Rig::new(&p, settings);
+        let mut rig = RapierRig::new(&p, settings);
         rig.set_worn_heights([0.0, 0.0])?;
         let stroke = rig.stroke(None)?;
         for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {

@@ -2,7 +2,7 @@
 //! docs/rapier-settings.md for the measurements). A scenario overrides any of them with
 //! `rapier: Rapier(...)`.
 
-use crate::scenario::RapierOverrides;
+use crate::scenario::{rapier_defaults, RapierOverrides};
 use rapier3d_f64::prelude::{IntegrationParameters, SpringCoefficients};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,13 +28,13 @@ pub struct RapierSettings {
 impl Default for RapierSettings {
     fn default() -> Self {
         RapierSettings {
-            timestep_s: 5e-4,
-            stroke_duration_s: 0.5,
+            timestep_s: rapier_defaults::TIMESTEP_S,
+            stroke_duration_s: rapier_defaults::STROKE_DURATION_S,
             block_mass_t: 1e-4,
             platen_mass_t: 1e-3,
             contact_frequency_hz: 1e4,
             solver_iterations: 4,
-            settle_steps: 150,
+            settle_steps: rapier_defaults::SETTLE_STEPS,
             jump_error_budget: 2e-3,
         }
     }

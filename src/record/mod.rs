@@ -5,8 +5,9 @@
 //! `cycle` timeline, the rapier rig in 3D (at rest after every simulated stroke, and step by step
 //! for a few representative strokes on the `step` timeline), the verdict table and each check.
 
-pub mod layout;
 pub mod replay;
+pub mod schema;
 mod writer;
 
+pub use replay::ReplayError;
 pub use writer::{recording_path, Recorder, RecordingError};

@@ -1,67 +1,25 @@
 //! Reading a recording back (`janus replay`): every model's samples are rebuilt from the plots,
 //! their outcomes re-derived exactly as `validate` derived them, and the checks re-run.
 
-use super::layout::{self, QUANTITIES};
-use crate::compare::{self, Check, ScenarioResult};
-use crate::models::{ModelFailure, ModelId, ModelRun, Outcome, RunStatistics};
+use super::schema::{self, Recorded, SERIES};
+use crate::analytic::dimensionless::DimensionlessMap;
+use crate::compare::{self, ScenarioResult};
+use crate::execute::Runs;
+use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
-use crate::trajectory::{self, Trajectory};
+use crate::trajectory::{self, ModelRun, Trajectory};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use rerun::StoreKind;
 use rerun::{Scalars, TextDocument};
-use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// What a recording keeps besides the plots: what cannot be re-derived from them. Stored as RON,
-/// whose floats read back exactly.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Recorded {
-    pub format: String,
-    /// Where the scenario came from when it was validated.
-    pub origin: String,
-    pub models: Vec<RecordedModel>,
-    pub failure: Option<ModelFailure>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RecordedModel {
-    pub model: ModelId,
-    /// For models with a trajectory: the resolution its outcome is read with.
-    pub relative_rate_resolution: Option<f64>,
-    pub statistics: Option<RunStatistics>,
-    pub self_checks: Vec<Check>,
-    /// Only for models without a trajectory (the closed forms): their outcome as computed.
-    pub outcome: Option<Outcome>,
-    /// Set if the plots of this model could not be written.
-    pub recording_error: Option<String>,
-}
-
-impl Recorded {
-    pub(super) fn new(origin: &str) -> Recorded {
-        Recorded { format: layout::FORMAT.into(), origin: origin.into(), models: Vec::new(), failure: None }
-    }
-}
-
-impl RecordedModel {
-    pub(super) fn of(run: &ModelRun) -> RecordedModel {
-        RecordedModel {
-            model: run.model,
-            relative_rate_resolution: run.trajectory.as_ref().map(|t| t.relative_rate_resolution),
-            statistics: run.outcome.statistics,
-            self_checks: run.self_checks.clone(),
-            outcome: run.trajectory.is_none().then(|| run.outcome.clone()),
-            recording_error: None,
-        }
-    }
-}
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReplayError {
     #[error("{path}: cannot read: {source}")]
     Read { path: String, source: std::io::Error },
-    #[error("{path}: not a readable Rerun recording ({message}); is it a complete .rrd file?")]
+    #[error("{path}: not a readable Rerun recording ({message}); is it a complete .rrd file? Re-run `janus validate --rrd` to make a new one")]
     Damaged { path: String, message: String },
     #[error("{path}: not a janus recording: {message}")]
     NotJanus { path: String, message: String },
@@ -110,27 +68,32 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
     let Contents { texts, series } = read_contents(path)?;
 
     let recorded: Recorded = texts
-        .get(layout::RECORDED)
+        .get(schema::RECORDED)
         .ok_or_else(|| not_janus("it has no janus/recorded document (a recording cut short?)"))
         .and_then(|t| ron::from_str(t).map_err(|e| not_janus(&format!("janus/recorded: {e}"))))?;
-    if recorded.format != layout::FORMAT {
+    if recorded.format != schema::FORMAT {
         return Err(not_janus(&format!(
             "format {:?}, this janus reads {:?}",
             recorded.format,
-            layout::FORMAT
+            schema::FORMAT
         )));
     }
-    let ron = texts.get(layout::SCENARIO).ok_or_else(|| not_janus("it has no janus/scenario document"))?;
-    let scenario = Scenario::from_ron(ron, &format!("{shown}:{}", layout::SCENARIO))
+    let ron = texts.get(schema::SCENARIO).ok_or_else(|| not_janus("it has no janus/scenario document"))?;
+    let scenario = Scenario::from_ron(ron, &format!("{shown}:{}", schema::SCENARIO))
         .map_err(|e| not_janus(&e.to_string()))?;
 
+    // The stability of a steady-wear end state is re-derived from the map, as the executor does.
+    let map = DimensionlessMap::new(&scenario.params());
     let mut runs = Vec::new();
     for m in &recorded.models {
         let outcome = match (m.relative_rate_resolution, &m.outcome) {
             (Some(resolution), _) => {
-                let t = trajectory_of(m.model, resolution, &series).map_err(|e| damaged(e))?;
+                let t = trajectory_of(m.model, resolution, &series).map_err(damaged)?;
                 let mut outcome = trajectory::outcome(&t);
                 outcome.statistics = m.statistics;
+                outcome.termination = m.termination;
+                let end = outcome.final_height_difference.unwrap_or(0.0);
+                outcome.set_fixed_point_growth_rate(Some(map.growth_rate_per_cycle(end)));
                 outcome
             }
             (None, Some(outcome)) => outcome.clone(),
@@ -138,10 +101,16 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
                 return Err(not_janus(&format!("model {} has neither plots nor an outcome", m.model.name())))
             }
         };
-        runs.push(ModelRun { model: m.model, outcome, trajectory: None, self_checks: m.self_checks.clone() });
+        runs.push(ModelRun {
+            model: m.model,
+            outcome,
+            trajectory: None,
+            self_checks: m.self_checks.clone(),
+            wall_time_s: None,
+        });
     }
     let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
-    Ok(compare::judge(&loaded, runs, recorded.failure))
+    Ok(compare::judge(&loaded, Runs { runs, failure: recorded.failure, stopped: recorded.stopped }))
 }
 
 fn collect(chunk: &Chunk, contents: &mut Contents) {
@@ -154,7 +123,7 @@ fn collect(chunk: &Chunk, contents: &mut Contents) {
         }
     }
     let scalars = Scalars::descriptor_scalars().component;
-    if let Some(cycles) = chunk.timelines().get(&layout::CYCLE_TIMELINE.into()) {
+    if let Some(cycles) = chunk.timelines().get(&schema::CYCLE_TIMELINE.into()) {
         let values = chunk.iter_slices::<f64>(scalars);
         let points = contents.series.entry(path).or_default();
         for (&cycle, row) in cycles.times_raw().iter().zip(values) {
@@ -172,8 +141,8 @@ fn trajectory_of(
     series: &BTreeMap<String, Vec<(i64, f64)>>,
 ) -> Result<Trajectory, String> {
     let mut columns: Vec<BTreeMap<i64, f64>> = Vec::new();
-    for q in &QUANTITIES {
-        let path = layout::series_path(q.name, model);
+    for q in &SERIES {
+        let path = schema::series_path(q.name, model);
         let points = series.get(&path).ok_or_else(|| format!("the series {path} is missing"))?;
         columns.push(points.iter().copied().collect());
     }
@@ -185,7 +154,7 @@ fn trajectory_of(
                 .get(&cycle)
                 .ok_or_else(|| format!("{} has no value at cycle {cycle}", model.name()))?;
         }
-        trajectory.insert(layout::sample_from(cycle as u64, values));
+        trajectory.insert(schema::sample_from(cycle as u64, values));
     }
     if trajectory.first().is_none() {
         return Err(format!("{} has no samples", model.name()));

@@ -1,8 +1,9 @@
-//! What a janus recording holds and where: shared by the writer and the reader, so the two cannot
-//! drift apart.
+//! What a janus recording holds and where (its on-disk schema): shared by the writer and the
+//! reader, so the two cannot drift apart.
 
-use crate::models::ModelId;
-use crate::trajectory::Sample;
+use crate::outcome::{Check, ModelFailure, ModelId, Outcome, RunStatistics, Termination};
+use crate::trajectory::{ModelRun, Sample};
+use serde::{Deserialize, Serialize};
 
 /// Rerun application id of every janus recording.
 pub const APPLICATION_ID: &str = "janus";
@@ -11,7 +12,7 @@ pub const CYCLE_TIMELINE: &str = "cycle";
 /// Sequence timeline of physics steps, for the rig at step resolution.
 pub const STEP_TIMELINE: &str = "step";
 /// Format tag inside [`RECORDED`]; a reader refuses any other.
-pub const FORMAT: &str = "janus-recording-1";
+pub const FORMAT: &str = "janus-recording-2";
 
 /// The scenario as RON (re-parsed on replay).
 pub const SCENARIO: &str = "janus/scenario";
@@ -24,30 +25,80 @@ pub const CHECKS: &str = "checks";
 /// The rig in 3D.
 pub const RIG: &str = "rig";
 
-/// One recorded quantity per sample: its name under `plots/` and how to read it off a sample.
-pub struct Quantity {
+/// One plotted series per sample field: its name under `plots/` and how to read it off a sample.
+pub struct Series {
     pub name: &'static str,
     pub get: fn(&Sample) -> f64,
 }
 
 /// Every sample field, so a trajectory can be rebuilt exactly from the plots.
-pub const QUANTITIES: [Quantity; 8] = [
-    Quantity { name: "height_a", get: |s| s.height_a },
-    Quantity { name: "height_b", get: |s| s.height_b },
-    Quantity { name: "height_difference", get: |s| s.height_difference },
-    Quantity { name: "load_fraction_a", get: |s| s.load_fraction_a },
-    Quantity { name: "slip_fraction_a", get: |s| s.slip_fraction[0] },
-    Quantity { name: "slip_fraction_b", get: |s| s.slip_fraction[1] },
-    Quantity { name: "wear_per_cycle_a", get: |s| s.wear_per_cycle[0] },
-    Quantity { name: "wear_per_cycle_b", get: |s| s.wear_per_cycle[1] },
+pub const SERIES: [Series; 8] = [
+    Series { name: "height_a", get: |s| s.height_a },
+    Series { name: "height_b", get: |s| s.height_b },
+    Series { name: "height_difference", get: |s| s.height_difference },
+    Series { name: "load_fraction_a", get: |s| s.load_fraction_a },
+    Series { name: "slip_fraction_a", get: |s| s.slip_fraction[0] },
+    Series { name: "slip_fraction_b", get: |s| s.slip_fraction[1] },
+    Series { name: "wear_per_cycle_a", get: |s| s.wear_per_cycle[0] },
+    Series { name: "wear_per_cycle_b", get: |s| s.wear_per_cycle[1] },
 ];
 
-/// `plots/<quantity>/<model>`: the models of one quantity overlay in one view.
-pub fn series_path(quantity: &str, model: ModelId) -> String {
-    format!("plots/{quantity}/{}", model.key())
+/// `plots/<series>/<model>`: the models of one series overlay in one view.
+pub fn series_path(series: &str, model: ModelId) -> String {
+    format!("plots/{series}/{model}")
 }
 
-/// The sample whose fields are `values` in [`QUANTITIES`] order.
+/// What a recording keeps besides the plots: what cannot be re-derived from them. Stored as RON
+/// (whose floats read back exactly) in the [`RECORDED`] document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Recorded {
+    pub format: String,
+    /// Where the scenario came from when it was validated.
+    pub origin: String,
+    pub models: Vec<RecordedModel>,
+    pub failure: Option<ModelFailure>,
+    /// A stop request cut the scenario short (see `execute::Runs::stopped`).
+    pub stopped: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordedModel {
+    pub model: ModelId,
+    /// For models with a trajectory: the resolution its outcome is read with.
+    pub relative_rate_resolution: Option<f64>,
+    pub statistics: Option<RunStatistics>,
+    pub termination: Termination,
+    pub self_checks: Vec<Check>,
+    /// Only for models without a trajectory (the closed forms): their outcome as computed.
+    pub outcome: Option<Outcome>,
+}
+
+impl Recorded {
+    pub fn new(origin: &str) -> Recorded {
+        Recorded {
+            format: FORMAT.into(),
+            origin: origin.into(),
+            models: Vec::new(),
+            failure: None,
+            stopped: false,
+        }
+    }
+}
+
+impl RecordedModel {
+    pub fn of(run: &ModelRun) -> RecordedModel {
+        RecordedModel {
+            model: run.model,
+            relative_rate_resolution: run.trajectory.as_ref().map(|t| t.relative_rate_resolution),
+            statistics: run.outcome.statistics,
+            termination: run.outcome.termination,
+            self_checks: run.self_checks.clone(),
+            outcome: run.trajectory.is_none().then(|| run.outcome.clone()),
+        }
+    }
+}
+
+/// The sample whose fields are `values` in [`SERIES`] order.
 pub fn sample_from(cycle: u64, v: [f64; 8]) -> Sample {
     Sample {
         cycle,

@@ -1,11 +1,9 @@
-use super::layout::{self, QUANTITIES};
-use super::replay::{Recorded, RecordedModel};
+use super::schema::{self, Recorded, RecordedModel, SERIES};
 use crate::compare::ScenarioResult;
-use crate::models::{ModelId, ModelRun};
-use crate::observe::Observe;
-use crate::rapier_model::rig::RigFrame;
+use crate::observe::{Observe, RigFrame};
+use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
-use crate::trajectory::Sample;
+use crate::trajectory::{ModelRun, Sample};
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView,
     Vertical,
@@ -17,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingError {
-    #[error("{path}: cannot write the recording: {message}")]
+    #[error("{path}: cannot write the recording: {message} (nothing was left at that path; check the disk and the directory's permissions, then run again)")]
     Write { path: String, message: String },
 }
 
@@ -40,8 +38,9 @@ fn color([r, g, b]: [u8; 3]) -> Color {
     Color::from_rgb(r, g, b)
 }
 
-/// Records one scenario's runs as they finish (an observer), then its verdict. The file is
-/// written under `<path>.partial` and renamed when complete.
+/// Records one scenario's runs as they finish (an observer), then its verdict ([`Recorder::close`]).
+/// The file is written under `<path>.partial` and renamed when complete; on any write error the
+/// partial file is removed and the error returned, never dropped.
 pub struct Recorder {
     stream: RecordingStream,
     path: PathBuf,
@@ -49,6 +48,8 @@ pub struct Recorder {
     frames: Vec<(u64, RigFrame)>,
     watch_marks: Vec<u64>,
     recorded: Recorded,
+    /// The first error met while sending a model's plots, reported by `close`.
+    send_error: Option<String>,
 }
 
 impl Recorder {
@@ -58,14 +59,14 @@ impl Recorder {
             path: path.display().to_string(),
             message: e.to_string(),
         };
-        let stream = RecordingStreamBuilder::new(layout::APPLICATION_ID)
+        let stream = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-{}", scenario.scenario.name))
             .save(&partial)
             .map_err(|e| fail(&e))?;
         stream.set_log_time_enabled(false);
         layout_views().send(&stream, BlueprintActivation::default()).map_err(|e| fail(&e))?;
         let text = scenario_ron(&scenario.scenario);
-        stream.log_static(layout::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
+        stream.log_static(schema::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
         Ok(Recorder {
             stream,
             path: path.to_path_buf(),
@@ -73,20 +74,35 @@ impl Recorder {
             frames: Vec::new(),
             watch_marks: Vec::new(),
             recorded: Recorded::new(&scenario.origin),
+            send_error: None,
         })
     }
 
-    /// Logs the verdict, the checks and what replay needs, and closes the file.
-    pub fn finish(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
+    /// Logs the verdict, the checks and what replay needs, and closes the file. On failure
+    /// nothing is left at the path or beside it.
+    pub fn close(self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
+        let partial = self.partial.clone();
+        let closed = self.write_verdict_and_close(result, table);
+        if closed.is_err() {
+            let _ = std::fs::remove_file(&partial);
+        }
+        closed
+    }
+
+    fn write_verdict_and_close(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
         let fail = |e: &dyn std::fmt::Display| RecordingError::Write {
             path: self.path.display().to_string(),
             message: e.to_string(),
         };
+        if let Some(message) = &self.send_error {
+            return Err(fail(message));
+        }
         self.recorded.failure = result.failure.clone();
+        self.recorded.stopped = result.verdict == crate::compare::Verdict::Interrupted;
         let recorded = ron::ser::to_string_pretty(&self.recorded, ron::ser::PrettyConfig::default())
             .map_err(|e| fail(&e))?;
-        self.stream.log_static(layout::RECORDED, &TextDocument::new(recorded)).map_err(|e| fail(&e))?;
-        self.stream.log_static(layout::VERDICT_TABLE, &TextDocument::new(table)).map_err(|e| fail(&e))?;
+        self.stream.log_static(schema::RECORDED, &TextDocument::new(recorded)).map_err(|e| fail(&e))?;
+        self.stream.log_static(schema::VERDICT_TABLE, &TextDocument::new(table)).map_err(|e| fail(&e))?;
         for c in &result.checks {
             let text = format!(
                 "{}\nexpected {}\nactual {}\ntolerance {}",
@@ -96,7 +112,7 @@ impl Recorder {
                 c.tolerance
             );
             self.stream
-                .log_static(format!("{}/{}", layout::CHECKS, c.name), &TextDocument::new(text))
+                .log_static(format!("{}/{}", schema::CHECKS, c.name), &TextDocument::new(text))
                 .map_err(|e| fail(&e))?;
         }
         self.stream.flush_blocking().map_err(|e| fail(&e))?;
@@ -108,11 +124,11 @@ impl Recorder {
 
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
         let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
-        for q in &QUANTITIES {
+        for q in &SERIES {
             let values: Vec<f64> = samples.iter().map(q.get).collect();
             self.stream.send_columns(
-                layout::series_path(q.name, model),
-                [TimeColumn::new_sequence(layout::CYCLE_TIMELINE, cycles.clone())],
+                schema::series_path(q.name, model),
+                [TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone())],
                 Scalars::new(values).columns_of_unit_batches()?,
             )?;
         }
@@ -126,9 +142,9 @@ impl Recorder {
         let rows = self.frames.len();
         let index = || {
             [
-                TimeColumn::new_sequence(layout::CYCLE_TIMELINE, self.frames.iter().map(|(c, _)| *c as i64)),
+                TimeColumn::new_sequence(schema::CYCLE_TIMELINE, self.frames.iter().map(|(c, _)| *c as i64)),
                 TimeColumn::new_sequence(
-                    layout::STEP_TIMELINE,
+                    schema::STEP_TIMELINE,
                     self.frames.iter().map(|(_, f)| f.step as i64),
                 ),
             ]
@@ -150,14 +166,14 @@ impl Recorder {
         let colors: Vec<Color> = (0..rows).flat_map(|_| [a, b]).collect();
         let strip_colors: Vec<Color> = (0..rows).flat_map(|_| [a, a, b, b]).collect();
         self.stream.send_columns(
-            format!("{}/blocks", layout::RIG),
+            format!("{}/blocks", schema::RIG),
             index(),
             Boxes3D::from_centers_and_half_sizes(centers, halves)
                 .with_colors(colors)
                 .columns(std::iter::repeat_n(2, rows))?,
         )?;
         self.stream.send_columns(
-            format!("{}/springs", layout::RIG),
+            format!("{}/springs", schema::RIG),
             index(),
             LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
         )?;
@@ -165,7 +181,7 @@ impl Recorder {
         let grey_boxes = |name: &str, half_size: [f32; 3], center: &dyn Fn(&RigFrame) -> [f64; 3]| {
             let centers: Vec<[f32; 3]> = self.frames.iter().map(|(_, f)| f32s(center(f))).collect();
             self.stream.send_columns(
-                format!("{}/{name}", layout::RIG),
+                format!("{}/{name}", schema::RIG),
                 index(),
                 Boxes3D::from_centers_and_half_sizes(centers, vec![half_size; rows])
                     .with_colors(vec![color(RGB_RIG); rows])
@@ -201,15 +217,14 @@ impl Observe for Recorder {
     }
 
     fn finish(&mut self, run: &ModelRun) {
-        let mut entry = RecordedModel::of(run);
         let sent = match &run.trajectory {
             Some(t) => self.send_plots(run.model, t.samples()).and_then(|()| self.send_rig()),
             None => Ok(()),
         };
-        if let Err(e) = sent {
-            entry.recording_error = Some(e.to_string());
+        if let (Err(e), None) = (sent, &self.send_error) {
+            self.send_error = Some(format!("{} plots: {e}", run.model));
         }
-        self.recorded.models.push(entry);
+        self.recorded.models.push(RecordedModel::of(run));
         self.frames.clear();
     }
 }
@@ -217,12 +232,12 @@ impl Observe for Recorder {
 /// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
 /// quantity on the right, each showing every model's series of it overlaid.
 fn layout_views() -> Blueprint {
-    let plots = QUANTITIES
+    let plots = SERIES
         .iter()
         .map(|q| TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into());
     let left = Vertical::new([
-        Spatial3DView::new("rig").with_origin(layout::RIG).into(),
-        TextDocumentView::new("verdict").with_origin(layout::VERDICT_TABLE).into(),
+        Spatial3DView::new("rig").with_origin(schema::RIG).into(),
+        TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
     ]);
     Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]))
 }

@@ -1,8 +1,9 @@
-//! The JSON report: `{"scenarios": [{"name", "file", "verdict", "models": {...}, "checks": [...]}]}`.
+//! The JSON report: `{"scenarios": [{"name", "file", "verdict", "models": {...}, "checks": [...],
+//! "notes": [...], "failure": {...}}]}`, models keyed by their name (`map`, `closed-form`, ...).
 
 use super::Export;
-use crate::compare::{Check, ScenarioResult, Verdict};
-use crate::models::{ModelFailure, Outcome};
+use crate::compare::{ScenarioResult, Verdict};
+use crate::outcome::{Check, ModelFailure, Outcome};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -21,6 +22,8 @@ struct ScenarioReport<'a> {
     verdict: Verdict,
     models: BTreeMap<&'static str, &'a Outcome>,
     checks: &'a [Check],
+    #[serde(skip_serializing_if = "<[String]>::is_empty")]
+    notes: &'a [String],
     #[serde(skip_serializing_if = "Option::is_none")]
     failure: Option<&'a ModelFailure>,
 }
@@ -34,8 +37,9 @@ impl Export for Json {
                     name: &r.scenario.scenario.name,
                     file: &r.scenario.origin,
                     verdict: r.verdict,
-                    models: r.runs.iter().map(|run| (run.model.key(), &run.outcome)).collect(),
+                    models: r.runs.iter().map(|run| (run.model.name(), &run.outcome)).collect(),
                     checks: &r.checks,
+                    notes: &r.notes,
                     failure: r.failure.as_ref(),
                 })
                 .collect(),

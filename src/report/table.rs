@@ -2,7 +2,7 @@
 
 use super::Export;
 use crate::compare::{ScenarioResult, Verdict};
-use crate::models::Outcome;
+use crate::outcome::{Outcome, Termination};
 use std::io::{self, Write};
 
 pub struct Table;
@@ -28,21 +28,32 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
     }
     writeln!(
         out,
-        "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>12}",
-        "model", "regime", "final dH", "final FN_a/FT", "time constant", "cycles"
+        "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>10} {:>12}",
+        "model", "regime", "final dH", "final FN_a/FT", "time constant", "runaway", "cycles"
     )?;
     for run in &r.runs {
         let o: &Outcome = &run.outcome;
         writeln!(
             out,
-            "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>12}",
+            "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>10} {:>12}",
             run.model.name(),
             o.regime.to_string(),
             number(o.final_height_difference, 6),
             number(o.final_load_fraction_a, 6),
             number(o.time_constant_cycles, 1),
+            o.runaway_cycles.map_or("-".into(), |c| c.to_string()),
             o.cycles.map_or("n->inf".into(), |c| c.to_string()),
         )?;
+        if o.termination == Termination::Interrupted {
+            writeln!(out, "  {:<12} stopped by Ctrl-C at cycle {}", "", o.cycles.unwrap_or(0))?;
+        }
+        if let (Some(stability), Some(growth)) = (o.stability, o.growth_rate_per_cycle) {
+            writeln!(
+                out,
+                "  {:<12} steady state {stability}: a small dH perturbation changes by {growth:+.2e} per cycle",
+                ""
+            )?;
+        }
         if let Some(more) = o.more_cycles_needed {
             writeln!(out, "  {:<12} not settled: about {more} more cycles needed", "")?;
         }
@@ -59,7 +70,10 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         }
     }
     if let Some(f) = &r.failure {
-        writeln!(out, "  {}: {f}", if f.interrupted { "INTERRUPTED" } else { "SIMULATION FAILED" })?;
+        writeln!(out, "  SIMULATION FAILED: {f}")?;
+    }
+    for note in &r.notes {
+        writeln!(out, "  note: {note}")?;
     }
     let width = r.checks.iter().map(|c| c.name.len()).max().unwrap_or(0).max(40);
     writeln!(out, "  {:<width$} {:>14} {:>14} {:>12}  result", "check", "expected", "actual", "tolerance")?;

@@ -3,7 +3,7 @@ use std::fmt;
 /// Why a scenario could not be used. Every variant names its source file.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{origin}: cannot read the scenario file: {source}")]
+    #[error("{origin}: cannot read the scenario file: {source} (check the path; the shipped scenarios are in scenarios/)")]
     Read {
         origin: String,
         #[source]
@@ -11,7 +11,7 @@ pub enum ScenarioError {
     },
     #[error("{origin}:{line}:{column}: {message}\n  (scenario files are RON; see scenarios/table1.ron for the expected shape)")]
     Syntax { origin: String, line: usize, column: usize, message: String },
-    #[error("{origin}: invalid scenario:\n{}", list(problems))]
+    #[error("{origin}: invalid scenario:\n{}\n  (fix the fields named above; README \"Scenarios\" lists every field and its unit)", list(problems))]
     Invalid { origin: String, problems: Vec<Problem> },
 }
 

@@ -106,6 +106,17 @@ pub struct ToleranceOverrides {
     pub time_constant: Option<f64>,
 }
 
+/// The rapier rig's defaults that the scenario's range rules need (the rest, and what each was
+/// measured to do, are in `rapier_model::settings`, which takes these from here).
+pub mod rapier_defaults {
+    /// Physics step [s].
+    pub const TIMESTEP_S: f64 = 5e-4;
+    /// One stroke [s].
+    pub const STROKE_DURATION_S: f64 = 0.5;
+    /// Steps at rest after each stroke and wear update.
+    pub const SETTLE_STEPS: u64 = 150;
+}
+
 /// How the rapier rig is run; absent values take `RapierSettings::default()`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Rapier", deny_unknown_fields, default)]
@@ -146,9 +157,15 @@ impl Scenario {
             column: e.position.col,
             message: e.code.to_string(),
         })?;
-        let problems = validate::problems(&scenario);
+        scenario.checked(origin)
+    }
+
+    /// The scenario if it passes every rule (fields and derived quantities); `origin` names it in
+    /// the error.
+    pub fn checked(self, origin: &str) -> Result<Scenario, ScenarioError> {
+        let problems = validate::problems(&self);
         if problems.is_empty() {
-            Ok(scenario)
+            Ok(self)
         } else {
             Err(ScenarioError::Invalid { origin: origin.to_string(), problems })
         }

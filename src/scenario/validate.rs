@@ -1,6 +1,32 @@
 //! Physical-range rules for a parsed scenario. Each violation names the field and the rule.
+//!
+//! Valid fields can still combine into quantities the models cannot represent (a contact area of
+//! 5e-324 makes Xs infinite; the map then meets a NaN). So once every field is in range, the
+//! derived quantities the models compute with are checked too, each against the range named in
+//! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
-use super::{Block, Problem, RapierOverrides, Scenario, ToleranceOverrides};
+use super::{rapier_defaults, Block, Problem, RapierOverrides, Scenario, Side, ToleranceOverrides};
+
+/// The ranges the models are built for. Inside them every intermediate of the map, the closed
+/// forms and the rig stays a finite f64 (the map's largest coefficient is Xs r <= 1e9, heights
+/// stay below cycles Xs <= 1e15); outside them a run would be meaningless before it overflowed.
+pub mod limits {
+    /// Xs = K kN L / A (Eq. 10): height lost per cycle at full load and full slip, in units of
+    /// FT/kN. Beyond 1e3 one cycle wears a thousand times the whole height scale.
+    pub const MAX_WEAR_POTENTIAL: f64 = 1e3;
+    /// r = mu FT / (kL L): lateral spring deflection under the whole load, in strokes.
+    pub const MAX_TRACTION_RATIO: f64 = 1e6;
+    /// FT/kN [mm] for each block's kN: the height difference that moves the whole load.
+    pub const HEIGHT_SCALE_MM: (f64, f64) = (1e-12, 1e12);
+    /// kN_a / kN_b.
+    pub const STIFFNESS_RATIO: (f64, f64) = (1e-6, 1e6);
+    /// |o_a - o_b| in units of FT/kN.
+    pub const MAX_OFFSET_IN_HEIGHT_SCALES: f64 = 1e6;
+    /// Cycles of one run: exact in f64 and within reach (the map runs ~2e8 cycles/s here).
+    pub const MAX_CYCLES: u64 = 1_000_000_000_000;
+    /// Physics steps of one rapier stroke (stroke_duration / timestep) and of one settling.
+    pub const MAX_STEPS: f64 = 1e7;
+}
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     let mut out = Rules::default();
@@ -23,10 +49,61 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if s.cycles < 1 {
         out.fail("cycles", "must be >= 1", s.cycles.to_string());
     }
+    if s.cycles > limits::MAX_CYCLES {
+        out.fail("cycles", &format!("must be <= {:e}", limits::MAX_CYCLES as f64), s.cycles.to_string());
+    }
     tolerances(&mut out, "tolerances.closed_form", &s.tolerances.closed_form);
     tolerances(&mut out, "tolerances.rapier", &s.tolerances.rapier);
     rapier(&mut out, &s.rapier);
+    if out.0.is_empty() {
+        derived(&mut out, s);
+    }
     out.0
+}
+
+/// The derived quantities of a scenario whose fields are each in range.
+fn derived(out: &mut Rules, s: &Scenario) {
+    let p = s.params();
+    for side in Side::BOTH {
+        let label = side.label();
+        let b = p.block(side);
+        out.within(
+            &format!("Xs of block {label} (Eq. 10: K kN L / A, from {label}.wear_rate or rig.wear_rate, rig.normal_stiffness, rig.stroke, rig.contact_area)"),
+            p.wear_potential(side),
+            (0.0, limits::MAX_WEAR_POTENTIAL),
+        );
+        out.within(
+            &format!("r of block {label} (mu FT / (kL L), from {label}.friction, rig.total_load, {label}.lateral_stiffness or rig.lateral_stiffness, rig.stroke)"),
+            p.traction_ratio(side),
+            (0.0, limits::MAX_TRACTION_RATIO),
+        );
+        out.within(
+            &format!("FT/kN of block {label} in mm (rig.total_load over {label}.normal_stiffness or rig.normal_stiffness)"),
+            p.total_load_n / b.normal_stiffness_n_per_mm,
+            limits::HEIGHT_SCALE_MM,
+        );
+    }
+    let [a, b] = p.blocks;
+    out.within(
+        "kN_a / kN_b (a.normal_stiffness over b.normal_stiffness, or the rig's)",
+        a.normal_stiffness_n_per_mm / b.normal_stiffness_n_per_mm,
+        limits::STIFFNESS_RATIO,
+    );
+    out.within(
+        "|o_a - o_b| kN / FT (a.height_offset - b.height_offset in units of FT/kN)",
+        (a.height_offset_mm - b.height_offset_mm).abs() / p.height_scale_mm(),
+        (0.0, limits::MAX_OFFSET_IN_HEIGHT_SCALES),
+    );
+    let r = &s.rapier;
+    let stroke_steps = r.stroke_duration.unwrap_or(rapier_defaults::STROKE_DURATION_S)
+        / r.timestep.unwrap_or(rapier_defaults::TIMESTEP_S);
+    out.within(
+        "physics steps per rapier stroke (rapier.stroke_duration / rapier.timestep)",
+        stroke_steps,
+        (0.0, limits::MAX_STEPS),
+    );
+    let settle_steps = r.settle_steps.unwrap_or(rapier_defaults::SETTLE_STEPS) as f64;
+    out.within("rapier.settle_steps", settle_steps, (0.0, limits::MAX_STEPS));
 }
 
 fn rapier(out: &mut Rules, r: &RapierOverrides) {
@@ -91,6 +168,12 @@ impl Rules {
     fn positive(&mut self, field: &str, v: f64) {
         if self.finite(field, v) && v <= 0.0 {
             self.fail(field, "must be > 0", v.to_string());
+        }
+    }
+    /// A derived quantity: finite and within [low, high].
+    fn within(&mut self, quantity: &str, v: f64, (low, high): (f64, f64)) {
+        if !(v.is_finite() && (low..=high).contains(&v)) {
+            self.fail(quantity, &format!("must be within [{low:e}, {high:e}]"), format!("{v:e}"));
         }
     }
     fn non_negative(&mut self, field: &str, v: f64) {

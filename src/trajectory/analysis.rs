@@ -9,10 +9,20 @@
 //! - Regime of a settled run: steady wear when both blocks still wear alike in the last stroke
 //!   (the smaller wear at least half the larger), zero wear when one block has stopped wearing.
 //! - Time constant: the first cycle at which |dH - dH(0)| reaches (1 - 1/e) of its final value,
-//!   interpolated linearly between samples and rounded up to a whole cycle.
+//!   interpolated linearly between samples and rounded up to a whole cycle. Only when that change
+//!   exceeds what the model resolves over the run: its rate resolution times the largest wear per
+//!   cycle times the cycles run (below it, the "change" is rounding).
 
 use super::{Sample, Trajectory};
-use crate::models::{Outcome, Regime};
+use crate::outcome::{Outcome, Regime};
+
+/// One block carries the load when max(FN_a, FN_b)/FT reaches this: the run has run away.
+pub const RUNAWAY_LOAD_FRACTION: f64 = 0.9;
+
+/// Whether block a's load fraction means one block carries at least [`RUNAWAY_LOAD_FRACTION`].
+pub fn has_run_away(load_fraction_a: f64) -> bool {
+    (load_fraction_a - 0.5).abs() >= RUNAWAY_LOAD_FRACTION - 0.5
+}
 
 /// A run counts as settled when less than this much dH is estimated still to come. It is ten times
 /// below the tightest default comparison tolerance (1e-3), so settling error cannot decide a check.
@@ -30,21 +40,33 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
         Settling::Unsettled { more_cycles } => (Regime::Undecided, None, more_cycles),
     };
     Outcome {
-        regime,
         final_height_difference: Some(last.height_difference),
         final_load_fraction_a: Some(last.load_fraction_a),
         time_constant_cycles,
+        runaway_cycles: runaway_cycles(trajectory),
         cycles: Some(last.cycle),
         more_cycles_needed,
-        statistics: None,
+        ..Outcome::new(regime)
     }
 }
 
-/// (1 - 1/e) |dH(end) - dH(0)|: the change of the height difference at one time constant.
+/// (1 - 1/e) |dH(end) - dH(0)|: the change of the height difference at one time constant; `None`
+/// when the whole change is within the model's resolution over the run.
 pub fn time_constant_threshold(trajectory: &Trajectory) -> Option<f64> {
     let (first, last) = (trajectory.first()?, trajectory.last()?);
     let change = (last.height_difference - first.height_difference).abs();
-    (change > 0.0).then(|| (1.0 - (-1.0f64).exp()) * change)
+    (change > resolved_change(trajectory)).then(|| (1.0 - (-1.0f64).exp()) * change)
+}
+
+/// The smallest dH change the model resolves over the run: its relative rate resolution times the
+/// largest wear per cycle of the run times the cycles run.
+fn resolved_change(trajectory: &Trajectory) -> f64 {
+    let cycles = trajectory.last().map_or(0, |s| s.cycle) as f64;
+    trajectory.relative_rate_resolution * largest_wear_per_cycle(trajectory) * cycles
+}
+
+fn largest_wear_per_cycle(trajectory: &Trajectory) -> f64 {
+    trajectory.samples().iter().flat_map(|s| s.wear_per_cycle).map(f64::abs).fold(0.0, f64::max)
 }
 
 enum Settling {
@@ -56,8 +78,7 @@ fn settling(trajectory: &Trajectory) -> Settling {
     let samples = trajectory.samples();
     let last = samples[samples.len() - 1];
     let rate_last = last.height_difference_rate();
-    let largest_wear = samples.iter().flat_map(|s| s.wear_per_cycle).map(f64::abs).fold(0.0, f64::max);
-    if rate_last.abs() <= trajectory.relative_rate_resolution * largest_wear {
+    if rate_last.abs() <= trajectory.relative_rate_resolution * largest_wear_per_cycle(trajectory) {
         return Settling::Settled;
     }
     let baseline = samples.iter().rev().find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64);
@@ -85,6 +106,22 @@ fn settling(trajectory: &Trajectory) -> Settling {
     }
 }
 
+/// The first cycle with [`has_run_away`]: the first such sample's cycle when the sample before it
+/// is the cycle before (the map resolves its crossing so), otherwise interpolated linearly in
+/// |FN_a/FT - 1/2| between the two samples and rounded up.
+fn runaway_cycles(trajectory: &Trajectory) -> Option<u64> {
+    let samples = trajectory.samples();
+    let k = samples.iter().position(|s| has_run_away(s.load_fraction_a))?;
+    if k == 0 {
+        return Some(samples[0].cycle);
+    }
+    let (before, after) = (&samples[k - 1], &samples[k]);
+    let excess = |s: &Sample| (s.load_fraction_a - 0.5).abs();
+    let fraction = ((RUNAWAY_LOAD_FRACTION - 0.5) - excess(before)) / (excess(after) - excess(before));
+    let cycle = before.cycle as f64 + fraction.clamp(0.0, 1.0) * (after.cycle - before.cycle) as f64;
+    Some((cycle.ceil() as u64).clamp(before.cycle + 1, after.cycle))
+}
+
 fn regime_of(last: &Sample) -> Regime {
     let [a, b] = last.wear_per_cycle;
     let (small, large) = (a.min(b), a.max(b));
@@ -104,4 +141,94 @@ fn time_constant(trajectory: &Trajectory) -> Option<f64> {
     let (before, after) = (&samples[k - 1], &samples[k]);
     let fraction = (threshold - change(before)) / (change(after) - change(before));
     Some((before.cycle as f64 + fraction * (after.cycle - before.cycle) as f64).ceil())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// dH(n) = 1 - exp(-k n) sampled every `every` cycles up to `cycles`; block a wears at the
+    /// rate dH grows, block b at `wear_b` per cycle.
+    fn approach(k: f64, cycles: u64, every: u64, wear_b: f64) -> Trajectory {
+        let mut t = Trajectory::new(1e-10);
+        for n in (0..=cycles).step_by(every as usize) {
+            let rate = k * (-k * n as f64).exp();
+            t.insert(Sample {
+                cycle: n,
+                height_a: 0.0,
+                height_b: 0.0,
+                height_difference: 1.0 - (-k * n as f64).exp(),
+                load_fraction_a: 0.5,
+                slip_fraction: [1.0, 1.0],
+                wear_per_cycle: [rate + wear_b, wear_b],
+            });
+        }
+        t
+    }
+
+    #[test]
+    fn a_geometric_approach_run_long_enough_is_settled_with_its_time_constant() {
+        // Remaining dH after n cycles is exp(-k n): 1e-4 needs n = ln(1e4)/k = 9210 cycles.
+        let o = outcome(&approach(1e-3, 20_000, 10, 0.0));
+        assert_eq!(o.regime, Regime::ZeroWear);
+        // 63.2 % of the change is reached at n = 1/k = 1000 (interpolated, rounded up).
+        let tau = o.time_constant_cycles.unwrap();
+        assert!((tau - 1000.0).abs() <= 2.0, "{tau}");
+    }
+
+    #[test]
+    fn a_run_stopped_early_is_undecided_and_estimates_the_cycles_still_needed() {
+        let o = outcome(&approach(1e-3, 5_000, 10, 0.0));
+        assert_eq!(o.regime, Regime::Undecided);
+        assert_eq!(o.time_constant_cycles, None);
+        // About 9210 - 5000 more cycles to bring the remainder below 1e-4.
+        let more = o.more_cycles_needed.unwrap() as f64;
+        assert!((more - 4210.0).abs() < 50.0, "{more}");
+    }
+
+    #[test]
+    fn steady_growth_is_never_settled() {
+        let mut t = Trajectory::new(1e-10);
+        for n in 0..=1000u64 {
+            let wear = [2e-4, 1e-4];
+            let y = 1e-4 * n as f64;
+            t.insert(Sample {
+                cycle: n,
+                height_a: 0.0,
+                height_b: 0.0,
+                height_difference: y,
+                load_fraction_a: 0.5,
+                slip_fraction: [1.0, 1.0],
+                wear_per_cycle: wear,
+            });
+        }
+        let o = outcome(&t);
+        assert_eq!((o.regime, o.more_cycles_needed), (Regime::Undecided, None));
+    }
+
+    #[test]
+    fn both_blocks_still_wearing_alike_is_steady_wear() {
+        let o = outcome(&approach(1e-3, 20_000, 10, 1e-3));
+        assert_eq!(o.regime, Regime::SteadyWear);
+    }
+
+    #[test]
+    fn a_change_below_the_model_resolution_has_no_time_constant() {
+        // Both wear 1e-3 per cycle for 1e5 cycles; resolution 1e-10 x 1e-3 x 1e5 = 1e-8 in dH.
+        let mut t = Trajectory::new(1e-10);
+        for (n, y) in [(0u64, 0.0), (50_000, 2e-9), (100_000, 3e-9)] {
+            t.insert(Sample {
+                cycle: n,
+                height_a: 0.0,
+                height_b: 0.0,
+                height_difference: y,
+                load_fraction_a: 0.5,
+                slip_fraction: [1.0, 1.0],
+                wear_per_cycle: [1e-3, 1e-3],
+            });
+        }
+        let o = outcome(&t);
+        assert_eq!(o.regime, Regime::SteadyWear);
+        assert_eq!(o.time_constant_cycles, None);
+    }
 }

@@ -1,9 +1,28 @@
 //! Per-cycle trajectories: what the iterating models record, decimated so that memory grows only
-//! with the logarithm of the cycle count, and what the comparator reads outcomes from.
+//! with the logarithm of the cycle count, and the outcomes read off them ([`outcome`]), the same
+//! way for every model.
 
 mod analysis;
 
-pub use analysis::{outcome, time_constant_threshold, SETTLE_HEIGHT_DIFFERENCE};
+pub use analysis::{
+    has_run_away, outcome, time_constant_threshold, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE,
+};
+
+use crate::outcome::{Check, ModelId, Outcome};
+
+/// One model's result on one scenario: what it concluded and, if it iterates cycles, the
+/// trajectory that was read from.
+#[derive(Debug, Clone)]
+pub struct ModelRun {
+    pub model: ModelId,
+    pub outcome: Outcome,
+    pub trajectory: Option<Trajectory>,
+    /// The model's checks of itself (the rapier rig's engine configuration), part of the verdict.
+    pub self_checks: Vec<Check>,
+    /// How long the run took [s], when it ran here (not on replay). Printed by `validate`, kept
+    /// out of reports and recordings so that identical runs record identically.
+    pub wall_time_s: Option<f64>,
+}
 
 /// The state after `cycle` cycles and the stroke that starts from it. Heights are dimensionless
 /// (H = kN h / FT, Eq. 9); per-cycle quantities belong to stroke `cycle + 1`.

@@ -1,7 +1,37 @@
 //! Scenario builders shared by the integration tests.
 #![allow(dead_code)] // each test binary uses its own subset
 
+use janus::execute::{execute, StopFlag};
+use janus::observe::Unobserved;
+use janus::outcome::ModelId;
 use janus::scenario::{Block, Rig, Scenario, Tolerances};
+use janus::trajectory::ModelRun;
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs one model on the scenario through the executor, unobserved; panics on a failure.
+pub fn run(model: ModelId, scenario: &Scenario) -> ModelRun {
+    execute(janus::cli::models::model(model).as_ref(), scenario, &mut Unobserved, &StopFlag::new())
+        .unwrap_or_else(|e| panic!("{model} failed: {e}"))
+}
+
+/// A shipped scenario or test fixture by its path from the repository root.
+pub fn scenario(relative_path: &str) -> janus::scenario::LoadedScenario {
+    janus::scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(relative_path)).unwrap()
+}
+
+/// Runs the janus binary from the repository root.
+pub fn janus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("janus runs")
+}
+
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
 
 /// Paper Table 1 rig with the given friction pair; Xs = 5e-4.
 pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {

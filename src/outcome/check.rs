@@ -1,0 +1,79 @@
+use super::Regime;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// One comparison of a checked value with its reference (the map, or a formula for self-checks).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// `<model>.<quantity>`, e.g. `closed-form.final_load_fraction_a`.
+    pub name: String,
+    pub pass: bool,
+    /// The reference value.
+    pub expected: CheckValue,
+    /// The checked model's value.
+    pub actual: CheckValue,
+    pub tolerance: ToleranceSpec,
+}
+
+/// A value a check compares.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum CheckValue {
+    Regime(Regime),
+    Number(f64),
+    Missing,
+}
+
+/// How close `actual` must come to `expected`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToleranceSpec {
+    Equal,
+    Absolute(f64),
+    /// Relative to `expected`.
+    Relative(f64),
+}
+
+impl ToleranceSpec {
+    /// Whether `actual` is within this tolerance of `expected`.
+    pub fn holds(self, expected: f64, actual: f64) -> bool {
+        match self {
+            ToleranceSpec::Equal => expected == actual,
+            ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
+            ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
+        }
+    }
+}
+
+impl Check {
+    /// A numeric check: passes when `actual` is within `tolerance` of `expected`.
+    pub fn number(name: String, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
+        Check {
+            name,
+            pass: tolerance.holds(expected, actual),
+            expected: CheckValue::Number(expected),
+            actual: CheckValue::Number(actual),
+            tolerance,
+        }
+    }
+}
+
+impl fmt::Display for CheckValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CheckValue::Regime(r) => write!(f, "{r}"),
+            CheckValue::Number(x) => write!(f, "{x:.6}"),
+            CheckValue::Missing => f.write_str("-"),
+        }
+    }
+}
+
+impl fmt::Display for ToleranceSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ToleranceSpec::Equal => f.write_str("equal"),
+            ToleranceSpec::Absolute(t) => write!(f, "±{t:e}"),
+            ToleranceSpec::Relative(t) => write!(f, "±{:.3} %", t * 100.0),
+        }
+    }
+}

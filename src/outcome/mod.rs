@@ -1,0 +1,163 @@
+//! The vocabulary every step shares: which model ran, what it concluded about the run, and how a
+//! check of it came out. It imports nothing of the crate (`tests/architecture.rs` keeps it so),
+//! so every step can use it without pulling in another step.
+
+mod check;
+mod model_id;
+
+pub use check::{Check, CheckValue, ToleranceSpec};
+pub use model_id::ModelId;
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Which terminal state a run reached (paper Sect. 2.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Regime {
+    /// Both blocks keep wearing at a fixed load split.
+    SteadyWear,
+    /// Wear has stopped: one block sticks under the load, the other carries none.
+    ZeroWear,
+    /// The run had not settled when it ended; it names no terminal state.
+    Undecided,
+}
+
+impl fmt::Display for Regime {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Regime::SteadyWear => "steady_wear",
+            Regime::ZeroWear => "zero_wear",
+            Regime::Undecided => "undecided",
+        })
+    }
+}
+
+/// Whether a steady-wear fixed point attracts (a small height difference dies out) or repels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stability {
+    Stable,
+    Unstable,
+}
+
+impl Stability {
+    /// From g, the growth of a small height-difference perturbation per cycle (the map's
+    /// derivative at the fixed point minus one): the perturbation is multiplied by 1 + g each
+    /// cycle, so the fixed point attracts only for -2 < g <= 0 (below -2 it overshoots further
+    /// each cycle).
+    pub fn of_growth_rate(growth_rate_per_cycle: f64) -> Stability {
+        if !(-2.0..=0.0).contains(&growth_rate_per_cycle) {
+            Stability::Unstable
+        } else {
+            Stability::Stable
+        }
+    }
+}
+
+impl fmt::Display for Stability {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Stability::Stable => "stable",
+            Stability::Unstable => "unstable",
+        })
+    }
+}
+
+/// How a run ended: it ran all its cycles, or the user stopped it (not a failure: its samples up
+/// to then are kept and reported).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    #[default]
+    Completed,
+    /// Stopped by the user (Ctrl-C) before its last cycle.
+    Interrupted,
+}
+
+impl Termination {
+    pub fn is_completed(&self) -> bool {
+        *self == Termination::Completed
+    }
+}
+
+/// What a model says about one scenario. Heights are dimensionless (Eq. 9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    pub regime: Regime,
+    /// H_a - H_b at the end of the run (or as n -> infinity for a closed form without n).
+    pub final_height_difference: Option<f64>,
+    /// FN_a / FT at the end of the run.
+    pub final_load_fraction_a: Option<f64>,
+    /// First cycle count at which |dH - dH(0)| reaches (1 - 1/e) of its final value; `None` when
+    /// dH did not change by more than the model resolves.
+    pub time_constant_cycles: Option<f64>,
+    /// First cycle at which one block carries at least 90 % of the load (max(FN_a, FN_b)/FT >=
+    /// 0.9); `None` if that never happened (or for a model without a trajectory).
+    #[serde(default)]
+    pub runaway_cycles: Option<u64>,
+    /// Cycles the values refer to; `None` for an n -> infinity closed form.
+    pub cycles: Option<u64>,
+    /// For steady wear: whether the fixed point the run sits on attracts or repels.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stability: Option<Stability>,
+    /// For steady wear: growth of a small height-difference perturbation per cycle at the fixed
+    /// point, from the map's derivative there (d(dH_{n+1})/d(dH_n) - 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub growth_rate_per_cycle: Option<f64>,
+    /// For an undecided run: estimated further cycles to settle, when the approach to the terminal
+    /// state is already geometric; `None` when no estimate can be made yet.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub more_cycles_needed: Option<u64>,
+    /// What a simulated run cost and how far cycle jumping may have taken it off course.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub statistics: Option<RunStatistics>,
+    #[serde(default, skip_serializing_if = "Termination::is_completed")]
+    pub termination: Termination,
+}
+
+impl Outcome {
+    /// An outcome with only the terminal state known; the optional parts empty.
+    pub fn new(regime: Regime) -> Outcome {
+        Outcome {
+            regime,
+            final_height_difference: None,
+            final_load_fraction_a: None,
+            time_constant_cycles: None,
+            runaway_cycles: None,
+            cycles: None,
+            stability: None,
+            growth_rate_per_cycle: None,
+            more_cycles_needed: None,
+            statistics: None,
+            termination: Termination::Completed,
+        }
+    }
+
+    /// Records the stability of the steady-wear fixed point; ignored for other regimes.
+    pub fn set_fixed_point_growth_rate(&mut self, growth_rate_per_cycle: Option<f64>) {
+        if self.regime != Regime::SteadyWear {
+            return;
+        }
+        self.growth_rate_per_cycle = growth_rate_per_cycle;
+        self.stability = growth_rate_per_cycle.map(Stability::of_growth_rate);
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RunStatistics {
+    pub strokes_simulated: u64,
+    pub physics_steps: u64,
+    /// Sum of the cycle-jumping local error estimates, in dH.
+    pub estimated_jump_error: f64,
+}
+
+/// A model run that could not finish because its simulation blew up. It is reported, never
+/// classified. (A run the user stopped is not a failure: see [`Termination`].)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[error("{model} failed at cycle {cycle}: {reason}")]
+pub struct ModelFailure {
+    pub model: ModelId,
+    pub cycle: u64,
+    pub reason: String,
+}

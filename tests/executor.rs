@@ -1,0 +1,81 @@
+//! The executor: a stop request ends a run at its next sample as `interrupted` (not a failure),
+//! keeping what was sampled; later models do not start; every model gets the same observer calls.
+
+mod common;
+
+use janus::cli::models::model;
+use janus::execute::{execute, run_models, StopFlag};
+use janus::observe::Observe;
+use janus::outcome::{ModelId, Termination};
+use janus::scenario::Scenario;
+use janus::trajectory::{ModelRun, Sample};
+
+/// Requests a stop once it has seen `after` samples, and counts the calls it gets.
+struct StopAfter {
+    stop: StopFlag,
+    after: usize,
+    samples: usize,
+    last_cycle: u64,
+    inits: usize,
+    finishes: usize,
+}
+
+impl Observe for StopAfter {
+    fn init(&mut self, _: ModelId, _: &Scenario) {
+        self.inits += 1;
+    }
+    fn sample(&mut self, _: ModelId, sample: &Sample) {
+        self.samples += 1;
+        self.last_cycle = sample.cycle;
+        if self.samples == self.after {
+            self.stop.request();
+        }
+    }
+    fn finish(&mut self, _: &ModelRun) {
+        self.finishes += 1;
+    }
+}
+
+#[test]
+fn a_stop_request_ends_the_run_at_the_next_sample_and_keeps_the_samples() {
+    let s = common::table1(0.90, 0.95, 100_000);
+    let stop = StopFlag::new();
+    let mut observer =
+        StopAfter { stop: stop.clone(), after: 150, samples: 0, last_cycle: 0, inits: 0, finishes: 0 };
+    let run = execute(model(ModelId::Map).as_ref(), &s, &mut observer, &stop).unwrap();
+    assert_eq!(run.outcome.termination, Termination::Interrupted);
+    assert_eq!(observer.samples, 150, "no sample after the stop");
+    // The run ends at the 150th sample (the map may add refining samples before it).
+    let trajectory = run.trajectory.unwrap();
+    assert_eq!(trajectory.last().unwrap().cycle, observer.last_cycle);
+    assert_eq!(run.outcome.cycles, Some(observer.last_cycle));
+    assert!(observer.last_cycle < 100_000);
+    assert_eq!((observer.inits, observer.finishes), (1, 1));
+}
+
+#[test]
+fn after_a_stop_no_further_model_starts_and_the_scenario_counts_as_stopped() {
+    let s = common::table1(0.90, 0.95, 100_000);
+    let stop = StopFlag::new();
+    let mut observer =
+        StopAfter { stop: stop.clone(), after: 10, samples: 0, last_cycle: 0, inits: 0, finishes: 0 };
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let runs = run_models(&s, &models, &mut observer, &stop);
+    assert!(runs.stopped);
+    assert_eq!(runs.runs.len(), 1, "the closed form did not start");
+    assert_eq!(observer.inits, 1);
+}
+
+#[test]
+fn an_unstopped_run_completes_with_its_last_sample_at_the_final_cycle() {
+    let s = common::table1(0.90, 0.95, 100_000);
+    let stop = StopFlag::new();
+    let mut observer =
+        StopAfter { stop: stop.clone(), after: usize::MAX, samples: 0, last_cycle: 0, inits: 0, finishes: 0 };
+    let runs = run_models(&s, &[model(ModelId::Map), model(ModelId::ClosedForm)], &mut observer, &stop);
+    assert!(!runs.stopped);
+    assert_eq!(runs.runs.len(), 2);
+    assert_eq!(runs.runs[0].outcome.termination, Termination::Completed);
+    assert_eq!(runs.runs[0].outcome.cycles, Some(100_000));
+    assert_eq!((observer.inits, observer.finishes), (2, 2), "closed forms are observed too");
+}
