@@ -14,4 +14,5 @@ pub mod rapier_model;
 pub mod record;
 pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod trajectory;

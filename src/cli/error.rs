@@ -1,6 +1,8 @@
 use super::exit;
 use crate::record::ReplayError;
 use crate::scenario::ScenarioError;
+use crate::study::merge::MergeError;
+use crate::study::SweepError;
 
 /// Why a command could not start. Every variant means exit status 2: nothing was run and nothing
 /// was written. (Failures after the models ran are not errors of the command: they set status 4
@@ -11,6 +13,10 @@ pub enum CliError {
     Scenarios(Vec<ScenarioError>),
     #[error(transparent)]
     Replay(#[from] ReplayError),
+    #[error("{0}\nnothing was run.")]
+    Sweep(#[from] SweepError),
+    #[error("{0}\nnothing was written.")]
+    Merge(#[from] MergeError),
     #[error("{0}")]
     Usage(String),
 }

@@ -7,6 +7,7 @@ pub mod exit;
 pub mod models;
 mod output;
 mod replay;
+mod sweep;
 mod validate;
 
 pub use error::CliError;
@@ -15,6 +16,7 @@ use crate::compare::{ScenarioResult, Verdict};
 use crate::execute::StopFlag;
 use crate::outcome::ModelId;
 use crate::report::{self, json::Json, table::Table, Export};
+use crate::study::Shard;
 use clap::{Parser, Subcommand};
 use output::Stdout;
 use std::path::{Path, PathBuf};
@@ -48,6 +50,38 @@ pub enum Command {
         #[arg(long, value_name = "FILE.rrd")]
         rrd: Option<PathBuf>,
     },
+    /// Run a sweep: every member of a grid or of random samples through the same models and
+    /// checks as `validate`, in parallel. Exit status as `validate`.
+    Sweep {
+        /// The sweep file (RON): a base scenario and `grid` or `samples` (README "Sweeps").
+        sweep: PathBuf,
+        /// Models to run per member, comma-separated; the map must be among them.
+        #[arg(long, value_delimiter = ',', default_values_t = [ModelId::Map, ModelId::ClosedForm])]
+        models: Vec<ModelId>,
+        /// Members run at once [default: the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only the members with index = K-1 (mod N); merge the shard reports with `janus merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<Shard>,
+        /// Write the members' results as JSON (one member per line; replaced atomically).
+        #[arg(long, value_name = "FILE.json")]
+        report: Option<PathBuf>,
+        /// Write one CSV row per member (replaced atomically).
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<PathBuf>,
+    },
+    /// Combine the shard reports of one sweep run into the report of the unsharded run (byte for
+    /// byte); refuses reports of different runs and missing or duplicate members (exit 2).
+    Merge {
+        /// Shard reports written by `janus sweep --shard K/N --report`.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+        #[arg(long, value_name = "FILE.json")]
+        report: PathBuf,
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<PathBuf>,
+    },
     /// Re-check recordings without re-simulating: rebuild every model's outcome from the
     /// recorded series, re-run the checks, print the same table with the same exit status.
     Replay {
@@ -65,6 +99,17 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Validate { scenarios, models, report, rrd } => {
             validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref())
+        }
+        Command::Sweep { sweep: file, models, jobs, shard, report, csv } => sweep::run_sweep(
+            &file,
+            &models,
+            jobs,
+            shard.unwrap_or(Shard::WHOLE),
+            sweep::Outputs { report: report.as_deref(), csv: csv.as_deref() },
+            &stop_on_ctrl_c(),
+        ),
+        Command::Merge { reports, report, csv } => {
+            sweep::run_merge(&reports, sweep::Outputs { report: Some(&report), csv: csv.as_deref() })
         }
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
     };

@@ -46,6 +46,24 @@ impl ToleranceSpec {
 }
 
 impl Check {
+    /// How much of its tolerance the check used: |actual - expected| over what the tolerance
+    /// allows (above 1: failed). For `Equal`, 0 if equal and infinity otherwise; `None` when a
+    /// value is not a number.
+    pub fn tolerance_used(&self) -> Option<f64> {
+        if self.tolerance == ToleranceSpec::Equal {
+            return Some(if self.pass { 0.0 } else { f64::INFINITY });
+        }
+        let (CheckValue::Number(expected), CheckValue::Number(actual)) = (self.expected, self.actual) else {
+            return None;
+        };
+        let allowed = match self.tolerance {
+            ToleranceSpec::Absolute(t) => t,
+            ToleranceSpec::Relative(t) => t * expected.abs(),
+            ToleranceSpec::Equal => unreachable!("handled above"),
+        };
+        Some((actual - expected).abs() / allowed)
+    }
+
     /// A numeric check: passes when `actual` is within `tolerance` of `expected`.
     pub fn number(name: String, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
         Check {

@@ -1,0 +1,171 @@
+//! `janus sweep` and `janus merge`: members in the documented order, shards that merge into the
+//! unsharded report byte for byte, refusals that name what is wrong and write nothing.
+
+mod common;
+
+use common::{janus, text};
+use janus::study::Sweep;
+use std::path::{Path, PathBuf};
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn sweep(dir: &Path, name: &str, extra: &[&str]) -> (i32, PathBuf, PathBuf) {
+    let (report, csv) = (dir.join(format!("{name}.json")), dir.join(format!("{name}.csv")));
+    let mut args = vec!["sweep", "tests/fixtures/small_sweep.ron", "--report", report.to_str().unwrap()];
+    args.extend(["--csv", csv.to_str().unwrap()]);
+    args.extend(extra);
+    let out = janus(&args);
+    (out.status.code().unwrap(), report, csv)
+}
+
+#[test]
+fn the_grid_is_the_product_of_its_axes_with_the_first_varying_slowest() {
+    let s = janus::study::load(Path::new("tests/fixtures/small_sweep.ron")).unwrap();
+    assert_eq!(s.members.len(), 12);
+    let at = |i: usize| (s.members[i].scenario.b.friction, s.members[i].scenario.a.friction);
+    assert_eq!(at(0).0, 0.30);
+    assert!((at(0).1 - 0.28).abs() < 1e-12, "friction_difference sets a = b - dmu: {:?}", at(0));
+    assert_eq!(at(1).0, 0.30);
+    assert!((at(3).0 - 0.45).abs() < 1e-12, "Range(0.3, 0.75, 4) steps by 0.15: {:?}", at(3));
+    assert_eq!(at(11).0, 0.75, "both ends exactly");
+    assert_eq!(s.members[5].scenario.name, "small-5");
+    let regime_map = janus::study::load(Path::new("scenarios/regime_map.ron")).unwrap();
+    assert_eq!(regime_map.members.len(), 243);
+}
+
+#[test]
+fn three_shards_merge_into_exactly_the_unsharded_report_and_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let (status, whole, whole_csv) = sweep(dir.path(), "whole", &[]);
+    assert_eq!(status, 0, "{}", String::from_utf8_lossy(&read(&whole)));
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let (status, report, _) = sweep(dir.path(), &format!("shard{k}"), &["--shard", &format!("{k}/3")]);
+        assert_eq!(status, 0);
+        assert!(text(&read(&report)).contains(&format!("\"shard\": \"{k}/3\"")));
+        shards.push(report.to_str().unwrap().to_string());
+    }
+    let (merged, merged_csv) = (dir.path().join("merged.json"), dir.path().join("merged.csv"));
+    // Shards in any order.
+    let out = janus(&[
+        "merge",
+        &shards[2],
+        &shards[0],
+        &shards[1],
+        "--report",
+        merged.to_str().unwrap(),
+        "--csv",
+        merged_csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(read(&merged), read(&whole), "merged report differs from the unsharded one");
+    assert_eq!(read(&merged_csv), read(&whole_csv), "merged CSV differs from the unsharded one");
+}
+
+#[test]
+fn merge_refuses_missing_duplicate_and_foreign_reports_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = |k: usize, n: usize| {
+        let (status, report, _) = sweep(dir.path(), &format!("s{k}of{n}"), &["--shard", &format!("{k}/{n}")]);
+        assert_eq!(status, 0);
+        report.to_str().unwrap().to_string()
+    };
+    let (one, two) = (shard(1, 2), shard(2, 2));
+    let merged = dir.path().join("merged.json");
+    let merge = |reports: &[&str]| {
+        let mut args = vec!["merge"];
+        args.extend(reports);
+        args.extend(["--report", merged.to_str().unwrap()]);
+        janus(&args)
+    };
+    let missing = merge(&[&one]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(text(&missing.stderr).contains("6 of 12 members are missing"), "{}", text(&missing.stderr));
+    let duplicate = merge(&[&one, &two, &one]);
+    assert_eq!(duplicate.status.code(), Some(2));
+    assert!(text(&duplicate.stderr).contains("appears in both"), "{}", text(&duplicate.stderr));
+    // Another run: different models, so a different fingerprint.
+    let other = dir.path().join("other.json");
+    let out = janus(&[
+        "sweep",
+        "tests/fixtures/small_sweep.ron",
+        "--models",
+        "map",
+        "--report",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "the map alone is refused before anything runs");
+    let out = janus(&[
+        "sweep",
+        "tests/fixtures/small_samples.ron",
+        "--shard",
+        "1/2",
+        "--report",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let foreign = merge(&[&one, other.to_str().unwrap()]);
+    assert_eq!(foreign.status.code(), Some(2));
+    assert!(text(&foreign.stderr).contains("different sweep runs"), "{}", text(&foreign.stderr));
+    assert!(!merged.exists(), "a refused merge writes nothing");
+}
+
+#[test]
+fn a_bad_parameter_path_or_member_is_refused_naming_file_line_path_and_member() {
+    let base = std::fs::read_to_string("tests/fixtures/small_sweep.ron").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("r.json");
+    let cases = [
+        (base.replace("\"b.friction\"", "\"b.fricton\""), "\"b.fricton\" is not a parameter path"),
+        (
+            base.replace("List([0.02, 0.05, 0.10])", "List([])"),
+            "axis friction_difference: the axis has no values",
+        ),
+        (
+            base.replace("List([0.02, 0.05, 0.10])", "List([0.02, 1.5])"),
+            "member 1 (b.friction = 0.3, friction_difference = 1.5)",
+        ),
+    ];
+    for (text_of_file, expected) in cases {
+        let file = dir.path().join("bad.ron");
+        std::fs::write(&file, &text_of_file).unwrap();
+        let out = janus(&["sweep", file.to_str().unwrap(), "--report", report.to_str().unwrap()]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(expected), "{expected:?} not in: {stderr}");
+        assert!(stderr.contains("bad.ron"), "{stderr}");
+        assert!(!report.exists() && out.stdout.is_empty(), "nothing may run or be written");
+    }
+    // The line is the axis's own line.
+    let file = dir.path().join("bad.ron");
+    std::fs::write(&file, base.replace("\"b.friction\"", "\"b.fricton\"")).unwrap();
+    let out = janus(&["sweep", file.to_str().unwrap()]);
+    assert!(text(&out.stderr).contains("bad.ron:15:"), "{}", text(&out.stderr));
+}
+
+#[test]
+fn samples_are_reproducible_by_seed_and_independent_of_the_number_of_jobs() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, file: &Path, jobs: &str| {
+        let report = dir.path().join(name);
+        let out =
+            janus(&["sweep", file.to_str().unwrap(), "--jobs", jobs, "--report", report.to_str().unwrap()]);
+        assert!(matches!(out.status.code(), Some(0 | 1)), "{}", text(&out.stderr));
+        read(&report)
+    };
+    let seed_1 = Path::new("tests/fixtures/small_samples.ron").to_path_buf();
+    let seed_2 = dir.path().join("seed2.ron");
+    std::fs::write(&seed_2, std::fs::read_to_string(&seed_1).unwrap().replace("seed: 1", "seed: 2")).unwrap();
+    let (a, b) = (run("a.json", &seed_1, "2"), run("b.json", &seed_1, "1"));
+    assert_eq!(a, b, "same seed, different --jobs: the same bytes");
+    assert_ne!(a, run("c.json", &seed_2, "2"), "another seed gives other members");
+    let parsed = Sweep::from_ron(&std::fs::read_to_string(&seed_1).unwrap(), "s").unwrap();
+    let frictions: Vec<f64> = parsed.members.iter().map(|m| m.scenario.a.friction).collect();
+    let mean = frictions.iter().sum::<f64>() / frictions.len() as f64;
+    assert!(
+        (mean - 0.95).abs() < 3.0 * 0.00475 / (20f64).sqrt() * 2.0,
+        "Normal(0.95, 0.00475) draws: mean {mean}"
+    );
+}
