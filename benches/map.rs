@@ -4,6 +4,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use janus::analytic::dimensional;
 use janus::analytic::dimensionless::{DimensionlessMap, Quadratic};
+use janus::analytic::lanes;
 use janus::scenario::{Scenario, Side};
 use std::hint::black_box;
 
@@ -80,9 +81,37 @@ fn map(c: &mut Criterion) {
     group.finish();
 }
 
+/// Fig. 4's seven members (mu_b = 0.95, dmu = 0.05, K over six decades), 1e6 cycles each: one
+/// chain after another against interleaved lanes on one thread, per chain-cycle.
+fn lanes(c: &mut Criterion) {
+    let maps: Vec<DimensionlessMap> = (0..7)
+        .map(|k| {
+            let mut s = Scenario::table1();
+            s.rig.wear_rate_mm3_per_n_mm = 10f64.powi(-3 - k);
+            DimensionlessMap::new(&s.params())
+        })
+        .collect();
+    let mut group = c.benchmark_group("fig4_7_members_1e6_cycles");
+    group.throughput(Throughput::Elements(7 * CYCLES));
+    group.bench_function("single_chains", |b| {
+        b.iter(|| {
+            maps.iter()
+                .map(|map| {
+                    let mut state = map.start();
+                    map.run_to(&mut state, CYCLES);
+                    state.height_difference
+                })
+                .sum::<f64>()
+        })
+    });
+    group
+        .bench_function("lanes_one_thread", |b| b.iter(|| lanes::run_all(black_box(&maps), CYCLES, 1).len()));
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = map
+    targets = map, lanes
 }
 criterion_main!(benches);

@@ -8,6 +8,7 @@ pub mod analytic;
 pub mod cli;
 pub mod compare;
 pub mod execute;
+pub mod figures;
 pub mod observe;
 pub mod outcome;
 pub mod rapier_model;

@@ -175,6 +175,107 @@ impl DimensionlessMap {
         done
     }
 
+    /// Runs `N` independent maps together for up to `cycles` cycles each, interleaved in one loop
+    /// so that their dependency chains overlap (one chain alone waits on its floating-point
+    /// latency). Each lane does exactly what [`advance`](Self::advance) does, in the same order of
+    /// operations, so its state is bit-identical; a lane whose clamp changes stops there (it is
+    /// moved to its new piece) while the others go on. Lanes with `active[i] == false` stay put.
+    /// Returns the cycles each lane ran.
+    pub fn advance_lanes<const N: usize>(
+        maps: [&DimensionlessMap; N],
+        states: &mut [MapState; N],
+        active: [bool; N],
+        cycles: u64,
+    ) -> [u64; N] {
+        Self::advance_lanes_portable(maps, states, active, cycles)
+    }
+
+    #[inline(always)]
+    fn advance_lanes_portable<const N: usize>(
+        maps: [&DimensionlessMap; N],
+        states: &mut [MapState; N],
+        active: [bool; N],
+        cycles: u64,
+    ) -> [u64; N] {
+        let pieces: [Piece; N] = std::array::from_fn(|i| maps[i].pieces[states[i].piece]);
+        let mut y: [f64; N] = std::array::from_fn(|i| states[i].height_difference);
+        let mut height_a: [f64; N] = std::array::from_fn(|i| states[i].heights[0]);
+        let mut height_b: [f64; N] = std::array::from_fn(|i| states[i].heights[1]);
+        let mut done = [0u64; N];
+        // Fast path: blocks of cycles stepped unconditionally, each lane's piece bounds checked
+        // beside its chain. A block is kept only if every active lane stayed in its piece
+        // throughout (then it is exactly what the careful loop below would have done);
+        // otherwise it is undone and the careful loop takes over. The coefficients are laid out
+        // lane by lane (one array per coefficient) so the lanes can share vector registers.
+        const BLOCK: u64 = 64;
+        let lane = |f: fn(&Piece) -> f64| -> [f64; N] { std::array::from_fn(|i| f(&pieces[i])) };
+        let (lo, hi) = (lane(|p| p.y_lo), lane(|p| p.y_hi));
+        let (a0, a1, a2) = (lane(|p| p.wear_a.c0), lane(|p| p.wear_a.c1), lane(|p| p.wear_a.c2));
+        let (b0, b1, b2) = (lane(|p| p.wear_b.c0), lane(|p| p.wear_b.c1), lane(|p| p.wear_b.c2));
+        let (i0, i1, i2) = (lane(|p| p.increment.c0), lane(|p| p.increment.c1), lane(|p| p.increment.c2));
+        let mut remaining = cycles;
+        while remaining >= BLOCK {
+            let saved = (y, height_a, height_b);
+            let mut inside = [true; N];
+            for _ in 0..BLOCK {
+                for i in 0..N {
+                    let (x, xx) = (y[i], y[i] * y[i]);
+                    inside[i] &= (x >= lo[i]) & (x < hi[i]);
+                    // Quadratic::eval's order of operations: (c0 + c1 x) + c2 (x x).
+                    height_a[i] += (a0[i] + a1[i] * x) + a2[i] * xx;
+                    height_b[i] += (b0[i] + b1[i] * x) + b2[i] * xx;
+                    y[i] = x + ((i0[i] + i1[i] * x) + i2[i] * xx);
+                }
+            }
+            if (0..N).all(|i| inside[i] || !active[i]) {
+                for i in 0..N {
+                    if active[i] {
+                        done[i] += BLOCK;
+                    } else {
+                        (y[i], height_a[i], height_b[i]) = (saved.0[i], saved.1[i], saved.2[i]);
+                    }
+                }
+                remaining -= BLOCK;
+            } else {
+                (y, height_a, height_b) = saved;
+                break;
+            }
+        }
+        // Careful loop: a lane stops at the first cycle it starts outside its piece.
+        let mut running = active;
+        for _ in 0..remaining {
+            let mut any = false;
+            for i in 0..N {
+                let p = &pieces[i];
+                let inside = running[i] && y[i] >= p.y_lo && y[i] < p.y_hi;
+                let (a, b, next) = (
+                    height_a[i] + p.wear_a.eval(y[i]),
+                    height_b[i] + p.wear_b.eval(y[i]),
+                    y[i] + p.increment.eval(y[i]),
+                );
+                if inside {
+                    (height_a[i], height_b[i], y[i]) = (a, b, next);
+                    done[i] += 1;
+                }
+                running[i] = inside;
+                any |= inside;
+            }
+            if !any {
+                break;
+            }
+        }
+        for i in 0..N {
+            let state = &mut states[i];
+            state.cycle += done[i];
+            state.height_difference = y[i];
+            state.heights = [height_a[i], height_b[i]];
+            if active[i] && done[i] < cycles {
+                state.piece = maps[i].locate(y[i]);
+            }
+        }
+        done
+    }
+
     /// Runs until `state` reaches `cycle` (through any clamp changes).
     pub fn run_to(&self, state: &mut MapState, cycle: u64) {
         while state.cycle < cycle {

@@ -11,5 +11,6 @@ pub mod closed_form;
 pub mod constrained;
 pub mod dimensional;
 pub mod dimensionless;
+pub mod lanes;
 pub mod map_model;
 pub mod terminal;

@@ -82,6 +82,16 @@ pub enum Command {
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
     },
+    /// Make the paper's Figs. 3, 4 and 5, the regime map and the variability histograms: SVG and
+    /// PNG, with each figure's data as CSV beside it.
+    Figures {
+        /// Where to write them (created if missing).
+        #[arg(long, default_value = "figures")]
+        out: PathBuf,
+        /// Threads [default: the number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Re-check recordings without re-simulating: rebuild every model's outcome from the
     /// recorded series, re-run the checks, print the same table with the same exit status.
     Replay {
@@ -111,6 +121,7 @@ pub fn main() -> ExitCode {
         Command::Merge { reports, report, csv } => {
             sweep::run_merge(&reports, sweep::Outputs { report: Some(&report), csv: csv.as_deref() })
         }
+        Command::Figures { out, jobs } => figures(&out, jobs),
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
     };
     match result {
@@ -219,4 +230,36 @@ fn stop_on_ctrl_c() -> StopFlag {
     // one then keeps stopping runs through its own flag, so nothing is lost by going on.
     let _ = ctrlc::set_handler(move || handle.request());
     stop
+}
+
+/// `janus figures`: every figure, with a progress line per figure on a terminal.
+fn figures(out: &Path, jobs: Option<usize>) -> Result<u8, CliError> {
+    let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let bar = indicatif::ProgressBar::with_draw_target(Some(5), indicatif::ProgressDrawTarget::stderr());
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("figures [{bar:20}] {pos}/{len} {msg} ({elapsed})")
+            .expect("the template is valid")
+            .progress_chars("=> "),
+    );
+    let models = models::selection(&[ModelId::Map, ModelId::ClosedForm])?;
+    let made = crate::figures::make_all(out, threads, &models, |name| {
+        bar.set_message(name.to_string());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let mut stdout = Stdout::default();
+    match made {
+        Ok(made) => {
+            for file in &made.files {
+                stdout.print(&format!("{}\n", file.display()));
+            }
+            let timings: Vec<String> = made.timings.iter().map(|(f, s)| format!("{f} {s:.1} s")).collect();
+            stdout.print(&format!("wall time: {}\n", timings.join(", ")));
+            Ok(exit::AGREE)
+        }
+        Err(e) => {
+            eprintln!("janus: {e} (figures written so far are complete; fix the cause and run again)");
+            Ok(exit::WRITE_FAILED)
+        }
+    }
 }

@@ -1,0 +1,408 @@
+//! `janus figures`: the paper's Figs. 3, 4 and 5, the regime map and the variability study, each
+//! as SVG and PNG with its data as CSV beside it. Every number comes from the models and studies
+//! of this crate (the map, the closed forms, sweeps); nothing is drawn that was not computed.
+
+mod chart;
+
+use crate::analytic::constrained;
+use crate::analytic::dimensionless::{DimensionlessMap, MapState};
+use crate::analytic::lanes;
+use crate::execute::{execute, Model, StopFlag};
+use crate::observe::Unobserved;
+use crate::scenario::Scenario;
+use crate::study::{self, report, run, Shard};
+use chart::{Axis, Cell, Panel, Series, PALETTE};
+use plotters::style::RGBColor;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What a figure run produced and how long each part took.
+pub struct Made {
+    pub files: Vec<PathBuf>,
+    /// (what, seconds).
+    pub timings: Vec<(String, f64)>,
+}
+
+/// The figures by name, in the order `make_all` makes them.
+pub const NAMES: [&str; 5] = ["fig3", "fig4", "fig5", "regime_map", "variability"];
+
+type Maker = fn(&Path, usize, &[Box<dyn Model>]) -> Result<Vec<String>, String>;
+
+fn maker(name: &str) -> Option<Maker> {
+    Some(match name {
+        "fig3" => fig3,
+        "fig4" => fig4,
+        "fig5" => fig5,
+        "regime_map" => regime_map,
+        "variability" => variability,
+        _ => return None,
+    })
+}
+
+/// Makes one figure (see [`NAMES`]) in `dir` and returns the files it wrote.
+pub fn make(
+    name: &str,
+    dir: &Path,
+    threads: usize,
+    models: &[Box<dyn Model>],
+) -> Result<Vec<PathBuf>, String> {
+    let make = maker(name)
+        .ok_or_else(|| format!("no figure named {name:?}; the figures are {}", NAMES.join(", ")))?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    Ok(make(dir, threads, models)?.into_iter().map(|f| dir.join(f)).collect())
+}
+
+/// Makes every figure in `dir`. `progress` is told each figure's name as it starts; `models`
+/// are the map and closed forms the studies run (from the command line's registry).
+pub fn make_all(
+    dir: &Path,
+    threads: usize,
+    models: &[Box<dyn Model>],
+    mut progress: impl FnMut(&str),
+) -> Result<Made, String> {
+    let mut made = Made { files: Vec::new(), timings: Vec::new() };
+    for name in NAMES {
+        progress(name);
+        let started = Instant::now();
+        made.files.extend(make(name, dir, threads, models)?);
+        made.timings.push((name.to_string(), started.elapsed().as_secs_f64()));
+    }
+    Ok(made)
+}
+
+fn write(dir: &Path, name: &str, text: String) -> Result<String, String> {
+    crate::report::write_atomically(&dir.join(name), |out| out.write_all(text.as_bytes()))
+        .map_err(|e| format!("{}: cannot write: {e}", dir.join(name).display()))?;
+    Ok(name.to_string())
+}
+
+fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<Vec<String>, String> {
+    chart::save(panels, dir, stem)?;
+    Ok(vec![format!("{stem}.svg"), format!("{stem}.png")])
+}
+
+/// The Table 1 rig with a friction pair and a wear rate.
+fn table1(mu_b: f64, dmu: f64, wear_rate: f64) -> Scenario {
+    let mut s = Scenario::table1();
+    (s.a.friction, s.b.friction) = (mu_b - dmu, mu_b);
+    s.rig.wear_rate_mm3_per_n_mm = wear_rate;
+    s
+}
+
+const BILLION: u64 = 1_000_000_000;
+
+/// Fig. 3: H_a, H_b and the load split on the Table 1 rig (Xs = 5e-4) for mu_b below, at and
+/// above 1/2, a billion exact cycles each.
+fn fig3(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+    let cases = [(0.40, 0.05), (0.50, 0.05), (0.60, 0.05)];
+    let maps: Vec<DimensionlessMap> =
+        cases.iter().map(|&(mu_b, dmu)| DimensionlessMap::new(&table1(mu_b, dmu, 1e-5).params())).collect();
+    let runs = lanes::run_all(&maps, BILLION, threads);
+    let mut csv = String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
+    let cycles = Axis { label: "cycles", range: (1.0, 1e9), log: true };
+    let mut heights = Panel::new(
+        "Fig. 3a: H_a (solid) and H_b",
+        cycles,
+        Axis { label: "H = kN h / FT", range: (1e-4, 1e6), log: true },
+    );
+    let mut loads = Panel::new(
+        "Fig. 3b: FN_a/FT (line) and FN_b/FT",
+        cycles,
+        Axis { label: "load fraction", range: (0.0, 1.0), log: false },
+    );
+    loads.legend = chart::SeriesLabelPosition::MiddleLeft;
+    for (k, ((mu_b, dmu), states)) in cases.iter().zip(&runs).enumerate() {
+        let load = |s: &MapState| maps[k].load_fraction_a(s.height_difference);
+        for s in states {
+            csv += &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.heights[0], s.heights[1], load(s));
+        }
+        let color = PALETTE[k];
+        let series = |label: String, f: &dyn Fn(&MapState) -> f64, markers| Series {
+            label,
+            points: states.iter().map(|s| (s.cycle as f64, f(s))).collect(),
+            color,
+            markers,
+        };
+        heights.series.push(series(format!("mu_b = {mu_b}: H_a"), &|s| s.heights[0], false));
+        heights.series.push(series(String::new(), &|s| s.heights[1], true));
+        loads.series.push(series(format!("mu_b = {mu_b}: FN_a/FT"), &load, false));
+        loads.series.push(series(String::new(), &|s| 1.0 - load(s), true));
+    }
+    let mut files = save(&[heights, loads], dir, "fig3")?;
+    files.push(write(dir, "fig3.csv", csv)?);
+    Ok(files)
+}
+
+/// Fig. 4: mu_b = 0.95, dmu = 0.05, K from 1e-3 to 1e-9 mm^3/(N mm), a billion exact cycles each.
+fn fig4(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+    let rates: Vec<f64> = (3..=9).map(|k| 10f64.powi(-k)).collect();
+    let maps: Vec<DimensionlessMap> =
+        rates.iter().map(|&k| DimensionlessMap::new(&table1(0.95, 0.05, k).params())).collect();
+    let runs = lanes::run_all(&maps, BILLION, threads);
+    let mut csv = String::from("wear_rate,cycle,height_a,height_b\n");
+    let mut panel = Panel::new(
+        "Fig. 4: H_a (line) and H_b (markers), K = 1e-3 .. 1e-9",
+        Axis { label: "cycles", range: (1.0, 1e9), log: true },
+        Axis { label: "H = kN h / FT", range: (1e-9, 10.0), log: true },
+    );
+    for (k, (rate, states)) in rates.iter().zip(&runs).enumerate() {
+        for s in states {
+            csv += &format!("{rate:e},{},{},{}\n", s.cycle, s.heights[0], s.heights[1]);
+        }
+        let points = |h: usize| states.iter().map(|s| (s.cycle as f64, s.heights[h])).collect();
+        let color = PALETTE[k % PALETTE.len()];
+        panel.series.push(Series {
+            label: format!("K = {rate:e}"),
+            points: points(0),
+            color,
+            markers: false,
+        });
+        panel.series.push(Series { label: String::new(), points: points(1), color, markers: true });
+    }
+    panel.legend = chart::SeriesLabelPosition::LowerRight;
+    let mut files = save(&[panel], dir, "fig4")?;
+    files.push(write(dir, "fig4.csv", csv)?);
+    Ok(files)
+}
+
+/// Fig. 5: block b constrained (Sect. 2.4): (a) block a's wear per cycle and (b) H_a, map and
+/// Eq. 23; (c) Ns against So* for three Xs, Eq. 24 as curves and the map as points.
+fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+    let map_model = models.first().expect("the map is the first model").as_ref();
+    let constrained_scenario = |mu_a: f64, wear_rate: f64, cycles: u64| {
+        let mut s = table1(0.95, 0.95 - mu_a, wear_rate);
+        s.b.constrained = true;
+        s.cycles = cycles;
+        s
+    };
+    let run_map =
+        |s: &Scenario| execute(map_model, s, &mut Unobserved, &StopFlag::new()).map_err(|e| e.to_string());
+    let s = constrained_scenario(0.90, 1e-5, 60_000);
+    let run = run_map(&s)?;
+    let solution = constrained::solve(&s.params()).expect("one block is constrained");
+    let samples = run.trajectory.as_ref().expect("the map has a trajectory").samples().to_vec();
+    let cycles = Axis { label: "cycles", range: (0.0, 60_000.0), log: false };
+    let mut wear = Panel::new(
+        "Fig. 5a: wear of block a per cycle (dH_a)",
+        cycles,
+        Axis { label: "dH_a per cycle", range: (0.0, 2e-4), log: false },
+    );
+    wear.series.push(Series {
+        label: "map".into(),
+        points: samples.iter().map(|p| (p.cycle as f64, p.wear_per_cycle[0])).collect(),
+        color: PALETTE[0],
+        markers: false,
+    });
+    let mut height = Panel::new(
+        "Fig. 5b: H_a, block b constrained",
+        cycles,
+        Axis { label: "H_a", range: (0.0, 1.05), log: false },
+    );
+    height.series.push(Series {
+        label: "map".into(),
+        points: samples.iter().map(|p| (p.cycle as f64, p.height_a)).collect(),
+        color: PALETTE[0],
+        markers: false,
+    });
+    height.series.push(Series {
+        label: "Eq. 23".into(),
+        points: (0..=60)
+            .map(|k| (k as f64 * 1000.0, solution.height_difference(k as f64 * 1000.0)))
+            .collect(),
+        color: PALETTE[1],
+        markers: true,
+    });
+    let mut csv = String::from("so_star,xs,time_constant_cycles_eq24,time_constant_cycles_map\n");
+    let mut ns = Panel::new(
+        "Fig. 5c: Ns against So* (Eq. 24 lines, map points)",
+        Axis { label: "So*", range: (0.0, 1.0), log: false },
+        Axis { label: "Ns [cycles]", range: (1e1, 1e6), log: true },
+    );
+    for (k, xs) in [5e-4, 5e-3, 5e-2].into_iter().enumerate() {
+        let wear_rate = xs * 100.0 / (100.0 * 50.0); // K = Xs A / (kN L) on the Table 1 rig
+        let (mut curve, mut points) = (Vec::new(), Vec::new());
+        for i in 1..=19 {
+            let so_star = i as f64 * 0.05; // FT/(L kL) = 2, so So* = 1 - mu_a
+            let s0 = constrained_scenario(1.0 - so_star, wear_rate, 1);
+            let eq24 = constrained::solve(&s0.params())
+                .and_then(|c| c.time_constant_cycles())
+                .expect("block a slips");
+            let run = run_map(&constrained_scenario(1.0 - so_star, wear_rate, (20.0 * eq24) as u64 + 100))?;
+            let map_ns = run.outcome.time_constant_cycles.unwrap_or(f64::NAN);
+            csv += &format!("{so_star},{xs},{eq24},{map_ns}\n");
+            curve.push((so_star, eq24));
+            points.push((so_star, map_ns));
+        }
+        ns.series.push(Series {
+            label: format!("Xs = {xs:e}"),
+            points: curve,
+            color: PALETTE[k],
+            markers: false,
+        });
+        ns.series.push(Series { label: String::new(), points, color: PALETTE[k], markers: true });
+    }
+    (wear.legend, height.legend, ns.legend) = (
+        chart::SeriesLabelPosition::UpperRight,
+        chart::SeriesLabelPosition::LowerRight,
+        chart::SeriesLabelPosition::UpperRight,
+    );
+    let mut files = save(&[wear, height, ns], dir, "fig5")?;
+    files.push(write(dir, "fig5.csv", csv)?);
+    Ok(files)
+}
+
+/// Runs a sweep (from its RON text) and returns its members' records and CSV text.
+fn sweep(
+    text: &str,
+    origin: &str,
+    threads: usize,
+    models: &[Box<dyn Model>],
+) -> Result<(Vec<report::MemberRecord>, String), String> {
+    let sweep = study::Sweep::from_ron(text, origin).map_err(|e| e.to_string())?;
+    let results = run::run(&sweep, Shard::WHOLE, models, threads, &StopFlag::new(), || {});
+    let records: Vec<report::MemberRecord> = results
+        .iter()
+        .map(|r| report::MemberRecord::parse(&report::member_line(r)).expect("a member line parses back"))
+        .collect();
+    let names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
+    let mut csv = Vec::new();
+    report::write_csv(&sweep.parameter_paths, &names, &records, &mut csv).map_err(|e| e.to_string())?;
+    Ok((records, String::from_utf8(csv).expect("CSV is UTF-8")))
+}
+
+/// Blue for steady wear, orange for zero wear, darker the longer the time constant; grey when the
+/// map had not settled.
+fn regime_color(r: &report::MemberRecord) -> RGBColor {
+    let Some(map) = r.models.get("map") else { return RGBColor(200, 200, 200) };
+    let shade = map.time_constant_cycles.map_or(0.5, |t| ((t.log10() - 3.0) / 3.0).clamp(0.0, 1.0));
+    let mix = |light: f64, dark: f64| (light + (dark - light) * shade) as u8;
+    match map.regime {
+        crate::outcome::Regime::SteadyWear => RGBColor(mix(180.0, 20.0), mix(205.0, 70.0), mix(250.0, 170.0)),
+        crate::outcome::Regime::ZeroWear => RGBColor(mix(255.0, 170.0), mix(215.0, 90.0), mix(160.0, 0.0)),
+        crate::outcome::Regime::Undecided => RGBColor(200, 200, 200),
+    }
+}
+
+fn number(r: &report::MemberRecord, path: &str) -> f64 {
+    r.parameters.get(path).and_then(|v| v.as_f64()).expect("the sweep sets this path")
+}
+
+/// The regime map: regime per (mu_b, dmu) cell shaded by time constant, with the criterion
+/// mu_b FT = kL L; and the same over FT/(L kL), where the criterion moves (mu_b = L kL / FT).
+fn regime_map(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+    let (records, csv) =
+        sweep(include_str!("../../scenarios/regime_map.ron"), "scenarios/regime_map.ron", threads, models)?;
+    let mut grid = Panel::new(
+        "Regime map (blue steady, orange zero wear; darker: longer Ns)",
+        Axis { label: "mu_b", range: (0.1, 1.0), log: false },
+        Axis { label: "dmu", range: (0.0, 0.12), log: false },
+    );
+    let dmus = [0.01, 0.05, 0.10];
+    for r in &records {
+        let (mu_b, dmu) = (number(r, "b.friction"), number(r, "friction_difference"));
+        let row = dmus.iter().position(|d| (d - dmu).abs() < 1e-9).unwrap_or(0) as f64;
+        grid.cells.push(Cell {
+            x: (mu_b - 0.005, mu_b + 0.005),
+            y: (0.01 + 0.035 * row, 0.04 + 0.035 * row),
+            color: regime_color(r),
+        });
+    }
+    grid.series.push(Series {
+        label: "criterion mu_b FT = kL L".into(),
+        points: vec![(0.5, 0.0), (0.5, 0.12)],
+        color: RGBColor(0, 0, 0),
+        markers: false,
+    });
+    grid.note = Some("rows: dmu = 0.01, 0.05, 0.10".into());
+    grid.legend = chart::SeriesLabelPosition::UpperRight;
+
+    // FT/(L kL) from 0.5 to 4 through kL (FT = 1000 N, L = 50 mm), dmu = 0.05.
+    let ratios: Vec<f64> = (0..15).map(|i| 0.5 + 0.25 * i as f64).collect();
+    let stiffness: Vec<String> = ratios.iter().map(|r| format!("{:?}", 1000.0 / (50.0 * r))).collect();
+    let text = include_str!("../../scenarios/regime_map.ron")
+        .replace("name: \"regime_map\",\n    description", "name: \"regime_map_load_ratio\",\n    description")
+        .replace(
+            "Axis(parameter: \"friction_difference\", values: List([0.01, 0.05, 0.10])),",
+            &format!("Axis(parameter: \"rig.lateral_stiffness\", values: List([{}])),\n        Axis(parameter: \"friction_difference\", values: List([0.05])),", stiffness.join(", ")),
+        )
+        .replace("steps: 81", "steps: 41");
+    let (moved, moved_csv) = sweep(&text, "regime map over FT/(L kL)", threads, models)?;
+    let mut over_ratio = Panel::new(
+        "The criterion moves with FT/(L kL) (dmu = 0.05)",
+        Axis { label: "FT/(L kL)", range: (0.4, 4.1), log: false },
+        Axis { label: "mu_b", range: (0.1, 1.0), log: false },
+    );
+    for r in &moved {
+        let ratio = 1000.0 / (50.0 * number(r, "rig.lateral_stiffness"));
+        let mu_b = number(r, "b.friction");
+        over_ratio.cells.push(Cell {
+            x: (ratio - 0.125, ratio + 0.125),
+            y: (mu_b - 0.01, mu_b + 0.01),
+            color: regime_color(r),
+        });
+    }
+    over_ratio.series.push(Series {
+        label: "criterion mu_b = L kL / FT".into(),
+        points: (0..=100)
+            .map(|i| 0.5 + 0.035 * i as f64)
+            .map(|x| (x, 1.0 / x))
+            .filter(|p| p.1 <= 1.0)
+            .collect(),
+        color: RGBColor(0, 0, 0),
+        markers: false,
+    });
+    over_ratio.legend = chart::SeriesLabelPosition::UpperRight;
+    let mut files = save(&[grid, over_ratio], dir, "regime_map")?;
+    files.push(write(dir, "regime_map.csv", csv)?);
+    files.push(write(dir, "regime_map_load_ratio.csv", moved_csv)?);
+    Ok(files)
+}
+
+/// Sect. 4: histograms of runaway_cycles over 1000 scattered rigs above the criterion, beside the
+/// same scatter below it.
+fn variability(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+    let mut panels = Vec::new();
+    let mut files = Vec::new();
+    for (text, name) in [
+        (include_str!("../../scenarios/variability.ron"), "variability"),
+        (include_str!("../../scenarios/variability_below.ron"), "variability_below"),
+    ] {
+        let (records, csv) = sweep(text, name, threads, models)?;
+        files.push(write(dir, &format!("{name}.csv"), csv)?);
+        let runaway: Vec<f64> =
+            records.iter().filter_map(|r| r.models.get("map")?.runaway_cycles).map(|c| c as f64).collect();
+        let mu = number_of_base(text);
+        let mut panel = Panel::new(
+            format!("runaway cycles, mu = {mu} both, {} rigs", records.len()),
+            Axis { label: "runaway_cycles", range: (0.0, 50_000.0), log: false },
+            Axis { label: "rigs", range: (0.0, 300.0), log: false },
+        );
+        let width = 2000.0;
+        for bin in 0..25 {
+            let lo = bin as f64 * width;
+            let count = runaway.iter().filter(|&&c| c >= lo && c < lo + width).count() as f64;
+            panel.cells.push(Cell { x: (lo, lo + width * 0.9), y: (0.0, count), color: PALETTE[0] });
+        }
+        if runaway.is_empty() {
+            panel.note = Some(format!(
+                "no rig ran away ({} of {} in steady wear)",
+                records
+                    .iter()
+                    .filter(|r| r
+                        .models
+                        .get("map")
+                        .is_some_and(|m| m.regime == crate::outcome::Regime::SteadyWear))
+                    .count(),
+                records.len()
+            ));
+        }
+        panels.push(panel);
+    }
+    files.extend(save(&panels, dir, "variability")?);
+    Ok(files)
+}
+
+/// The base friction of a variability sweep (both blocks share it).
+fn number_of_base(text: &str) -> f64 {
+    study::Sweep::from_ron(text, "variability").map_or(f64::NAN, |s| s.file.base.b.friction)
+}

@@ -1,0 +1,39 @@
+//! `janus figures` at small size: the chart renders (text included, from the built-in font), and
+//! Fig. 5's map points agree with Eq. 24 as the closed-form comparison requires. The whole
+//! command (every figure, billion-cycle runs) is a user command: README "Figures".
+
+use janus::cli::models::model;
+use janus::outcome::ModelId;
+
+#[test]
+fn fig5_writes_svg_png_and_csv_and_its_map_points_follow_eq24() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let files = janus::figures::make("fig5", dir.path(), 2, &models).unwrap();
+    let names: Vec<String> =
+        files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, ["fig5.svg", "fig5.png", "fig5.csv"]);
+    let svg = std::fs::read_to_string(dir.path().join("fig5.svg")).unwrap();
+    assert!(svg.contains("Fig. 5c: Ns against So*"), "the SVG carries its text");
+    let png = std::fs::read(dir.path().join("fig5.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let csv = std::fs::read_to_string(dir.path().join("fig5.csv")).unwrap();
+    let mut rows = 0;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (xs, eq24, map) = (v[1], v[2], v[3]);
+        // The map steps whole cycles with explicit Euler: O(Xs/2) relative from the ODE of Eq. 20
+        // (compare/tolerance.rs), plus the closed-form tolerance of 0.5 %.
+        let tolerance = 0.5 * xs + 5e-3;
+        assert!(((map - eq24) / eq24).abs() <= tolerance, "{line}: map {map} vs Eq. 24 {eq24}");
+        rows += 1;
+    }
+    assert_eq!(rows, 3 * 19);
+}
+
+#[test]
+fn an_unknown_figure_is_named_with_the_ones_there_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = janus::figures::make("fig9", dir.path(), 1, &[]).unwrap_err();
+    assert!(e.contains("fig3, fig4, fig5, regime_map, variability"), "{e}");
+}
