@@ -44,3 +44,37 @@ fn the_printed_eq18_fails_the_comparison_and_the_rederived_one_passes() {
     let right = compare(vec![model(ModelId::Map), model(ModelId::ClosedForm)], &scenario);
     assert_eq!(right.verdict, Verdict::Agree);
 }
+
+/// An "engine" that is the map with block a's wear rate 2 % high: a wrong engine in the way a
+/// faulty wear hook or friction would be. It reports itself as the rapier model, so the rapier
+/// tolerances apply.
+struct WearsTwoPercentMore;
+
+impl Model for WearsTwoPercentMore {
+    fn id(&self) -> ModelId {
+        ModelId::Rapier
+    }
+    fn start(&self, s: &Scenario) -> Result<Start, ModelFailure> {
+        let mut wrong = s.clone();
+        wrong.a.wear_rate_mm3_per_n_mm = Some(1.02 * s.rig.wear_rate_mm3_per_n_mm);
+        model(ModelId::Map).start(&wrong)
+    }
+}
+
+#[test]
+fn a_two_percent_wear_error_fails_the_trajectory_and_first_stroke_checks() {
+    // Table 1 is zero wear: the end state is fixed by geometry, so the end-state checks cannot
+    // see a wear error; the checks along the way must.
+    let scenario = common::scenario("scenarios/table1.ron");
+    let models: Vec<Box<dyn Model>> = vec![model(ModelId::Map), Box::new(WearsTwoPercentMore)];
+    let result = judge(&scenario, run_models(&scenario.scenario, &models, &mut Unobserved, &StopFlag::new()));
+    assert_eq!(result.verdict, Verdict::Disagree);
+    let failed: Vec<&str> = result.checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    assert!(failed.contains(&"rapier.first_stroke_wear_a"), "{failed:?}");
+    assert!(failed.contains(&"rapier.trajectory_height_difference"), "{failed:?}");
+    for end_state in ["rapier.regime", "rapier.final_load_fraction_a", "rapier.final_height_difference"] {
+        assert!(!failed.contains(&end_state), "{end_state} cannot see it: {failed:?}");
+    }
+    let worst = result.checks.iter().find(|c| c.name == "rapier.trajectory_height_difference").unwrap();
+    assert!(worst.at_cycle.is_some_and(|n| n > 0 && n < 100_000), "{worst:?}");
+}

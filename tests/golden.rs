@@ -51,6 +51,7 @@ fn result() -> ScenarioResult {
                 expected: CheckValue::Regime(Regime::SteadyWear),
                 actual: CheckValue::Regime(Regime::SteadyWear),
                 tolerance: ToleranceSpec::Equal,
+                at_cycle: None,
             },
             Check::number(
                 "closed-form.final_load_fraction_a".into(),

@@ -88,3 +88,28 @@ fn the_rig_runs_away_from_the_unstable_symmetric_state_as_the_map_does() {
     let (r, m) = (rig.final_load_fraction_a.unwrap(), map.final_load_fraction_a.unwrap());
     assert!((r - m).abs() < 5e-3, "final FN_a/FT: rig {r} vs map {m}");
 }
+
+#[test]
+fn a_rig_measured_before_it_settles_fails_its_own_load_split_self_check() {
+    // The example: settle_steps 0 read 0 N / 500 N on the load split while every
+    // comparison passed. The scenario's own self-checks now run with its own settings.
+    let mut s = fixture("fast_wear.ron");
+    s.cycles = 10;
+    s.rapier.settle_steps = Some(0);
+    let run = run(ModelId::Rapier, &s);
+    let failed: Vec<&str> = run.self_checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    assert!(failed.contains(&"rapier.self_check.scenario.load_split_n_a_at_1mm"), "{failed:?}");
+}
+
+#[test]
+fn the_scenario_self_checks_use_the_scenarios_own_blocks() {
+    // mixed_blocks: kN 130/90, kL 8, offset 0.3 mm: Eq. 5 gives 521.77 N on a at 1 mm.
+    let s = common::scenario("scenarios/mixed_blocks.ron").scenario;
+    let mut short = s.clone();
+    short.cycles = 1;
+    let checks = run(ModelId::Rapier, &short).self_checks;
+    let split = checks.iter().find(|c| c.name == "rapier.self_check.scenario.load_split_n_a_at_1mm").unwrap();
+    assert!(split.pass, "{split:?}");
+    let janus::outcome::CheckValue::Number(expected) = split.expected else { panic!("{split:?}") };
+    assert!((expected - 521.772727).abs() < 1e-5, "{expected}");
+}

@@ -1,5 +1,7 @@
 use super::tolerance::PairTolerance;
+use crate::analytic::dimensionless::DimensionlessMap;
 use crate::outcome::{Check, CheckValue, Regime, ToleranceSpec};
+use crate::scenario::Params;
 use crate::trajectory::ModelRun;
 
 /// The checks of `run` against `reference` (the map). A quantity the checked model does not
@@ -13,6 +15,7 @@ pub(super) fn checks(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> 
         expected: CheckValue::Regime(r.regime),
         actual: CheckValue::Regime(o.regime),
         tolerance: ToleranceSpec::Equal,
+        at_cycle: None,
     }];
     let numeric = [
         (
@@ -42,6 +45,66 @@ pub(super) fn checks(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> 
             expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
             actual: CheckValue::Number(actual),
             tolerance,
+            at_cycle: None,
+        });
+    }
+    checks
+}
+
+/// The checks along a model's trajectory against the map's at the same cycles:
+/// - `<model>.trajectory_height_difference`: the worst |dH(n) - dH_map(n)| over every sample of
+///   the model (the map is iterated once more, exactly, to the model's sample cycles);
+/// - `<model>.first_stroke_wear_a` and `_b`: each block's wear per cycle in the first stroke;
+/// - `<model>.runaway_cycles`: when both have one (one without the other fails).
+pub(super) fn trajectory_checks(
+    params: &Params,
+    reference: &ModelRun,
+    run: &ModelRun,
+    t: PairTolerance,
+) -> Vec<Check> {
+    let (Some(trajectory), Some(reference_trajectory)) = (&run.trajectory, &reference.trajectory) else {
+        return Vec::new();
+    };
+    let prefix = run.model.name();
+    let samples = trajectory.samples();
+    let map = DimensionlessMap::new(params);
+    let mut state = map.start();
+    let mut worst: Option<(f64, u64, f64, f64)> = None;
+    for s in samples {
+        map.run_to(&mut state, s.cycle);
+        let deviation = (s.height_difference - state.height_difference).abs();
+        if worst.is_none_or(|(w, ..)| deviation > w) {
+            worst = Some((deviation, s.cycle, state.height_difference, s.height_difference));
+        }
+    }
+    let mut checks = Vec::new();
+    if let Some((_, cycle, expected, actual)) = worst {
+        let tolerance = ToleranceSpec::Absolute(t.trajectory_height_difference);
+        checks.push(Check {
+            at_cycle: Some(cycle),
+            ..Check::number(format!("{prefix}.trajectory_height_difference"), expected, actual, tolerance)
+        });
+    }
+    if let (Some(first), Some(map_first)) = (samples.first(), reference_trajectory.first()) {
+        for (i, side) in ["a", "b"].into_iter().enumerate() {
+            checks.push(Check::number(
+                format!("{prefix}.first_stroke_wear_{side}"),
+                map_first.wear_per_cycle[i],
+                first.wear_per_cycle[i],
+                ToleranceSpec::Relative(t.first_stroke_wear),
+            ));
+        }
+    }
+    let (expected, actual) = (reference.outcome.runaway_cycles, run.outcome.runaway_cycles);
+    if expected.is_some() || actual.is_some() {
+        let tolerance = ToleranceSpec::Relative(t.runaway_cycles);
+        checks.push(Check {
+            name: format!("{prefix}.runaway_cycles"),
+            pass: matches!((expected, actual), (Some(e), Some(a)) if tolerance.holds(e as f64, a as f64)),
+            expected: expected.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
+            actual: actual.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
+            tolerance,
+            at_cycle: None,
         });
     }
     checks

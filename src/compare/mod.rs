@@ -46,6 +46,8 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
         for run in &runs {
             if let Some(tolerance) = tolerance::for_model(run.model, tolerances) {
                 checks.extend(against_map::checks(reference, run, tolerance));
+                let params = scenario.scenario.params();
+                checks.extend(against_map::trajectory_checks(&params, reference, run, tolerance));
             }
         }
     }

@@ -13,6 +13,12 @@ pub struct PairTolerance {
     pub height_difference: f64,
     /// Relative to the map's time constant.
     pub time_constant: f64,
+    /// Absolute, on |dH_model(n) - dH_map(n)| at every sample of a model with a trajectory.
+    pub trajectory_height_difference: f64,
+    /// Relative, on each block's wear per cycle in the first stroke.
+    pub first_stroke_wear: f64,
+    /// Relative, on the first cycle with max(FN_a, FN_b)/FT >= 0.9.
+    pub runaway_cycles: f64,
 }
 
 /// Closed forms vs the map.
@@ -24,8 +30,16 @@ pub struct PairTolerance {
 /// - time constant, 0.5 % relative: Eq. 24 is the continuous solution; the map counts whole
 ///   cycles (1/Ns, below 1e-3 for Ns > 1000) and steps the ODE with explicit Euler, which shifts
 ///   the crossing by O(lambda Ns) cycles, i.e. O(lambda) = O(Xs/2) relative.
-pub const CLOSED_FORM: PairTolerance =
-    PairTolerance { load_fraction: 1e-3, height_difference: 1e-3, time_constant: 5e-3 };
+/// - The closed forms have no trajectory, so the trajectory, first-stroke and runaway tolerances
+///   are never used for them.
+pub const CLOSED_FORM: PairTolerance = PairTolerance {
+    load_fraction: 1e-3,
+    height_difference: 1e-3,
+    time_constant: 5e-3,
+    trajectory_height_difference: 1e-3,
+    first_stroke_wear: 5e-3,
+    runaway_cycles: 5e-3,
+};
 
 /// The rapier rig vs the map.
 /// - load fraction 0.005, height difference 0.01 absolute: the rig measures slips to 0.2 % and
@@ -33,8 +47,20 @@ pub const CLOSED_FORM: PairTolerance =
 ///   split; cycle jumping adds at most its error budget (2e-3 in dH by default).
 /// - time constant 2 % relative: the same per-stroke errors change the growth rate of the
 ///   height difference by the same order, and the time constant is its inverse.
-pub const RAPIER: PairTolerance =
-    PairTolerance { load_fraction: 5e-3, height_difference: 1e-2, time_constant: 2e-2 };
+/// - trajectory 0.01 absolute in dH at every simulated stroke: the end-state tolerance, held along
+///   the way (in zero-wear runs the end state is fixed by geometry, so only the path tests the
+///   wear dynamics).
+/// - first-stroke wear 0.5 % relative per block: Archard wear is FN S K / A, with FN to 0.1 % and
+///   S to 0.2 % (the self-check tolerances), so 0.3 % in the worst case, 0.5 % with margin.
+/// - runaway 2 % relative: the runaway cycle is a crossing time like the time constant.
+pub const RAPIER: PairTolerance = PairTolerance {
+    load_fraction: 5e-3,
+    height_difference: 1e-2,
+    time_constant: 2e-2,
+    trajectory_height_difference: 1e-2,
+    first_stroke_wear: 5e-3,
+    runaway_cycles: 2e-2,
+};
 
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
 pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
@@ -50,5 +76,10 @@ fn apply(default: PairTolerance, o: &ToleranceOverrides) -> PairTolerance {
         load_fraction: o.load_fraction.unwrap_or(default.load_fraction),
         height_difference: o.height_difference.unwrap_or(default.height_difference),
         time_constant: o.time_constant.unwrap_or(default.time_constant),
+        trajectory_height_difference: o
+            .trajectory_height_difference
+            .unwrap_or(default.trajectory_height_difference),
+        first_stroke_wear: o.first_stroke_wear.unwrap_or(default.first_stroke_wear),
+        runaway_cycles: o.runaway_cycles.unwrap_or(default.runaway_cycles),
     }
 }

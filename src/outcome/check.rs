@@ -13,6 +13,9 @@ pub struct Check {
     /// The checked model's value.
     pub actual: CheckValue,
     pub tolerance: ToleranceSpec,
+    /// For a check along a trajectory: the cycle of its worst value (the one shown).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_cycle: Option<u64>,
 }
 
 /// A value a check compares.
@@ -72,6 +75,7 @@ impl Check {
             expected: CheckValue::Number(expected),
             actual: CheckValue::Number(actual),
             tolerance,
+            at_cycle: None,
         }
     }
 }
@@ -80,6 +84,8 @@ impl fmt::Display for CheckValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CheckValue::Regime(r) => write!(f, "{r}"),
+            // Small values in scientific notation, so their digits show.
+            CheckValue::Number(x) if *x != 0.0 && x.abs() < 1e-3 => write!(f, "{x:.6e}"),
             CheckValue::Number(x) => write!(f, "{x:.6}"),
             CheckValue::Missing => f.write_str("-"),
         }

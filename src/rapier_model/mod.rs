@@ -37,7 +37,8 @@ impl Model for RapierModel {
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let params = scenario.params();
         let settings = RapierSettings::from_overrides(&scenario.rapier);
-        let self_checks = self_check::run(&settings).map_err(|e| failure(0, e))?;
+        let mut self_checks = self_check::run(&settings).map_err(|e| failure(0, e))?;
+        self_checks.extend(self_check::run_on_scenario(&params, &settings).map_err(|e| failure(0, e))?);
         let mut rig = RapierRig::new(&params, &settings);
         rig.set_worn_heights([0.0; 2]).map_err(|e| failure(0, e))?;
         Ok(Start::Iterating(Box::new(RapierRun {

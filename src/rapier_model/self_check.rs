@@ -1,11 +1,13 @@
-//! Checks that the engine is configured well enough to be compared at all, run on the paper's
-//! Table 1 rig with the scenario's rapier settings, against the quasi-static formulas
-//! (Eqs. 1, 2, 5, 7). They go into the report and fail the verdict when violated.
+//! Checks that the engine is configured well enough to be compared at all, against the
+//! quasi-static formulas (Eqs. 1, 2, 5, 7), with the scenario's rapier settings: on the paper's
+//! Table 1 rig ([`run`]) and on the scenario's own rig ([`run_on_scenario`], its own mu, kN, kL
+//! and offsets). They go into the report and fail the verdict when violated.
 
 use super::rig::{RapierRig, RigFailure};
 use super::settings::RapierSettings;
+use crate::analytic::dimensional::load_split_n;
 use crate::outcome::{Check, ToleranceSpec};
-use crate::scenario::Scenario;
+use crate::scenario::{Params, Scenario, Side};
 
 /// First-stroke slip, relative to Eq. 7's So.
 pub const SLIP_TOLERANCE: f64 = 2e-3;
@@ -68,5 +70,76 @@ pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
         stroke.slip_mm[1],
         ToleranceSpec::Absolute(CREEP_TOLERANCE * p.stroke_mm),
     ));
+    Ok(checks)
+}
+
+/// The same checks on the scenario's own rig (`rapier.self_check.scenario.*`): each free block's
+/// first-stroke slip at its own load (Eqs. 1, 2 with Eq. 5's load, which is Eq. 7 for equal
+/// blocks), the load split at a 1 mm height difference with its own kN and offsets (Eq. 5), and
+/// the creep of a block that can stick under the whole load (mu FT >= kL L), when one can.
+/// A constrained block is not checked here: the rig does not hold it yet.
+pub fn run_on_scenario(p: &Params, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+    let mut checks = Vec::new();
+    let name = |what: &str| format!("scenario.{what}");
+    let creep = ToleranceSpec::Absolute(CREEP_TOLERANCE * p.stroke_mm);
+    let mut rig = RapierRig::new(p, settings);
+    rig.set_worn_heights([0.0, 0.0])?;
+    let stroke = rig.stroke(None)?;
+    let load = load_split_n(p, [0.0, 0.0]);
+    for side in Side::BOTH {
+        let (i, b) = (side.index(), p.block(side));
+        if b.constrained {
+            continue;
+        }
+        let expected = (p.stroke_mm - b.friction * load[i] / b.lateral_stiffness_n_per_mm).max(0.0);
+        let tolerance = if expected > 0.0 { ToleranceSpec::Relative(SLIP_TOLERANCE) } else { creep };
+        checks.push(check(
+            &name(&format!("first_stroke_slip_mm_{}", side.label())),
+            expected,
+            stroke.slip_mm[i],
+            tolerance,
+        ));
+    }
+
+    rig.set_worn_heights([1.0, 0.0])?;
+    let measured = rig.contact_load_n();
+    let expected = load_split_n(p, [1.0, 0.0]);
+    for side in Side::BOTH {
+        let i = side.index();
+        let tolerance = if expected[i] > 0.0 {
+            ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE)
+        } else {
+            ToleranceSpec::Absolute(LOAD_SPLIT_TOLERANCE * p.total_load_n)
+        };
+        checks.push(check(
+            &name(&format!("load_split_n_{}_at_1mm", side.label())),
+            expected[i],
+            measured[i],
+            tolerance,
+        ));
+    }
+
+    // The other block lifted well clear: twice the height difference that moves the whole load.
+    let clear_mm = 2.0
+        * (p.total_load_n / p.blocks[0].normal_stiffness_n_per_mm.min(p.blocks[1].normal_stiffness_n_per_mm)
+            + (p.blocks[0].height_offset_mm - p.blocks[1].height_offset_mm).abs());
+    for side in Side::BOTH {
+        let b = p.block(side);
+        if b.constrained || p.traction_ratio(side) < 1.0 {
+            continue;
+        }
+        let worn = match side {
+            Side::A => [0.0, clear_mm],
+            Side::B => [clear_mm, 0.0],
+        };
+        rig.set_worn_heights(worn)?;
+        let stroke = rig.stroke(None)?;
+        checks.push(check(
+            &name(&format!("sticking_block_creep_mm_{}", side.label())),
+            0.0,
+            stroke.slip_mm[side.index()],
+            creep,
+        ));
+    }
     Ok(checks)
 }

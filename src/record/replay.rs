@@ -86,10 +86,12 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
     let map = DimensionlessMap::new(&scenario.params());
     let mut runs = Vec::new();
     for m in &recorded.models {
+        let mut trajectory = None;
         let outcome = match (m.relative_rate_resolution, &m.outcome) {
             (Some(resolution), _) => {
                 let t = trajectory_of(m.model, resolution, &series).map_err(damaged)?;
-                let mut outcome = trajectory::outcome(&t);
+                let t = trajectory.insert(t);
+                let mut outcome = trajectory::outcome(t);
                 outcome.statistics = m.statistics;
                 outcome.termination = m.termination;
                 let end = outcome.final_height_difference.unwrap_or(0.0);
@@ -104,7 +106,7 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
         runs.push(ModelRun {
             model: m.model,
             outcome,
-            trajectory: None,
+            trajectory,
             self_checks: m.self_checks.clone(),
             wall_time_s: None,
         });

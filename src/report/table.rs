@@ -87,6 +87,9 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             c.tolerance.to_string(),
             if c.pass { "pass" } else { "FAIL" }
         )?;
+        if let Some(cycle) = c.at_cycle {
+            writeln!(out, "  {:<width$} (worst at cycle {cycle})", "")?;
+        }
     }
     let passed = r.checks.iter().filter(|c| c.pass).count();
     let verdict = match r.verdict {

@@ -104,6 +104,12 @@ pub struct ToleranceOverrides {
     pub height_difference: Option<f64>,
     /// Relative tolerance on the time constant.
     pub time_constant: Option<f64>,
+    /// Absolute tolerance on dH along the whole trajectory (models with a trajectory).
+    pub trajectory_height_difference: Option<f64>,
+    /// Relative tolerance on each block's first-stroke wear per cycle.
+    pub first_stroke_wear: Option<f64>,
+    /// Relative tolerance on the runaway cycle.
+    pub runaway_cycles: Option<f64>,
 }
 
 /// The rapier rig's defaults that the scenario's range rules need (the rest, and what each was
@@ -155,7 +161,11 @@ impl Scenario {
             origin: origin.to_string(),
             line: e.position.line,
             column: e.position.col,
-            message: e.code.to_string(),
+            message: if e.code.to_string().contains("found `Sweep`") {
+                format!("{}: this is a sweep file; run it with `janus sweep {origin}`", e.code)
+            } else {
+                e.code.to_string()
+            },
         })?;
         scenario.checked(origin)
     }

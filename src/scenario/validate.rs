@@ -145,6 +145,9 @@ fn tolerances(out: &mut Rules, prefix: &str, t: &ToleranceOverrides) {
         ("load_fraction", t.load_fraction),
         ("height_difference", t.height_difference),
         ("time_constant", t.time_constant),
+        ("trajectory_height_difference", t.trajectory_height_difference),
+        ("first_stroke_wear", t.first_stroke_wear),
+        ("runaway_cycles", t.runaway_cycles),
     ] {
         if let Some(v) = value {
             out.positive(&format!("{prefix}.{name}"), v);
