@@ -31,7 +31,8 @@ fn table1_agrees_and_exits_zero() {
 
 #[test]
 fn without_arguments_the_built_in_table1_runs() {
-    let out = janus(&["validate"]);
+    // The rig is exercised by table1_agrees_and_exits_zero; here only the built-in file matters.
+    let out = janus(&["validate", "--models", "map,closed-form"]);
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stdout).contains("table1 (<built-in scenarios/table1.ron>)"));
 }
@@ -113,6 +114,8 @@ fn the_json_report_has_the_documented_shape() {
         "validate",
         "scenarios/table1.ron",
         "scenarios/constrained.ron",
+        "--models",
+        "map,closed-form",
         "--report",
         report.to_str().unwrap(),
     ]);
@@ -226,4 +229,52 @@ fn bad_input_messages_say_what_to_do() {
     let out = janus(&["validate", "--report", "no/such/dir/r.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("create it first"), "{}", text(&out.stderr));
+}
+
+#[test]
+fn loosening_a_tolerance_needs_a_reason_and_is_marked() {
+    let dir = tempfile::tempdir().unwrap();
+    let no_reason = scenario_file(
+        dir.path(),
+        "loose.ron",
+        &GOOD.replace(
+            "cycles: 100000,",
+            "cycles: 100000,\n    tolerances: Tolerances(closed_form: (time_constant: 0.05)),",
+        ),
+    );
+    let out = janus(&["validate", &no_reason, "--models", "map,closed-form"]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("tolerances.closed_form.time_constant is looser than its default"), "{stderr}");
+    // Tightening needs no reason.
+    let tight = scenario_file(
+        dir.path(),
+        "tight.ron",
+        &GOOD.replace(
+            "cycles: 100000,",
+            "cycles: 100000,\n    tolerances: Tolerances(closed_form: (load_fraction: 1e-4)),",
+        ),
+    );
+    assert_eq!(janus(&["validate", &tight, "--models", "map,closed-form"]).status.code(), Some(0));
+    // With a reason: run, and every loosened check carries the mark and the reason.
+    let explained = scenario_file(
+        dir.path(),
+        "explained.ron",
+        &GOOD.replace(
+            "cycles: 100000,",
+            "cycles: 100000,\n    tolerances: Tolerances(closed_form: (height_difference: 0.05, reason: \"demonstration\")),",
+        ),
+    );
+    let report = dir.path().join("r.json");
+    let out =
+        janus(&["validate", &explained, "--models", "map,closed-form", "--report", report.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("±5e-2*"), "{}", text(&out.stdout));
+    assert!(text(&out.stdout).contains("* loosened by the scenario: demonstration"), "{}", text(&out.stdout));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let checks = json["scenarios"][0]["checks"].as_array().unwrap();
+    let loosened: Vec<&serde_json::Value> = checks.iter().filter(|c| c["loosened"] == true).collect();
+    assert_eq!(loosened.len(), 1, "{checks:?}");
+    assert_eq!(loosened[0]["name"], "closed-form.final_height_difference");
+    assert_eq!(loosened[0]["reason"], "demonstration");
 }

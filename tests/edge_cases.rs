@@ -78,3 +78,25 @@ fn a_vanishing_wear_rate_still_gives_the_terminal_state() {
     assert_eq!(tiny.regime, Regime::SteadyWear);
     assert_eq!(tiny.final_load_fraction_a, reference.final_load_fraction_a);
 }
+
+#[test]
+fn a_vanishing_wear_potential_is_refused_naming_xs() {
+    // Found by tests/fuzz.rs: contact_area 1e308 makes Xs = 5e-310 (subnormal); Eq. 24 then gave
+    // an infinite time constant and the map met a NaN. Xs below 1e-100 (but not 0) is refused.
+    let text = std::fs::read_to_string("scenarios/constrained.ron").unwrap();
+    let tiny = text.replace("contact_area: 100.0,", "contact_area: 1e308,");
+    let error = janus::scenario::Scenario::from_ron(&tiny, "tiny_xs").unwrap_err().to_string();
+    assert!(error.contains("Xs of block a") && error.contains("1e-100"), "{error}");
+    let no_wear = text.replace("wear_rate: 1.0e-5,", "wear_rate: 0.0,");
+    let s = janus::scenario::Scenario::from_ron(&no_wear, "no_wear").expect("Xs = 0 is allowed");
+    for model in [ModelId::Map, ModelId::ClosedForm] {
+        let o = run(model, &s).outcome;
+        let values = [
+            o.final_height_difference,
+            o.final_load_fraction_a,
+            o.time_constant_cycles,
+            o.growth_rate_per_cycle,
+        ];
+        assert!(values.into_iter().flatten().all(f64::is_finite), "{model}: {o:?}");
+    }
+}

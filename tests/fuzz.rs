@@ -1,12 +1,18 @@
 //! Mutated and generated scenario files (proptest): every accepted scenario runs through the map
 //! and the closed forms with finite numbers everywhere; through the binary, every file either
 //! runs (exit 0 or 1) or is refused with exit 2, writing nothing. Never a panic.
+//!
+//! The seed is fixed so that CI is reproducible; to explore further, change FUZZ_SEED (each new
+//! seed found a bug while this was written: wear_rate 1.3e-308, contact_area 1e308).
 
 mod common;
 
 use janus::outcome::{ModelId, Outcome};
 use janus::scenario::Scenario;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
+
+const FUZZ_SEED: u64 = 0x006a_616e_7573;
 
 /// The shipped scenarios, the texts mutations start from.
 fn seeds() -> Vec<String> {
@@ -140,7 +146,7 @@ fn assert_finite(outcome: &Outcome, what: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, rng_seed: RngSeed::Fixed(FUZZ_SEED), ..ProptestConfig::default() })]
 
     #[test]
     fn accepted_scenarios_run_without_nan_or_panic(text in mutated()) {
@@ -159,7 +165,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, rng_seed: RngSeed::Fixed(FUZZ_SEED), ..ProptestConfig::default() })]
 
     /// Through the binary: exit 0 or 1 with a report, or exit 2 with nothing written.
     #[test]

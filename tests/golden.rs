@@ -52,6 +52,8 @@ fn result() -> ScenarioResult {
                 actual: CheckValue::Regime(Regime::SteadyWear),
                 tolerance: ToleranceSpec::Equal,
                 at_cycle: None,
+                loosened: false,
+                reason: None,
             },
             Check::number(
                 "closed-form.final_load_fraction_a".into(),

@@ -71,18 +71,17 @@ fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
     assert_eq!(v, r);
 }
 
-#[test]
-fn replaying_an_agreeing_recording_gives_the_same_report() {
-    replay_matches_validate("scenarios/table1.ron", "map,closed-form,rapier", 0);
-}
+
 
 #[test]
 fn replaying_a_disagreeing_recording_gives_the_same_report_and_status() {
     replay_matches_validate("tests/fixtures/too_short.ron", "map,closed-form", 1);
 }
 
+/// One table1 run with every model (the rig takes seconds): replay gives the same report, and the
+/// plotted series end at the reported values.
 #[test]
-fn the_plotted_height_difference_ends_at_the_reported_value() {
+fn replaying_an_agreeing_recording_gives_the_same_report_and_the_plots_end_at_its_values() {
     let dir = tempfile::tempdir().unwrap();
     let (rrd, report) = (dir.path().join("t.rrd"), dir.path().join("t.json"));
     let out = janus(&[
@@ -94,6 +93,11 @@ fn the_plotted_height_difference_ends_at_the_reported_value() {
         report.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0));
+    let replayed = dir.path().join("r.json");
+    let again = janus(&["replay", rrd.to_str().unwrap(), "--report", replayed.to_str().unwrap()]);
+    assert_eq!(again.status.code(), Some(0), "{}", text(&again.stderr));
+    assert_eq!(table(&again.stdout), table(&out.stdout));
+    assert_eq!(std::fs::read_to_string(&replayed).unwrap(), std::fs::read_to_string(&report).unwrap());
     let contents = read_contents(&rrd).unwrap();
     let json = std::fs::read_to_string(&report).unwrap();
     for model in ["map", "rapier"] {
@@ -205,4 +209,26 @@ fn ctrl_c_finishes_the_recording_and_the_report() {
     let second = dir.path().join("i-fig4_low_wear.rrd");
     let replayed = janus(&["replay", second.to_str().unwrap()]);
     assert_eq!(replayed.status.code(), Some(130), "{}", text(&replayed.stderr));
+}
+
+#[test]
+fn every_series_is_also_on_the_log_cycle_timeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("f.rrd");
+    let out = janus(&[
+        "validate",
+        "scenarios/fig4_low_wear.ron",
+        "--models",
+        "map,closed-form",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let contents = read_contents(&rrd).unwrap();
+    let log = &contents.log_series["plots/height_difference/map"];
+    let cycles = &contents.series["plots/height_difference/map"];
+    assert_eq!(log.len(), cycles.len());
+    // 1000 log10(cycle + 1): cycle 0 at 0, a billion cycles at 9000.
+    assert_eq!(log.first().unwrap().0, 0);
+    assert_eq!(log.iter().map(|p| p.0).max(), Some(9000));
 }

@@ -92,6 +92,18 @@ pub enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Run the rapier rig under each named engine fault (injected into the rig only) and report
+    /// which checks catch it, and the smallest friction and kN errors the gate detects.
+    ///
+    /// Exit status: 0 every fault is caught, 1 some fault passes (or the scenario disagrees
+    /// without a fault), 2 bad input, 4 the report could not be written.
+    Sensitivity {
+        /// Scenario files; without any, the built-in Table 1 scenario.
+        scenarios: Vec<PathBuf>,
+        /// Also write the results as JSON (replaced atomically).
+        #[arg(long, value_name = "FILE.json")]
+        report: Option<PathBuf>,
+    },
     /// Re-check recordings without re-simulating: rebuild every model's outcome from the
     /// recorded series, re-run the checks, print the same table with the same exit status.
     Replay {
@@ -122,6 +134,7 @@ pub fn main() -> ExitCode {
             sweep::run_merge(&reports, sweep::Outputs { report: Some(&report), csv: csv.as_deref() })
         }
         Command::Figures { out, jobs } => figures(&out, jobs),
+        Command::Sensitivity { scenarios, report } => validate::sensitivity(&scenarios, report.as_deref()),
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
     };
     match result {

@@ -11,7 +11,7 @@ pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
         ModelId::Map => Box::new(IteratedMap),
         ModelId::ClosedForm => Box::new(ClosedForm),
-        ModelId::Rapier => Box::new(RapierModel),
+        ModelId::Rapier => Box::new(RapierModel::default()),
     }
 }
 

@@ -1,7 +1,7 @@
 use super::error::CliError;
 use super::output::Stdout;
 use super::{conclude, models, stop_on_ctrl_c, table_text, writable_dir};
-use crate::compare::{self, ScenarioResult};
+use crate::compare::{self, tolerance, ScenarioResult};
 use crate::execute;
 use crate::observe::{Observe, Observers, Progress};
 use crate::outcome::ModelId;
@@ -65,7 +65,12 @@ fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, CliError> {
     if paths.is_empty() {
         return Ok(vec![LoadedScenario { origin: TABLE1_ORIGIN.into(), scenario: Scenario::table1() }]);
     }
-    let (loaded, errors): (Vec<_>, Vec<_>) = paths.iter().map(|p| scenario::load(p)).partition(Result::is_ok);
+    let admitted = |loaded: LoadedScenario| {
+        let scenario = tolerance::admit(loaded.scenario, &loaded.origin)?;
+        Ok(LoadedScenario { scenario, ..loaded })
+    };
+    let (loaded, errors): (Vec<_>, Vec<_>) =
+        paths.iter().map(|p| scenario::load(p).and_then(admitted)).partition(Result::is_ok);
     if !errors.is_empty() {
         return Err(CliError::Scenarios(errors.into_iter().filter_map(Result::err).collect()));
     }
@@ -100,4 +105,51 @@ fn timing(result: &ScenarioResult) -> String {
         })
         .collect();
     format!("  wall time: {}\n\n", parts.join(", "))
+}
+
+/// `janus sensitivity`: every scenario is loaded before anything runs.
+pub(super) fn sensitivity(paths: &[PathBuf], report_path: Option<&Path>) -> Result<u8, CliError> {
+    use crate::study::sensitivity;
+    let scenarios = load_all(paths)?;
+    if let Some(path) = report_path {
+        writable_dir(path)?;
+    }
+    let map = models::model(ModelId::Map);
+    let mut out = Stdout::default();
+    let mut studies = Vec::new();
+    for scenario in &scenarios {
+        let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
+        let name = scenario.scenario.name.clone();
+        let progress = move |step: &str| bar.set_message(format!("{name}: {step}"));
+        let study = sensitivity::study(scenario, map.as_ref(), &progress)
+            .map_err(|e| CliError::Usage(format!("{}: the map failed: {e}", scenario.origin)))?;
+        out.print(&sensitivity::table(std::slice::from_ref(&study)));
+        studies.push(study);
+    }
+    if let Some(path) = report_path {
+        #[derive(serde::Serialize)]
+        struct Report<'a> {
+            scenarios: &'a [sensitivity::ScenarioSensitivity],
+        }
+        let written = crate::report::write_atomically(path, |w| {
+            serde_json::to_writer_pretty(&mut *w, &Report { scenarios: &studies })?;
+            std::io::Write::write_all(w, b"\n")
+        });
+        if let Err(e) = written {
+            eprintln!("janus: {}: cannot write the report: {e} (no file was left there)", path.display());
+            return Ok(super::exit::WRITE_FAILED);
+        }
+    }
+    let all_caught = studies
+        .iter()
+        .all(|s| s.baseline == crate::compare::Verdict::Agree && s.faults.iter().all(|f| f.caught));
+    out.print(&format!(
+        "{}\n",
+        if all_caught {
+            "every fault is caught"
+        } else {
+            "some fault passes the gate (or a scenario disagrees without one)"
+        }
+    ));
+    Ok(if all_caught { super::exit::AGREE } else { super::exit::DISAGREE })
 }

@@ -6,7 +6,23 @@ use crate::trajectory::ModelRun;
 
 /// The checks of `run` against `reference` (the map). A quantity the checked model does not
 /// provide (a closed form without a time constant) is not checked; one the reference lacks fails.
-pub(super) fn checks(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> Vec<Check> {
+/// `why_loosened(field)`: the scenario's reason if it loosened that tolerance field.
+pub(super) type WhyLoosened<'a> = &'a dyn Fn(&str) -> Option<String>;
+
+/// Marks `check` as loosened if its tolerance `field` was.
+fn marked(mut check: Check, field: &str, why_loosened: WhyLoosened) -> Check {
+    if let Some(reason) = why_loosened(field) {
+        (check.loosened, check.reason) = (true, Some(reason));
+    }
+    check
+}
+
+pub(super) fn checks(
+    reference: &ModelRun,
+    run: &ModelRun,
+    t: PairTolerance,
+    why_loosened: WhyLoosened,
+) -> Vec<Check> {
     let (r, o) = (&reference.outcome, &run.outcome);
     let prefix = run.model.name();
     let mut checks = vec![Check {
@@ -16,37 +32,48 @@ pub(super) fn checks(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> 
         actual: CheckValue::Regime(o.regime),
         tolerance: ToleranceSpec::Equal,
         at_cycle: None,
+        loosened: false,
+        reason: None,
     }];
     let numeric = [
         (
             "final_load_fraction_a",
+            "load_fraction",
             r.final_load_fraction_a,
             o.final_load_fraction_a,
             ToleranceSpec::Absolute(t.load_fraction),
         ),
         (
             "final_height_difference",
+            "height_difference",
             r.final_height_difference,
             o.final_height_difference,
             ToleranceSpec::Absolute(t.height_difference),
         ),
         (
             "time_constant_cycles",
+            "time_constant",
             r.time_constant_cycles,
             o.time_constant_cycles,
             ToleranceSpec::Relative(t.time_constant),
         ),
     ];
-    for (quantity, expected, actual, tolerance) in numeric {
+    for (quantity, field, expected, actual, tolerance) in numeric {
         let Some(actual) = actual else { continue };
-        checks.push(Check {
-            name: format!("{prefix}.{quantity}"),
-            pass: expected.is_some_and(|e| tolerance.holds(e, actual)),
-            expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
-            actual: CheckValue::Number(actual),
-            tolerance,
-            at_cycle: None,
-        });
+        checks.push(marked(
+            Check {
+                name: format!("{prefix}.{quantity}"),
+                pass: expected.is_some_and(|e| tolerance.holds(e, actual)),
+                expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
+                actual: CheckValue::Number(actual),
+                tolerance,
+                at_cycle: None,
+                loosened: false,
+                reason: None,
+            },
+            field,
+            why_loosened,
+        ));
     }
     checks
 }
@@ -61,6 +88,7 @@ pub(super) fn trajectory_checks(
     reference: &ModelRun,
     run: &ModelRun,
     t: PairTolerance,
+    why_loosened: WhyLoosened,
 ) -> Vec<Check> {
     let (Some(trajectory), Some(reference_trajectory)) = (&run.trajectory, &reference.trajectory) else {
         return Vec::new();
@@ -80,32 +108,40 @@ pub(super) fn trajectory_checks(
     let mut checks = Vec::new();
     if let Some((_, cycle, expected, actual)) = worst {
         let tolerance = ToleranceSpec::Absolute(t.trajectory_height_difference);
-        checks.push(Check {
+        let check = Check {
             at_cycle: Some(cycle),
             ..Check::number(format!("{prefix}.trajectory_height_difference"), expected, actual, tolerance)
-        });
+        };
+        checks.push(marked(check, "trajectory_height_difference", why_loosened));
     }
     if let (Some(first), Some(map_first)) = (samples.first(), reference_trajectory.first()) {
         for (i, side) in ["a", "b"].into_iter().enumerate() {
-            checks.push(Check::number(
+            let check = Check::number(
                 format!("{prefix}.first_stroke_wear_{side}"),
                 map_first.wear_per_cycle[i],
                 first.wear_per_cycle[i],
                 ToleranceSpec::Relative(t.first_stroke_wear),
-            ));
+            );
+            checks.push(marked(check, "first_stroke_wear", why_loosened));
         }
     }
     let (expected, actual) = (reference.outcome.runaway_cycles, run.outcome.runaway_cycles);
     if expected.is_some() || actual.is_some() {
         let tolerance = ToleranceSpec::Relative(t.runaway_cycles);
-        checks.push(Check {
-            name: format!("{prefix}.runaway_cycles"),
-            pass: matches!((expected, actual), (Some(e), Some(a)) if tolerance.holds(e as f64, a as f64)),
-            expected: expected.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
-            actual: actual.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
-            tolerance,
-            at_cycle: None,
-        });
+        checks.push(marked(
+            Check {
+                name: format!("{prefix}.runaway_cycles"),
+                pass: matches!((expected, actual), (Some(e), Some(a)) if tolerance.holds(e as f64, a as f64)),
+                expected: expected.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
+                actual: actual.map_or(CheckValue::Missing, |c| CheckValue::Number(c as f64)),
+                tolerance,
+                at_cycle: None,
+                loosened: false,
+                reason: None,
+            },
+            "runaway_cycles",
+            why_loosened,
+        ));
     }
     checks
 }

@@ -45,9 +45,16 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
         for run in &runs {
             if let Some(tolerance) = tolerance::for_model(run.model, tolerances) {
-                checks.extend(against_map::checks(reference, run, tolerance));
+                let why_loosened = |field: &str| tolerance::loosened(run.model, field, tolerances);
+                checks.extend(against_map::checks(reference, run, tolerance, &why_loosened));
                 let params = scenario.scenario.params();
-                checks.extend(against_map::trajectory_checks(&params, reference, run, tolerance));
+                checks.extend(against_map::trajectory_checks(
+                    &params,
+                    reference,
+                    run,
+                    tolerance,
+                    &why_loosened,
+                ));
             }
         }
     }

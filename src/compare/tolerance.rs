@@ -1,7 +1,7 @@
 //! Default tolerances of each comparison against the map, and why each value.
 
 use crate::outcome::ModelId;
-use crate::scenario::{ToleranceOverrides, Tolerances};
+use crate::scenario::{Problem, Scenario, ScenarioError, ToleranceOverrides, Tolerances};
 use serde::Serialize;
 
 /// How close a model must come to the map.
@@ -64,11 +64,80 @@ pub const RAPIER: PairTolerance = PairTolerance {
 
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
 pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
+    let (default, o) = defaults_and_overrides(model, overrides)?;
+    Some(apply(default, o))
+}
+
+fn defaults_and_overrides(
+    model: ModelId,
+    overrides: &Tolerances,
+) -> Option<(PairTolerance, &ToleranceOverrides)> {
     match model {
         ModelId::Map => None,
-        ModelId::ClosedForm => Some(apply(CLOSED_FORM, &overrides.closed_form)),
-        ModelId::Rapier => Some(apply(RAPIER, &overrides.rapier)),
+        ModelId::ClosedForm => Some((CLOSED_FORM, &overrides.closed_form)),
+        ModelId::Rapier => Some((RAPIER, &overrides.rapier)),
     }
+}
+
+/// Each overridable tolerance: its field name, its default, and the scenario's value if set.
+fn fields(default: PairTolerance, o: &ToleranceOverrides) -> [(&'static str, f64, Option<f64>); 6] {
+    [
+        ("load_fraction", default.load_fraction, o.load_fraction),
+        ("height_difference", default.height_difference, o.height_difference),
+        ("time_constant", default.time_constant, o.time_constant),
+        (
+            "trajectory_height_difference",
+            default.trajectory_height_difference,
+            o.trajectory_height_difference,
+        ),
+        ("first_stroke_wear", default.first_stroke_wear, o.first_stroke_wear),
+        ("runaway_cycles", default.runaway_cycles, o.runaway_cycles),
+    ]
+}
+
+/// Why `model`'s check of `quantity` runs with a looser tolerance than its default, if it does:
+/// the scenario's reason.
+pub fn loosened(model: ModelId, quantity: &str, overrides: &Tolerances) -> Option<String> {
+    let (default, o) = defaults_and_overrides(model, overrides)?;
+    fields(default, o)
+        .into_iter()
+        .any(|(name, d, v)| name == quantity && v.is_some_and(|v| v > d))
+        .then(|| o.reason.clone().unwrap_or_default())
+}
+
+/// The rule for overrides: tightening is free; loosening needs a `reason` in the same block.
+/// The scenario if its tolerances keep that rule, else the scenario error naming each field.
+pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError> {
+    let problems = unexplained_loosening(&scenario.tolerances);
+    if problems.is_empty() {
+        Ok(scenario)
+    } else {
+        Err(ScenarioError::Invalid { origin: origin.to_string(), problems })
+    }
+}
+
+/// Each loosened tolerance without a reason.
+fn unexplained_loosening(overrides: &Tolerances) -> Vec<Problem> {
+    let mut out = Vec::new();
+    for (block, model) in [("closed_form", ModelId::ClosedForm), ("rapier", ModelId::Rapier)] {
+        let Some((default, o)) = defaults_and_overrides(model, overrides) else { continue };
+        if o.reason.as_deref().is_some_and(|r| !r.trim().is_empty()) {
+            continue;
+        }
+        for (name, d, v) in fields(default, o) {
+            if let Some(v) = v.filter(|&v| v > d) {
+                out.push(Problem {
+                    field: format!("tolerances.{block}.{name}"),
+                    rule: format!(
+                        "is looser than its default {d:e}: give the reason in the same block \
+                         (tolerances: Tolerances({block}: ({name}: {v:e}, reason: \"...\"))) or keep it <= {d:e}"
+                    ),
+                    got: v.to_string(),
+                });
+            }
+        }
+    }
+    out
 }
 
 fn apply(default: PairTolerance, o: &ToleranceOverrides) -> PairTolerance {

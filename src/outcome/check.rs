@@ -16,6 +16,12 @@ pub struct Check {
     /// For a check along a trajectory: the cycle of its worst value (the one shown).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub at_cycle: Option<u64>,
+    /// The scenario loosened this check's tolerance beyond its default.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub loosened: bool,
+    /// The scenario's reason for loosening it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
 /// A value a check compares.
@@ -76,6 +82,8 @@ impl Check {
             actual: CheckValue::Number(actual),
             tolerance,
             at_cycle: None,
+            loosened: false,
+            reason: None,
         }
     }
 }

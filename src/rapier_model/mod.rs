@@ -5,6 +5,7 @@
 //! hook turns them into wear per cycle, and cycle jumping carries the worn heights over the batch
 //! of cycles that stroke stands for before the next stroke is simulated.
 
+pub mod faults;
 mod jump;
 pub mod rig;
 pub mod self_check;
@@ -27,7 +28,11 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RAPIER_RATE_RESOLUTION: f64 = 2e-3;
 
-pub struct RapierModel;
+/// The rapier rig as a model; `faults` is empty except in `janus sensitivity`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RapierModel {
+    pub faults: faults::EngineFaults,
+}
 
 impl Model for RapierModel {
     fn id(&self) -> ModelId {
@@ -36,13 +41,14 @@ impl Model for RapierModel {
 
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let params = scenario.params();
-        let settings = RapierSettings::from_overrides(&scenario.rapier);
+        let settings =
+            RapierSettings { faults: self.faults, ..RapierSettings::from_overrides(&scenario.rapier) };
         let mut self_checks = self_check::run(&settings).map_err(|e| failure(0, e))?;
         self_checks.extend(self_check::run_on_scenario(&params, &settings).map_err(|e| failure(0, e))?);
         let mut rig = RapierRig::new(&params, &settings);
         rig.set_worn_heights([0.0; 2]).map_err(|e| failure(0, e))?;
         Ok(Start::Iterating(Box::new(RapierRun {
-            hook: Archard::new(&params),
+            hook: Archard::new(&params, &settings.faults),
             jumper: CycleJumper::new(settings.jump_error_budget, scenario.cycles),
             map: DimensionlessMap::new(&params),
             params,

@@ -80,7 +80,7 @@ impl RapierRig {
         let slider_collider = world.insert_collider(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Y))
                 .friction(1.0)
-                .friction_combine_rule(CoefficientCombineRule::Multiply)
+                .friction_combine_rule(friction_rule(settings))
                 .build(),
             Some(slider),
         );
@@ -99,8 +99,8 @@ impl RapierRig {
                 .can_sleep(false)
                 .build();
             blocks[side.index()] = world.insert_body(body);
-            block_colliders[side.index()] =
-                world.insert_collider(block_collider(params, side, height), Some(blocks[side.index()]));
+            block_colliders[side.index()] = world
+                .insert_collider(block_collider(params, settings, side, height), Some(blocks[side.index()]));
         }
 
         let spring_length = spring_free_length_mm(params);
@@ -150,12 +150,19 @@ impl RapierRig {
             if height == self.block_heights_mm[i] {
                 continue;
             }
-            // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
-            // applies only half a `set_shape` height change to the contact
-            // (docs/engine-findings.md).
-            self.world.remove_collider(self.block_colliders[i]);
-            self.block_colliders[i] =
-                self.world.insert_collider(block_collider(&self.params, side, height), Some(self.blocks[i]));
+            if self.settings.faults.wear_through_set_shape {
+                let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
+                let collider = &mut self.world.colliders[self.block_colliders[i]];
+                collider.set_shape(SharedShape::cuboid(half_side, 0.5 * height, half_side));
+                collider.set_translation_wrt_parent(Vector::new(0.0, -0.5 * height, 0.0));
+            } else {
+                // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
+                // applies only half a `set_shape` height change to the contact
+                // (docs/engine-findings.md).
+                self.world.remove_collider(self.block_colliders[i]);
+                let collider = block_collider(&self.params, &self.settings, side, height);
+                self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
+            }
             self.block_heights_mm[i] = height;
         }
         self.settle(self.settings.settle_steps)
@@ -263,8 +270,9 @@ impl RapierRig {
             let body = &mut self.world.bodies[self.blocks[i]];
             let (pos, vel) = (body.translation(), body.linvel());
             let compression = free_length + block.height_offset_mm - (platen_y - pos.y);
-            let normal = block.normal_stiffness_n_per_mm * compression
-                + self.settings.damping(block.normal_stiffness_n_per_mm) * (vel.y - platen_vy);
+            let stiffness =
+                block.normal_stiffness_n_per_mm * (1.0 + self.settings.faults.normal_stiffness_error);
+            let normal = stiffness * compression + self.settings.damping(stiffness) * (vel.y - platen_vy);
             let lateral = -block.lateral_stiffness_n_per_mm * (pos.x - self.lateral_anchor_mm[i])
                 - self.settings.damping(block.lateral_stiffness_n_per_mm) * vel.x;
             body.reset_forces(false);
@@ -297,12 +305,22 @@ impl RapierRig {
     }
 }
 
-fn block_collider(p: &Params, side: Side, height_mm: f64) -> Collider {
+fn block_collider(p: &Params, settings: &RapierSettings, side: Side, height_mm: f64) -> Collider {
     let half_side = 0.5 * p.contact_area_mm2.sqrt();
     ColliderBuilder::cuboid(half_side, 0.5 * height_mm, half_side)
         .translation(Vector::new(0.0, -0.5 * height_mm, 0.0))
         .density(0.0)
-        .friction(p.block(side).friction)
-        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .friction(p.block(side).friction * (1.0 + settings.faults.friction_error))
+        .friction_combine_rule(friction_rule(settings))
         .build()
+}
+
+/// Multiply with the slider's friction of 1 gives each block its own mu (unless a fault says
+/// otherwise).
+fn friction_rule(settings: &RapierSettings) -> CoefficientCombineRule {
+    if settings.faults.average_friction {
+        CoefficientCombineRule::Average
+    } else {
+        CoefficientCombineRule::Multiply
+    }
 }

@@ -2,6 +2,7 @@
 //! docs/rapier-settings.md for the measurements). A scenario overrides any of them with
 //! `rapier: Rapier(...)`.
 
+use super::faults::EngineFaults;
 use crate::scenario::{rapier_defaults, RapierOverrides};
 use rapier3d_f64::prelude::{IntegrationParameters, SpringCoefficients};
 
@@ -23,6 +24,8 @@ pub struct RapierSettings {
     pub settle_steps: u64,
     /// Budget for the estimated dH error that cycle jumping may accumulate over the run.
     pub jump_error_budget: f64,
+    /// Faults injected on purpose (`janus sensitivity`); none by default.
+    pub faults: EngineFaults,
 }
 
 impl Default for RapierSettings {
@@ -36,6 +39,7 @@ impl Default for RapierSettings {
             solver_iterations: 4,
             settle_steps: rapier_defaults::SETTLE_STEPS,
             jump_error_budget: 2e-3,
+            faults: EngineFaults::default(),
         }
     }
 }
@@ -52,6 +56,7 @@ impl RapierSettings {
             solver_iterations: o.solver_iterations.unwrap_or(d.solver_iterations),
             settle_steps: o.settle_steps.unwrap_or(d.settle_steps),
             jump_error_budget: o.jump_error_budget.unwrap_or(d.jump_error_budget),
+            faults: d.faults,
         }
     }
 
@@ -73,9 +78,11 @@ impl RapierSettings {
     pub fn apply(&self, ip: &mut IntegrationParameters) {
         ip.dt = self.timestep_s;
         ip.length_unit = 1000.0;
-        ip.contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
-        ip.static_contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
-        ip.friction_in_bias_pass = true;
+        if !self.faults.default_contact_softness {
+            ip.contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
+            ip.static_contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
+        }
+        ip.friction_in_bias_pass = !self.faults.no_friction_in_bias_pass;
         ip.num_solver_iterations = self.solver_iterations;
     }
 }

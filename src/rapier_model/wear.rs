@@ -2,6 +2,7 @@
 //! of rapier's `PhysicsHooks`). It turns what the stroke measured into wear per cycle; the rig
 //! then shrinks that block's collider.
 
+use super::faults::EngineFaults;
 use super::rig::StrokeMeasurement;
 use crate::scenario::{Params, Side};
 
@@ -14,11 +15,13 @@ pub trait WearHook {
 /// (paper Sect. 2.4) never wears.
 pub struct Archard {
     params: Params,
+    /// A fault injected on purpose: use the other block's load.
+    other_blocks_load: bool,
 }
 
 impl Archard {
-    pub fn new(params: &Params) -> Archard {
-        Archard { params: *params }
+    pub fn new(params: &Params, faults: &EngineFaults) -> Archard {
+        Archard { params: *params, other_blocks_load: faults.wear_from_other_load }
     }
 }
 
@@ -29,7 +32,8 @@ impl WearHook for Archard {
             return 0.0;
         }
         let i = side.index();
-        block.wear_rate_mm3_per_n_mm * stroke.load_n[i] * stroke.slip_mm[i].max(0.0)
-            / self.params.contact_area_mm2
+        let load =
+            if self.other_blocks_load { stroke.load_n[side.other().index()] } else { stroke.load_n[i] };
+        block.wear_rate_mm3_per_n_mm * load * stroke.slip_mm[i].max(0.0) / self.params.contact_area_mm2
     }
 }

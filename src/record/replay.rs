@@ -31,6 +31,8 @@ pub struct Contents {
     pub texts: BTreeMap<String, String>,
     /// (cycle, value) pairs in file order.
     pub series: BTreeMap<String, Vec<(i64, f64)>>,
+    /// The same series on the `log_cycle` timeline: (log cycle, value) pairs in file order.
+    pub log_series: BTreeMap<String, Vec<(i64, f64)>>,
 }
 
 /// Decodes a recording with Rerun's own decoder.
@@ -65,7 +67,7 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
     let shown = path.display().to_string();
     let damaged = |message: String| ReplayError::Damaged { path: shown.clone(), message };
     let not_janus = |message: &str| ReplayError::NotJanus { path: shown.clone(), message: message.into() };
-    let Contents { texts, series } = read_contents(path)?;
+    let Contents { texts, series, .. } = read_contents(path)?;
 
     let recorded: Recorded = texts
         .get(schema::RECORDED)
@@ -125,12 +127,17 @@ fn collect(chunk: &Chunk, contents: &mut Contents) {
         }
     }
     let scalars = Scalars::descriptor_scalars().component;
-    if let Some(cycles) = chunk.timelines().get(&schema::CYCLE_TIMELINE.into()) {
-        let values = chunk.iter_slices::<f64>(scalars);
-        let points = contents.series.entry(path).or_default();
-        for (&cycle, row) in cycles.times_raw().iter().zip(values) {
-            if let Some(&v) = row.first() {
-                points.push((cycle, v));
+    for (timeline, series) in [
+        (schema::CYCLE_TIMELINE, &mut contents.series),
+        (schema::LOG_CYCLE_TIMELINE, &mut contents.log_series),
+    ] {
+        if let Some(times) = chunk.timelines().get(&timeline.into()) {
+            let values = chunk.iter_slices::<f64>(scalars);
+            let points = series.entry(path.clone()).or_default();
+            for (&time, row) in times.times_raw().iter().zip(values) {
+                if let Some(&v) = row.first() {
+                    points.push((time, v));
+                }
             }
         }
     }

@@ -9,6 +9,15 @@ use serde::{Deserialize, Serialize};
 pub const APPLICATION_ID: &str = "janus";
 /// Sequence timeline of cycles (strokes) for every series.
 pub const CYCLE_TIMELINE: &str = "cycle";
+/// Sequence timeline in thousandths of a decade of cycles, 1000 log10(cycle + 1): every series is
+/// on it too, so a billion-cycle run reads like the paper's Fig. 4 (log cycles) in the viewer.
+pub const LOG_CYCLE_TIMELINE: &str = "log_cycle";
+
+/// [`LOG_CYCLE_TIMELINE`]'s value at `cycle`.
+pub fn log_cycle(cycle: u64) -> i64 {
+    (1000.0 * (cycle as f64 + 1.0).log10()).round() as i64
+}
+
 /// Sequence timeline of physics steps, for the rig at step resolution.
 pub const STEP_TIMELINE: &str = "step";
 /// Format tag inside [`RECORDED`]; a reader refuses any other.

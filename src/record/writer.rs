@@ -124,11 +124,15 @@ impl Recorder {
 
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
         let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
+        let log_cycles: Vec<i64> = samples.iter().map(|s| schema::log_cycle(s.cycle)).collect();
         for q in &SERIES {
             let values: Vec<f64> = samples.iter().map(q.get).collect();
             self.stream.send_columns(
                 schema::series_path(q.name, model),
-                [TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone())],
+                [
+                    TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone()),
+                    TimeColumn::new_sequence(schema::LOG_CYCLE_TIMELINE, log_cycles.clone()),
+                ],
                 Scalars::new(values).columns_of_unit_batches()?,
             )?;
         }
@@ -244,8 +248,7 @@ fn layout_views() -> Blueprint {
 
 /// The scenario as RON that `Scenario::from_ron` reads back to the same value.
 pub(super) fn scenario_ron(s: &Scenario) -> String {
-    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    options
+    crate::scenario::ron_options()
         .to_string_pretty(s, ron::ser::PrettyConfig::default().struct_names(true))
         .expect("a scenario serialises")
 }

@@ -84,11 +84,14 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             c.name,
             c.expected.to_string(),
             c.actual.to_string(),
-            c.tolerance.to_string(),
+            format!("{}{}", c.tolerance, if c.loosened { "*" } else { "" }),
             if c.pass { "pass" } else { "FAIL" }
         )?;
         if let Some(cycle) = c.at_cycle {
             writeln!(out, "  {:<width$} (worst at cycle {cycle})", "")?;
+        }
+        if let Some(reason) = c.reason.as_deref().filter(|_| c.loosened) {
+            writeln!(out, "  {:<width$} * loosened by the scenario: {reason}", "")?;
         }
     }
     let passed = r.checks.iter().filter(|c| c.pass).count();

@@ -95,7 +95,7 @@ pub struct Tolerances {
     pub rapier: ToleranceOverrides,
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ToleranceOverrides {
     /// Absolute tolerance on the final load fraction FN_a/FT.
@@ -110,6 +110,9 @@ pub struct ToleranceOverrides {
     pub first_stroke_wear: Option<f64>,
     /// Relative tolerance on the runaway cycle.
     pub runaway_cycles: Option<f64>,
+    /// Why a tolerance in this block is looser than its default; required for loosening
+    /// (`compare::tolerance`), shown on every loosened check.
+    pub reason: Option<String>,
 }
 
 /// The rapier rig's defaults that the scenario's range rules need (the rest, and what each was
@@ -154,18 +157,14 @@ pub struct LoadedScenario {
 impl Scenario {
     /// Parses and validates RON text; `origin` names the source in error messages.
     pub fn from_ron(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        // Optional fields are written as plain values (`wear_rate: 1.1e-5`, not `Some(1.1e-5)`).
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let scenario: Scenario = options.from_str(text).map_err(|e| ScenarioError::Syntax {
-            origin: origin.to_string(),
-            line: e.position.line,
-            column: e.position.col,
-            message: if e.code.to_string().contains("found `Sweep`") {
-                format!("{}: this is a sweep file; run it with `janus sweep {origin}`", e.code)
+        let scenario: Scenario = ron_options().from_str(text).map_err(|e| {
+            let (line, column, message) = ron_error(&e);
+            let message = if message.contains("found `Sweep`") {
+                format!("{message}: this is a sweep file; run it with `janus sweep {origin}`")
             } else {
-                e.code.to_string()
-            },
+                message
+            };
+            ScenarioError::Syntax { origin: origin.to_string(), line, column, message }
         })?;
         scenario.checked(origin)
     }
@@ -190,6 +189,17 @@ impl Scenario {
     pub fn params(&self) -> Params {
         Params::from_scenario(self)
     }
+}
+
+/// How janus reads and writes RON: optional fields as plain values (`wear_rate: 1.1e-5`, not
+/// `Some(1.1e-5)`). Scenario files, sweep files and recordings all use it.
+pub fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+}
+
+/// (line, column, message) of a RON parse error, for messages that name the place.
+pub fn ron_error(e: &ron::error::SpannedError) -> (usize, usize, String) {
+    (e.position.line, e.position.col, e.code.to_string())
 }
 
 /// Reads, parses and validates one scenario file.

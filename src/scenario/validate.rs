@@ -14,6 +14,10 @@ pub mod limits {
     /// Xs = K kN L / A (Eq. 10): height lost per cycle at full load and full slip, in units of
     /// FT/kN. Beyond 1e3 one cycle wears a thousand times the whole height scale.
     pub const MAX_WEAR_POTENTIAL: f64 = 1e3;
+    /// The smallest non-zero Xs: a run's time scale is about 1/Xs cycles, and below this the
+    /// closed forms' ln(...)/Xs overflows and the map's wear per cycle is subnormal (found by
+    /// tests/fuzz.rs with contact_area 1e308). Xs = 0 (nothing wears) stays allowed.
+    pub const MIN_WEAR_POTENTIAL: f64 = 1e-100;
     /// r = mu FT / (kL L): lateral spring deflection under the whole load, in strokes.
     pub const MAX_TRACTION_RATIO: f64 = 1e6;
     /// FT/kN [mm] for each block's kN: the height difference that moves the whole load.
@@ -67,10 +71,11 @@ fn derived(out: &mut Rules, s: &Scenario) {
     for side in Side::BOTH {
         let label = side.label();
         let b = p.block(side);
+        let xs = p.wear_potential(side);
         out.within(
             &format!("Xs of block {label} (Eq. 10: K kN L / A, from {label}.wear_rate or rig.wear_rate, rig.normal_stiffness, rig.stroke, rig.contact_area)"),
-            p.wear_potential(side),
-            (0.0, limits::MAX_WEAR_POTENTIAL),
+            xs,
+            (if xs == 0.0 { 0.0 } else { limits::MIN_WEAR_POTENTIAL }, limits::MAX_WEAR_POTENTIAL),
         );
         out.within(
             &format!("r of block {label} (mu FT / (kL L), from {label}.friction, rig.total_load, {label}.lateral_stiffness or rig.lateral_stiffness, rig.stroke)"),

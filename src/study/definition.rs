@@ -18,7 +18,8 @@
 //! seed gives the same members on every machine and in every shard.
 
 use super::parameters::{self, PathError};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::compare::tolerance;
+use crate::scenario::{ron_error, ron_options, Scenario, ScenarioError};
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::Distribution as _;
 use serde::{Deserialize, Serialize};
@@ -128,13 +129,9 @@ pub struct Sweep {
 impl Sweep {
     /// Parses a sweep, builds every member and validates each as a scenario.
     pub fn from_ron(text: &str, origin: &str) -> Result<Sweep, SweepError> {
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let file: SweepFile = options.from_str(text).map_err(|e| SweepError::Syntax {
-            origin: origin.into(),
-            line: e.position.line,
-            column: e.position.col,
-            message: e.code.to_string(),
+        let file: SweepFile = ron_options().from_str(text).map_err(|e| {
+            let (line, column, message) = ron_error(&e);
+            SweepError::Syntax { origin: origin.into(), line, column, message }
         })?;
         let invalid = |needle: &str, message: String| SweepError::Invalid {
             origin: origin.into(),
@@ -168,8 +165,13 @@ impl Sweep {
                 invalid(&format!("{path:?}"), format!("member {index}: {e}"))
             })?;
             let scenario = Scenario { name: format!("{}-{index}", file.name), ..scenario };
-            let scenario = scenario.checked(&format!("{origin} member {index}")).map_err(|source| {
-                SweepError::Member { origin: origin.into(), index, parameters: describe(&parameters), source }
+            let member_origin = format!("{origin} member {index}");
+            let checked = scenario.checked(&member_origin).and_then(|s| tolerance::admit(s, &member_origin));
+            let scenario = checked.map_err(|source| SweepError::Member {
+                origin: origin.into(),
+                index,
+                parameters: describe(&parameters),
+                source,
             })?;
             members.push(Member { index, parameters, scenario });
         }

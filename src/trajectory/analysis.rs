@@ -147,21 +147,26 @@ fn time_constant(trajectory: &Trajectory) -> Option<f64> {
 mod tests {
     use super::*;
 
+    /// A sample with only the fields the analysis reads set.
+    fn sample(cycle: u64, height_difference: f64, wear_per_cycle: [f64; 2]) -> Sample {
+        Sample {
+            cycle,
+            height_a: 0.0,
+            height_b: 0.0,
+            height_difference,
+            load_fraction_a: 0.5,
+            slip_fraction: [1.0, 1.0],
+            wear_per_cycle,
+        }
+    }
+
     /// dH(n) = 1 - exp(-k n) sampled every `every` cycles up to `cycles`; block a wears at the
     /// rate dH grows, block b at `wear_b` per cycle.
     fn approach(k: f64, cycles: u64, every: u64, wear_b: f64) -> Trajectory {
         let mut t = Trajectory::new(1e-10);
         for n in (0..=cycles).step_by(every as usize) {
             let rate = k * (-k * n as f64).exp();
-            t.insert(Sample {
-                cycle: n,
-                height_a: 0.0,
-                height_b: 0.0,
-                height_difference: 1.0 - (-k * n as f64).exp(),
-                load_fraction_a: 0.5,
-                slip_fraction: [1.0, 1.0],
-                wear_per_cycle: [rate + wear_b, wear_b],
-            });
+            t.insert(sample(n, 1.0 - (-k * n as f64).exp(), [rate + wear_b, wear_b]));
         }
         t
     }
@@ -190,17 +195,7 @@ mod tests {
     fn steady_growth_is_never_settled() {
         let mut t = Trajectory::new(1e-10);
         for n in 0..=1000u64 {
-            let wear = [2e-4, 1e-4];
-            let y = 1e-4 * n as f64;
-            t.insert(Sample {
-                cycle: n,
-                height_a: 0.0,
-                height_b: 0.0,
-                height_difference: y,
-                load_fraction_a: 0.5,
-                slip_fraction: [1.0, 1.0],
-                wear_per_cycle: wear,
-            });
+            t.insert(sample(n, 1e-4 * n as f64, [2e-4, 1e-4]));
         }
         let o = outcome(&t);
         assert_eq!((o.regime, o.more_cycles_needed), (Regime::Undecided, None));
@@ -217,15 +212,7 @@ mod tests {
         // Both wear 1e-3 per cycle for 1e5 cycles; resolution 1e-10 x 1e-3 x 1e5 = 1e-8 in dH.
         let mut t = Trajectory::new(1e-10);
         for (n, y) in [(0u64, 0.0), (50_000, 2e-9), (100_000, 3e-9)] {
-            t.insert(Sample {
-                cycle: n,
-                height_a: 0.0,
-                height_b: 0.0,
-                height_difference: y,
-                load_fraction_a: 0.5,
-                slip_fraction: [1.0, 1.0],
-                wear_per_cycle: [1e-3, 1e-3],
-            });
+            t.insert(sample(n, y, [1e-3, 1e-3]));
         }
         let o = outcome(&t);
         assert_eq!(o.regime, Regime::SteadyWear);
