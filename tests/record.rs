@@ -71,8 +71,6 @@ fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
     assert_eq!(v, r);
 }
 
-
-
 #[test]
 fn replaying_a_disagreeing_recording_gives_the_same_report_and_status() {
     replay_matches_validate("tests/fixtures/too_short.ron", "map,closed-form", 1);

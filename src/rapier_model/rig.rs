@@ -249,6 +249,12 @@ impl RapierRig {
         self.blocks.map(|b| self.world.bodies[b].translation().x)
     }
 
+    /// One engine step of the rig's bodies with nothing of the rig's own: no spring forces, no
+    /// slider target, no health check. The baseline `benches/rig.rs` measures a rig step against.
+    pub fn step_engine_only(&mut self) {
+        self.world.step();
+    }
+
     fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
         self.world.bodies[self.slider].set_next_kinematic_translation(Vector::new(slider_x, 0.0, 0.0));
         self.apply_spring_forces();
