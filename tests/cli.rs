@@ -278,3 +278,27 @@ fn loosening_a_tolerance_needs_a_reason_and_is_marked() {
     assert_eq!(loosened[0]["name"], "closed-form.final_height_difference");
     assert_eq!(loosened[0]["reason"], "demonstration");
 }
+
+#[test]
+fn a_jump_error_budget_above_half_the_dh_tolerance_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // Default rapier dH tolerance 0.01: the budget may be at most 0.005.
+    let greedy = scenario_file(
+        dir.path(),
+        "greedy.ron",
+        &GOOD.replace("cycles: 100000,", "cycles: 100000,\n    rapier: Rapier(jump_error_budget: 0.006),"),
+    );
+    let out = janus(&["validate", &greedy, "--models", "map,closed-form"]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("rapier.jump_error_budget must be at most half the rapier dH tolerance, 5e-3"),
+        "{stderr}"
+    );
+    let modest = scenario_file(
+        dir.path(),
+        "modest.ron",
+        &GOOD.replace("cycles: 100000,", "cycles: 100000,\n    rapier: Rapier(jump_error_budget: 0.004),"),
+    );
+    assert_eq!(janus(&["validate", &modest, "--models", "map,closed-form"]).status.code(), Some(0));
+}

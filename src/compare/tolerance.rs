@@ -1,7 +1,7 @@
 //! Default tolerances of each comparison against the map, and why each value.
 
 use crate::outcome::ModelId;
-use crate::scenario::{Problem, Scenario, ScenarioError, ToleranceOverrides, Tolerances};
+use crate::scenario::{rapier_defaults, Problem, Scenario, ScenarioError, ToleranceOverrides, Tolerances};
 use serde::Serialize;
 
 /// How close a model must come to the map.
@@ -107,8 +107,23 @@ pub fn loosened(model: ModelId, quantity: &str, overrides: &Tolerances) -> Optio
 
 /// The rule for overrides: tightening is free; loosening needs a `reason` in the same block.
 /// The scenario if its tolerances keep that rule, else the scenario error naming each field.
+///
+/// And cycle jumping may use at most half the rig's dH tolerance: its estimate is part of what
+/// the final height difference is checked against.
 pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError> {
-    let problems = unexplained_loosening(&scenario.tolerances);
+    let mut problems = unexplained_loosening(&scenario.tolerances);
+    let budget = scenario.rapier.jump_error_budget.unwrap_or(rapier_defaults::JUMP_ERROR_BUDGET);
+    let allowed = 0.5 * apply(RAPIER, &scenario.tolerances.rapier).height_difference;
+    if budget > allowed {
+        problems.push(Problem {
+            field: "rapier.jump_error_budget".into(),
+            rule: format!(
+                "must be at most half the rapier dH tolerance, {allowed:e} (lower the budget, or loosen \
+                 tolerances.rapier.height_difference with a reason)"
+            ),
+            got: budget.to_string(),
+        });
+    }
     if problems.is_empty() {
         Ok(scenario)
     } else {

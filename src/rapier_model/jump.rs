@@ -10,6 +10,8 @@
 //! batch is sized so that its estimate takes its share of the run's error budget
 //! (budget x N / cycles); the shares add up to the budget over the run. The first batch is one
 //! cycle; each batch at most doubles the previous one. A budget of zero simulates every stroke.
+//! Every batch is estimated, the last included ([`CycleJumper::finish`]); one whose estimate
+//! exceeds its share is taken again at half the length (the rig model rewinds for it).
 
 /// Picks batch sizes, advances worn heights, and adds up the estimated error.
 #[derive(Debug, Clone)]
@@ -37,19 +39,9 @@ impl CycleJumper {
         remaining: u64,
     ) -> (u64, [f64; 2]) {
         let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
-        let batch = match self.history.as_slice() {
-            [] => 1,
-            [(n, r0, _)] => {
-                // A constant-rate batch errs by (N - 1)/2 times the rate change over it.
-                let error = 0.5 * (*n as f64 - 1.0) * (rate - r0).abs();
-                self.next_length(*n, error, 2.0)
-            }
-            [(n, r1, _), (n_prev, r0, _), ..] => {
-                let (n, n_prev) = (*n as f64, *n_prev as f64);
-                let extrapolated = 0.5 * (n - 1.0) * n / n_prev * (r1 - r0);
-                let interpolated = 0.5 * (n - 1.0) * (rate - r1);
-                self.next_length(n as u64, 5.0 / 6.0 * (extrapolated - interpolated).abs(), 3.0)
-            }
+        let batch = match self.last_batch_error(rate) {
+            None => 1,
+            Some((last, error, order)) => self.next_length(last, error, order),
         }
         .min(remaining)
         .max(1);
@@ -69,6 +61,54 @@ impl CycleJumper {
         (batch, [worn_mm[0] + increment[0], worn_mm[1] + increment[1]])
     }
 
+    /// The local error estimate of the batch just taken, now that the stroke at its end measured
+    /// `rate` (dH per cycle): (its length, the estimate, the order of the error in its length).
+    /// `None` before the first batch.
+    fn last_batch_error(&self, rate: f64) -> Option<(u64, f64, f64)> {
+        match self.history.as_slice() {
+            [] => None,
+            [(n, r0, _)] => {
+                // A constant-rate batch errs by (N - 1)/2 times the rate change over it.
+                Some((*n, 0.5 * (*n as f64 - 1.0) * (rate - r0).abs(), 2.0))
+            }
+            [(n, r1, _), (n_prev, r0, _), ..] => {
+                let (length, n, n_prev) = (*n, *n as f64, *n_prev as f64);
+                let extrapolated = 0.5 * (n - 1.0) * n / n_prev * (r1 - r0);
+                let interpolated = 0.5 * (n - 1.0) * (rate - r1);
+                Some((length, 5.0 / 6.0 * (extrapolated - interpolated).abs(), 3.0))
+            }
+        }
+    }
+
+    /// Adds the last batch's estimate once the stroke at the run's final cycle has measured
+    /// `wear_mm`, so that every batch is estimated, the last included.
+    pub fn finish(&mut self, wear_mm: [f64; 2], height_scale_mm: f64) {
+        let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
+        if let Some((_, error, _)) = self.last_batch_error(rate) {
+            self.estimated_error += error;
+        }
+    }
+
+    /// The estimated dH error the run may accumulate.
+    pub fn budget(&self) -> f64 {
+        self.budget
+    }
+
+    /// Whether the batch just taken, now that the stroke at its end measured `wear_mm`, stayed
+    /// within its share of the budget (budget x N / cycles). A batch of one cycle always does:
+    /// it is exactly one step of the map (module docs).
+    pub fn batch_within_share(&self, wear_mm: [f64; 2], height_scale_mm: f64) -> bool {
+        let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
+        match self.last_batch_error(rate) {
+            Some((n, error, _)) if n > 1 && self.budget > 0.0 => error <= self.share(n),
+            _ => true,
+        }
+    }
+
+    fn share(&self, cycles: u64) -> f64 {
+        self.budget * cycles as f64 / self.total_cycles as f64
+    }
+
     /// Adds the error of the batch just checked and sizes the next one for an error of order
     /// `order` in the batch length.
     fn next_length(&mut self, last: u64, error: f64, order: f64) -> u64 {
@@ -76,7 +116,7 @@ impl CycleJumper {
         if self.budget == 0.0 {
             return 1;
         }
-        let share = self.budget * last as f64 / self.total_cycles as f64;
+        let share = self.share(last);
         let growth = if error > 0.0 { (share / error).powf(1.0 / order).min(2.0) } else { 2.0 };
         ((last as f64 * growth).floor() as u64).max(1)
     }

@@ -15,7 +15,7 @@ pub mod wear;
 use crate::analytic::dimensionless::DimensionlessMap;
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
 use crate::observe::RigFrame;
-use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics};
+use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics, ToleranceSpec};
 use crate::scenario::{Params, Scenario, Side};
 use crate::trajectory::{Sample, Trajectory};
 use jump::CycleJumper;
@@ -58,6 +58,8 @@ impl Model for RapierModel {
             last_cycle: scenario.cycles,
             worn_mm: [0.0; 2],
             pending_jump: None,
+            last_jump: None,
+            strokes: 0,
             done: false,
         })))
     }
@@ -79,9 +81,25 @@ struct RapierRun {
     cycle: u64,
     last_cycle: u64,
     worn_mm: [f64; 2],
-    /// (cycles, worn heights at their end) of the batch the last stroke stands for.
-    pending_jump: Option<(u64, [f64; 2])>,
+    /// The batch the last stroke stands for, to be applied before the next stroke.
+    pending_jump: Option<Jump>,
+    /// The batch just applied, until the stroke at its end has accepted it.
+    last_jump: Option<Jump>,
+    /// Strokes simulated, those of batches taken again included.
+    strokes: u64,
     done: bool,
+}
+
+/// One batch of cycles and what is needed to take it again, shorter.
+#[derive(Debug, Clone)]
+struct Jump {
+    start_cycle: u64,
+    cycles: u64,
+    /// Worn heights at its end.
+    worn_mm: [f64; 2],
+    jumper_before: CycleJumper,
+    worn_before: [f64; 2],
+    wear_before: [f64; 2],
 }
 
 impl Stepper for RapierRun {
@@ -93,39 +111,76 @@ impl Stepper for RapierRun {
         if self.done {
             return Ok(None);
         }
-        if let Some((batch, worn_mm)) = self.pending_jump.take() {
-            self.cycle += batch;
-            self.worn_mm = worn_mm;
-            self.rig.set_worn_heights(worn_mm).map_err(|e| failure(self.cycle, e))?;
+        let scale = self.params.height_scale_mm();
+        loop {
+            if let Some(jump) = self.pending_jump.take() {
+                self.cycle = jump.start_cycle + jump.cycles;
+                self.worn_mm = jump.worn_mm;
+                self.rig.set_worn_heights(jump.worn_mm).map_err(|e| failure(self.cycle, e))?;
+                self.last_jump = Some(jump);
+            }
+            let cycle = self.cycle;
+            let stroke = if watch.watch_stroke(cycle) {
+                self.rig.stroke(Some(&mut |frame: &RigFrame| watch.frame(cycle, frame)))
+            } else {
+                self.rig.stroke(None)
+            }
+            .map_err(|e| failure(cycle, e))?;
+            self.strokes += 1;
+            watch.frame(cycle, &self.rig.frame());
+            let wear_mm = Side::BOTH.map(|side| self.hook.wear_per_cycle_mm(side, &stroke));
+            // A batch over its share of the error budget is taken again, shorter, before its
+            // end state becomes a sample.
+            if let Some(jump) = self.last_jump.take() {
+                if !self.jumper.batch_within_share(wear_mm, scale) {
+                    self.jumper = jump.jumper_before.clone();
+                    let shorter = (jump.cycles / 2).max(1);
+                    let (cycles, worn_mm) =
+                        self.jumper.advance(jump.worn_before, jump.wear_before, scale, shorter);
+                    self.pending_jump = Some(Jump { cycles, worn_mm, ..jump });
+                    continue;
+                }
+            }
+            let sample = sample_of(&self.params, cycle, self.worn_mm, &stroke, wear_mm);
+            if cycle >= self.last_cycle {
+                self.jumper.finish(wear_mm, scale);
+                self.done = true;
+            } else {
+                let jumper_before = self.jumper.clone();
+                let (cycles, worn_mm) =
+                    self.jumper.advance(self.worn_mm, wear_mm, scale, self.last_cycle - cycle);
+                self.pending_jump = Some(Jump {
+                    start_cycle: cycle,
+                    cycles,
+                    worn_mm,
+                    jumper_before,
+                    worn_before: self.worn_mm,
+                    wear_before: wear_mm,
+                });
+            }
+            return Ok(Some(sample));
         }
-        let cycle = self.cycle;
-        let stroke = if watch.watch_stroke(cycle) {
-            self.rig.stroke(Some(&mut |frame: &RigFrame| watch.frame(cycle, frame)))
-        } else {
-            self.rig.stroke(None)
-        }
-        .map_err(|e| failure(cycle, e))?;
-        watch.frame(cycle, &self.rig.frame());
-        let wear_mm = Side::BOTH.map(|side| self.hook.wear_per_cycle_mm(side, &stroke));
-        let sample = sample_of(&self.params, cycle, self.worn_mm, &stroke, wear_mm);
-        if cycle >= self.last_cycle {
-            self.done = true;
-        } else {
-            let remaining = self.last_cycle - cycle;
-            let scale = self.params.height_scale_mm();
-            self.pending_jump = Some(self.jumper.advance(self.worn_mm, wear_mm, scale, remaining));
-        }
-        Ok(Some(sample))
     }
 
-    fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
+    fn finish(&mut self, _trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
         Ok(Finished {
             statistics: Some(RunStatistics {
-                strokes_simulated: trajectory.samples().len() as u64,
+                strokes_simulated: self.strokes,
                 physics_steps: self.rig.steps(),
                 estimated_jump_error: self.jumper.estimated_error(),
             }),
-            self_checks: std::mem::take(&mut self.self_checks),
+            self_checks: {
+                // Cycle jumping's total estimated dH error against its budget.
+                let budget = ToleranceSpec::Absolute(self.jumper.budget());
+                let mut checks = std::mem::take(&mut self.self_checks);
+                checks.push(Check::number(
+                    "rapier.jump_error".into(),
+                    0.0,
+                    self.jumper.estimated_error(),
+                    budget,
+                ));
+                checks
+            },
         })
     }
 

@@ -38,7 +38,7 @@ impl Default for RapierSettings {
             contact_frequency_hz: 1e4,
             solver_iterations: 4,
             settle_steps: rapier_defaults::SETTLE_STEPS,
-            jump_error_budget: 2e-3,
+            jump_error_budget: rapier_defaults::JUMP_ERROR_BUDGET,
             faults: EngineFaults::default(),
         }
     }

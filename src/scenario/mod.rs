@@ -124,6 +124,8 @@ pub mod rapier_defaults {
     pub const STROKE_DURATION_S: f64 = 0.5;
     /// Steps at rest after each stroke and wear update.
     pub const SETTLE_STEPS: u64 = 150;
+    /// The estimated dH error cycle jumping may accumulate over a run.
+    pub const JUMP_ERROR_BUDGET: f64 = 2e-3;
 }
 
 /// How the rapier rig is run; absent values take `RapierSettings::default()`.
