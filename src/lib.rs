@@ -1,8 +1,9 @@
 //! janus: checks a rigid-body engine's model of the "Janus blocks" wear rig against the paper's
 //! reduced model. Data flows one way, one module per step (README, "Data flows one way"):
 //! scenario -> models (run by `execute`) -> trajectories -> comparison -> report, with `observe`
-//! (progress, `record`) watching the runs and `cli` wiring it together. `outcome` is the shared
-//! vocabulary and imports nothing of the crate.
+//! (progress, `record`) watching the runs and `cli` wiring it together. `study` (sweeps, shards,
+//! sensitivity) and `figures` build on the whole pipeline. `outcome` is the shared vocabulary
+//! and imports nothing of the crate.
 
 pub mod analytic;
 pub mod cli;
