@@ -58,7 +58,13 @@ pub(super) fn run_sweep(
         members: results.iter().map(|r| r.member.index).zip(lines).collect(),
     };
     let verdicts = results.iter().map(|r| r.result.verdict).collect::<Vec<_>>();
-    let written = write_outputs(&shard_report, shard, &sweep.parameter_paths, &outputs);
+    // The CSV and the summary are read back from the lines, as `merge` reads them.
+    let records: Vec<MemberRecord> = shard_report
+        .members
+        .iter()
+        .map(|(_, l)| MemberRecord::parse(l).expect("a member line parses back"))
+        .collect();
+    let written = write_outputs(&shard_report, &records, shard, &sweep.parameter_paths, &outputs);
     Ok(exit_status(!written, interrupted, &verdicts))
 }
 
@@ -85,16 +91,20 @@ pub(super) fn run_merge(paths: &[PathBuf], outputs: Outputs) -> Result<u8, CliEr
         members: records.iter().map(|r| r.index).zip(lines).collect(),
     };
     let verdicts: Vec<_> = records.iter().map(|r| r.verdict).collect();
-    let written = write_outputs(&merged, Shard::WHOLE, &paths_of_first, &outputs);
+    let written = write_outputs(&merged, &records, Shard::WHOLE, &paths_of_first, &outputs);
     Ok(exit_status(!written, false, &verdicts))
 }
 
-/// Writes the report and the CSV and prints the summary; false if a file could not be written
-/// (the error is printed, no partial file is left).
-fn write_outputs(report: &ShardReport, shard: Shard, parameter_paths: &[String], outputs: &Outputs) -> bool {
+/// Writes the report and the CSV and prints the summary; `records` are the report's member lines
+/// parsed. False if a file could not be written (the error is printed, no partial file is left).
+fn write_outputs(
+    report: &ShardReport,
+    records: &[MemberRecord],
+    shard: Shard,
+    parameter_paths: &[String],
+    outputs: &Outputs,
+) -> bool {
     let lines: Vec<String> = report.members.iter().map(|(_, l)| l.clone()).collect();
-    let records: Vec<MemberRecord> =
-        lines.iter().map(|l| MemberRecord::parse(l).expect("a member line parses back")).collect();
     let mut ok = true;
     let mut fail = |path: &Path, what: &str, e: std::io::Error| {
         eprintln!(
@@ -110,12 +120,11 @@ fn write_outputs(report: &ShardReport, shard: Shard, parameter_paths: &[String],
     }
     if let Some(path) = outputs.csv {
         let models = &report.header.models;
-        if let Err(e) =
-            write_atomically(path, |out| report::write_csv(parameter_paths, models, &records, out))
+        if let Err(e) = write_atomically(path, |out| report::write_csv(parameter_paths, models, records, out))
         {
             fail(path, "CSV", e);
         }
     }
-    Stdout::default().print(&report::summary(&report.header, &records));
+    Stdout::default().print(&report::summary(&report.header, records));
     ok
 }
