@@ -113,3 +113,36 @@ fn the_scenario_self_checks_use_the_scenarios_own_blocks() {
     let janus::outcome::CheckValue::Number(expected) = split.expected else { panic!("{split:?}") };
     assert!((expected - 521.772727).abs() < 1e-5, "{expected}");
 }
+
+#[test]
+fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
+    // Sect. 2.4: block b moves with the slider. The rig holds it with a joint and the wear hook
+    // treats it like any block, so its wear is its measured slip's, which must stay below
+    // 1e-3 L in every stroke (the check), while block a slips and wears as the map says.
+    let mut s = fixture("fast_wear.ron");
+    s.b.constrained = true;
+    s.cycles = 20;
+    s.rapier.jump_error_budget = Some(0.0);
+    let rig = run(ModelId::Rapier, &s);
+    let held = rig.self_checks.iter().find(|c| c.name == "rapier.self_check.held_block_slip_mm_b");
+    assert!(held.is_some_and(|c| c.pass), "{held:?}");
+    assert!(!rig.self_checks.iter().any(|c| c.name.contains("held_block_slip_mm_a")), "a is free");
+    let samples = rig.trajectory.unwrap();
+    let map = run(ModelId::Map, &s).trajectory.unwrap();
+    for (r, m) in samples.samples().iter().zip(map.samples()) {
+        assert!(
+            r.slip_fraction[1].abs() <= 1e-3,
+            "cycle {}: held slip fraction {}",
+            r.cycle,
+            r.slip_fraction[1]
+        );
+        assert!(r.slip_fraction[0] > 0.05, "cycle {}: block a slips ({})", r.cycle, r.slip_fraction[0]);
+        assert!(
+            r.wear_per_cycle[1] <= 1e-3 * r.wear_per_cycle[0],
+            "cycle {}: {:?}",
+            r.cycle,
+            r.wear_per_cycle
+        );
+        assert_eq!(m.wear_per_cycle[1], 0.0, "the map never wears a constrained block");
+    }
+}

@@ -81,7 +81,8 @@ pub(super) fn checks(
 /// The checks along a model's trajectory against the map's at the same cycles:
 /// - `<model>.trajectory_height_difference`: the worst |dH(n) - dH_map(n)| over every sample of
 ///   the model (the map is iterated once more, exactly, to the model's sample cycles);
-/// - `<model>.first_stroke_wear_a` and `_b`: each block's wear per cycle in the first stroke;
+/// - `<model>.first_stroke_wear_a` and `_b`: each block's wear per cycle in the first stroke
+///   (relative; absolute, scaled by the larger block's, where the map's is zero);
 /// - `<model>.runaway_cycles`: when both have one (one without the other fails).
 pub(super) fn trajectory_checks(
     params: &Params,
@@ -115,12 +116,21 @@ pub(super) fn trajectory_checks(
         checks.push(marked(check, "trajectory_height_difference", why_loosened));
     }
     if let (Some(first), Some(map_first)) = (samples.first(), reference_trajectory.first()) {
+        // A block the map does not wear (constrained, or lifted off) has no scale of its own:
+        // its wear is measured against the larger of the two blocks' first-stroke wear.
+        let larger_wear = map_first.wear_per_cycle[0].max(map_first.wear_per_cycle[1]);
         for (i, side) in ["a", "b"].into_iter().enumerate() {
+            let expected = map_first.wear_per_cycle[i];
+            let tolerance = if expected == 0.0 {
+                ToleranceSpec::Absolute(t.first_stroke_wear * larger_wear)
+            } else {
+                ToleranceSpec::Relative(t.first_stroke_wear)
+            };
             let check = Check::number(
                 format!("{prefix}.first_stroke_wear_{side}"),
-                map_first.wear_per_cycle[i],
+                expected,
                 first.wear_per_cycle[i],
-                ToleranceSpec::Relative(t.first_stroke_wear),
+                tolerance,
             );
             checks.push(marked(check, "first_stroke_wear", why_loosened));
         }

@@ -104,8 +104,32 @@ impl fmt::Display for ToleranceSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ToleranceSpec::Equal => f.write_str("equal"),
-            ToleranceSpec::Absolute(t) => write!(f, "±{t:e}"),
+            ToleranceSpec::Absolute(t) => write!(f, "±{}", three_significant_digits(*t)),
             ToleranceSpec::Relative(t) => write!(f, "±{:.3} %", t * 100.0),
         }
+    }
+}
+
+/// `t` in scientific notation with at most three significant digits and no trailing zeros
+/// (1e-3, 1.25e-7): a tolerance derived from other numbers stays readable.
+fn three_significant_digits(t: f64) -> String {
+    let text = format!("{t:.2e}");
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let mantissa =
+        if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
+    format!("{mantissa}e{exponent}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ToleranceSpec;
+
+    #[test]
+    fn absolute_tolerances_print_at_most_three_significant_digits() {
+        let shown = |t: f64| ToleranceSpec::Absolute(t).to_string();
+        assert_eq!(shown(1e-3), "±1e-3");
+        assert_eq!(shown(5e-3 * 2.5e-5), "±1.25e-7");
+        assert_eq!(shown(0.05), "±5e-2");
+        assert_eq!(shown(2.0 / 3.0), "±6.67e-1");
     }
 }

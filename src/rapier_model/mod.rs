@@ -20,6 +20,7 @@ use crate::scenario::{Params, Scenario, Side};
 use crate::trajectory::{Sample, Trajectory};
 use jump::CycleJumper;
 use rig::{RapierRig, RigFailure, StrokeMeasurement};
+use self_check::HeldBlockSlip;
 use settings::RapierSettings;
 use wear::{Archard, WearHook};
 
@@ -54,6 +55,7 @@ impl Model for RapierModel {
             params,
             rig,
             self_checks,
+            held_slip: HeldBlockSlip::default(),
             cycle: 0,
             last_cycle: scenario.cycles,
             worn_mm: [0.0; 2],
@@ -77,6 +79,7 @@ struct RapierRun {
     /// The reduced map of the same scenario, for the stability of a steady-wear end state.
     map: DimensionlessMap,
     self_checks: Vec<Check>,
+    held_slip: HeldBlockSlip,
     /// The cycle the next stroke starts at.
     cycle: u64,
     last_cycle: u64,
@@ -127,6 +130,7 @@ impl Stepper for RapierRun {
             }
             .map_err(|e| failure(cycle, e))?;
             self.strokes += 1;
+            self.held_slip.observe(&self.params, stroke.slip_mm);
             watch.frame(cycle, &self.rig.frame());
             let wear_mm = Side::BOTH.map(|side| self.hook.wear_per_cycle_mm(side, &stroke));
             // A batch over its share of the error budget is taken again, shorter, before its
@@ -173,6 +177,7 @@ impl Stepper for RapierRun {
                 // Cycle jumping's total estimated dH error against its budget.
                 let budget = ToleranceSpec::Absolute(self.jumper.budget());
                 let mut checks = std::mem::take(&mut self.self_checks);
+                checks.extend(self.held_slip.checks(&self.params));
                 checks.push(Check::number(
                     "rapier.jump_error".into(),
                     0.0,

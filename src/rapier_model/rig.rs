@@ -7,6 +7,8 @@
 //!   each block's body origin is its top face, where the normal spring acts, and its collider
 //!   hangs below it, so wear (a shorter collider) lowers the contact face;
 //! - a load platen free to translate vertically only, pushed down by FT;
+//! - a constrained block (Sect. 2.4) held to the slider along x by a joint, so it is carried, not
+//!   special-cased: its slip is measured like the other block's;
 //! - normal springs (platen to block top) and lateral springs (block to a ground anchor) applied
 //!   as explicit spring-damper forces every step, critically damped.
 //!
@@ -101,6 +103,14 @@ impl RapierRig {
             blocks[side.index()] = world.insert_body(body);
             block_colliders[side.index()] = world
                 .insert_collider(block_collider(params, settings, side, height), Some(blocks[side.index()]));
+            if params.block(side).constrained {
+                // Sect. 2.4's constrained block moves with the slider: a joint locks its x to the
+                // slider's and leaves it free to carry load vertically (contacts stay on).
+                let hold = GenericJointBuilder::new(JointAxesMask::LIN_X)
+                    .local_anchor1(Vector::new(0.0, height, z))
+                    .contacts_enabled(true);
+                world.insert_impulse_joint(slider, blocks[side.index()], hold);
+            }
         }
 
         let spring_length = spring_free_length_mm(params);

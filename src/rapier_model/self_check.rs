@@ -15,6 +15,10 @@ pub const SLIP_TOLERANCE: f64 = 2e-3;
 pub const LOAD_SPLIT_TOLERANCE: f64 = 1e-3;
 /// Creep of a block that should stick for the whole stroke, as a fraction of the stroke.
 pub const CREEP_TOLERANCE: f64 = 1e-4;
+/// Slip of a constrained (held) block in any stroke, as a fraction of the stroke: a held block
+/// that slipped this much would wear at 1e-3 of a free block's rate under the same load, and the
+/// map wears it not at all.
+pub const HELD_SLIP_TOLERANCE: f64 = 1e-3;
 
 fn check(name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
     Check::number(format!("rapier.self_check.{name}"), expected, actual, tolerance)
@@ -77,7 +81,7 @@ pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
 /// first-stroke slip at its own load (Eqs. 1, 2 with Eq. 5's load, which is Eq. 7 for equal
 /// blocks), the load split at a 1 mm height difference with its own kN and offsets (Eq. 5), and
 /// the creep of a block that can stick under the whole load (mu FT >= kL L), when one can.
-/// A constrained block is not checked here: the rig does not hold it yet.
+/// A constrained block is checked over the whole run instead ([`HeldBlockSlip`]).
 pub fn run_on_scenario(p: &Params, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
     let mut checks = Vec::new();
     let name = |what: &str| format!("scenario.{what}");
@@ -142,4 +146,60 @@ pub fn run_on_scenario(p: &Params, settings: &RapierSettings) -> Result<Vec<Chec
         ));
     }
     Ok(checks)
+}
+
+/// The largest slip of each constrained block over a run's strokes, checked against zero
+/// (`rapier.self_check.held_block_slip_mm_*`): the joint that holds it to the slider must carry
+/// it through every stroke.
+#[derive(Debug, Clone, Default)]
+pub struct HeldBlockSlip {
+    worst_mm: [Option<f64>; 2],
+}
+
+impl HeldBlockSlip {
+    /// Notes one stroke's measured slips.
+    pub fn observe(&mut self, p: &Params, slip_mm: [f64; 2]) {
+        for side in Side::BOTH {
+            let i = side.index();
+            if p.block(side).constrained && self.worst_mm[i].is_none_or(|w| slip_mm[i].abs() > w.abs()) {
+                self.worst_mm[i] = Some(slip_mm[i]);
+            }
+        }
+    }
+
+    pub fn checks(&self, p: &Params) -> Vec<Check> {
+        Side::BOTH
+            .into_iter()
+            .filter_map(|side| {
+                let worst = self.worst_mm[side.index()]?;
+                Some(check(
+                    &format!("held_block_slip_mm_{}", side.label()),
+                    0.0,
+                    worst,
+                    ToleranceSpec::Absolute(HELD_SLIP_TOLERANCE * p.stroke_mm),
+                ))
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_held_block_that_slips_more_than_a_thousandth_of_the_stroke_fails() {
+        let mut s = Scenario::table1();
+        s.b.constrained = true;
+        let p = s.params(); // L = 50 mm: the limit is 0.05 mm
+        let mut held = HeldBlockSlip::default();
+        held.observe(&p, [30.0, 0.04]);
+        assert!(held.checks(&p).iter().all(|c| c.pass));
+        held.observe(&p, [30.0, -0.06]);
+        held.observe(&p, [30.0, 0.01]);
+        let checks = held.checks(&p);
+        assert_eq!(checks.len(), 1, "only the constrained block is checked");
+        assert!(!checks[0].pass, "{:?}", checks[0]);
+        assert_eq!(checks[0].actual, crate::outcome::CheckValue::Number(-0.06), "the worst stroke is kept");
+    }
 }

@@ -11,8 +11,9 @@ pub trait WearHook {
     fn wear_per_cycle_mm(&self, side: Side, stroke: &StrokeMeasurement) -> f64;
 }
 
-/// Archard's law, dh = K FN S / A (Eq. 3), on the measured load and slip. A constrained block
-/// (paper Sect. 2.4) never wears.
+/// Archard's law, dh = K FN S / A (Eq. 3), on the measured load and slip, for every block alike:
+/// a constrained block (paper Sect. 2.4) is held by the rig, and its measured slip, near zero,
+/// gives its wear.
 pub struct Archard {
     params: Params,
     /// A fault injected on purpose: use the other block's load.
@@ -28,9 +29,6 @@ impl Archard {
 impl WearHook for Archard {
     fn wear_per_cycle_mm(&self, side: Side, stroke: &StrokeMeasurement) -> f64 {
         let block = self.params.block(side);
-        if block.constrained {
-            return 0.0;
-        }
         let i = side.index();
         let load =
             if self.other_blocks_load { stroke.load_n[side.other().index()] } else { stroke.load_n[i] };
