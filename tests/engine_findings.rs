@@ -2,6 +2,7 @@
 //! is still there; when one fails, rapier has fixed that defect and the workaround can be
 //! reconsidered.
 
+use janus::rapier_model::engine_f64::apply_settings;
 use janus::rapier_model::settings::RapierSettings;
 use rapier3d_f64::prelude::*;
 
@@ -21,7 +22,7 @@ impl Bench {
     fn new(lock_z: bool) -> Bench {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        RapierSettings::default().apply(&mut world.integration_parameters);
+        apply_settings(&RapierSettings::default(), &mut world.integration_parameters);
         let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
         let slider_collider = world.insert_collider(
             ColliderBuilder::cuboid(1000.0, 5.0, 1000.0)

@@ -146,3 +146,39 @@ fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
         assert_eq!(m.wear_per_cycle[1], 0.0, "the map never wears a constrained block");
     }
 }
+
+#[test]
+fn the_f32_rig_agrees_with_the_map_through_the_whole_bifurcation() {
+    let s = common::scenario("tests/fixtures/fast_wear.ron");
+    let models = [ModelId::Map, ModelId::RapierF32].map(janus::cli::models::model);
+    let runs = janus::execute::run_models(
+        &s.scenario,
+        &models,
+        &mut janus::observe::Unobserved,
+        &janus::execute::StopFlag::new(),
+    );
+    let result = janus::compare::judge(&s, runs);
+    let failed: Vec<_> = result.checks.iter().filter(|c| !c.pass).map(|c| &c.name).collect();
+    assert!(failed.is_empty(), "{failed:?}");
+    assert!(result.checks.iter().any(|c| c.name == "rapier-f32.trajectory_height_difference"));
+    assert!(result.checks.iter().any(|c| c.name == "rapier-f32.self_check.scenario.load_split_n_a_at_1mm"));
+}
+
+#[test]
+fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
+    // Found with the f32 rig: without moving the rig back to x = 0 before each stroke, the slider
+    // reached ~1e4 mm after 200 strokes, where f32 resolves ~1e-3 mm, and a sticking block
+    // crept by rounding (table1 ended with FN_a/FT = 1e-3, not 0). Block a lifted clear, block
+    // b under the whole load (mu FT = 950 N > kL L = 500 N) must stay stuck stroke after stroke.
+    use janus::rapier_model::engine_f32::RapierRig;
+    use janus::rapier_model::rig::Rig;
+    let p = janus::scenario::Scenario::table1().params();
+    let mut rig = RapierRig::new(&p, &janus::rapier_model::settings::RapierSettings::default());
+    rig.set_worn_heights([p.height_scale_mm() + 2.0, 0.0]).unwrap();
+    let limit_mm = janus::rapier_model::self_check::CREEP_TOLERANCE * p.stroke_mm;
+    for stroke in 1..=250 {
+        let slip = rig.stroke(None).unwrap().slip_mm[1];
+        assert!(slip.abs() <= limit_mm, "stroke {stroke}: block b crept {slip:e} mm");
+    }
+    assert!(rig.frame().slider_x_mm > 12_000.0, "the slider's travel is still reported in full");
+}

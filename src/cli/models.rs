@@ -5,13 +5,14 @@ use crate::analytic::closed_form::ClosedForm;
 use crate::analytic::map_model::IteratedMap;
 use crate::execute::Model;
 use crate::outcome::ModelId;
-use crate::rapier_model::RapierModel;
+use crate::rapier_model::{Precision, RapierModel};
 
 pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
         ModelId::Map => Box::new(IteratedMap),
         ModelId::ClosedForm => Box::new(ClosedForm),
         ModelId::Rapier => Box::new(RapierModel::default()),
+        ModelId::RapierF32 => Box::new(RapierModel { precision: Precision::F32, ..RapierModel::default() }),
     }
 }
 

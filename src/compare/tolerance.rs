@@ -62,6 +62,9 @@ pub const RAPIER: PairTolerance = PairTolerance {
     runaway_cycles: 2e-2,
 };
 
+/// The rapier rig in f32 vs the map: the same rig and the same reasons as [`RAPIER`].
+pub const RAPIER_F32: PairTolerance = RAPIER;
+
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
 pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
     let (default, o) = defaults_and_overrides(model, overrides)?;
@@ -76,6 +79,7 @@ fn defaults_and_overrides(
         ModelId::Map => None,
         ModelId::ClosedForm => Some((CLOSED_FORM, &overrides.closed_form)),
         ModelId::Rapier => Some((RAPIER, &overrides.rapier)),
+        ModelId::RapierF32 => Some((RAPIER_F32, &overrides.rapier_f32)),
     }
 }
 
@@ -113,13 +117,20 @@ pub fn loosened(model: ModelId, quantity: &str, overrides: &Tolerances) -> Optio
 pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError> {
     let mut problems = unexplained_loosening(&scenario.tolerances);
     let budget = scenario.rapier.jump_error_budget.unwrap_or(rapier_defaults::JUMP_ERROR_BUDGET);
-    let allowed = 0.5 * apply(RAPIER, &scenario.tolerances.rapier).height_difference;
+    // Both precisions run with the same `rapier` settings, so the tighter tolerance rules.
+    let (block, allowed) = [
+        ("rapier", 0.5 * apply(RAPIER, &scenario.tolerances.rapier).height_difference),
+        ("rapier_f32", 0.5 * apply(RAPIER_F32, &scenario.tolerances.rapier_f32).height_difference),
+    ]
+    .into_iter()
+    .min_by(|a, b| a.1.total_cmp(&b.1))
+    .expect("two rig models");
     if budget > allowed {
         problems.push(Problem {
             field: "rapier.jump_error_budget".into(),
             rule: format!(
-                "must be at most half the rapier dH tolerance, {allowed:e} (lower the budget, or loosen \
-                 tolerances.rapier.height_difference with a reason)"
+                "must be at most half the {block} dH tolerance, {allowed:e} (lower the budget, or loosen \
+                 tolerances.{block}.height_difference with a reason)"
             ),
             got: budget.to_string(),
         });
@@ -134,7 +145,11 @@ pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError
 /// Each loosened tolerance without a reason.
 fn unexplained_loosening(overrides: &Tolerances) -> Vec<Problem> {
     let mut out = Vec::new();
-    for (block, model) in [("closed_form", ModelId::ClosedForm), ("rapier", ModelId::Rapier)] {
+    for (block, model) in [
+        ("closed_form", ModelId::ClosedForm),
+        ("rapier", ModelId::Rapier),
+        ("rapier_f32", ModelId::RapierF32),
+    ] {
         let Some((default, o)) = defaults_and_overrides(model, overrides) else { continue };
         if o.reason.as_deref().is_some_and(|r| !r.trim().is_empty()) {
             continue;

@@ -13,18 +13,21 @@ pub enum ModelId {
     Map,
     /// The closed forms: terminal-state criterion and steady split (Sect. 2.3), Eqs. 23–24.
     ClosedForm,
-    /// The rig built in rapier3d with an Archard wear hook.
+    /// The rig built in rapier3d-f64 with an Archard wear hook.
     Rapier,
+    /// The same rig in rapier3d (f32).
+    RapierF32,
 }
 
 impl ModelId {
-    pub const ALL: [ModelId; 3] = [ModelId::Map, ModelId::ClosedForm, ModelId::Rapier];
+    pub const ALL: [ModelId; 4] = [ModelId::Map, ModelId::ClosedForm, ModelId::Rapier, ModelId::RapierF32];
 
     pub fn name(self) -> &'static str {
         match self {
             ModelId::Map => "map",
             ModelId::ClosedForm => "closed-form",
             ModelId::Rapier => "rapier",
+            ModelId::RapierF32 => "rapier-f32",
         }
     }
 }

@@ -1,10 +1,14 @@
-//! The Janus rig in rapier3d as a model: the rig (`rig`), the wear hook (`wear`), cycle jumping
-//! (`jump`), the engine self-checks (`self_check`) and the run settings (`settings`).
+//! The Janus rig in rapier3d as a model, in two precisions from one source: the rig's interface
+//! (`rig`) and its engine code (`engine.rs`, compiled for f64 in `engine_f64` and for f32 in
+//! `engine_f32`), the wear hook (`wear`), cycle jumping (`jump`), the engine self-checks
+//! (`self_check`) and the run settings (`settings`).
 //!
 //! Each sample is one simulated stroke: the rig measures both blocks' loads and slips, the wear
 //! hook turns them into wear per cycle, and cycle jumping carries the worn heights over the batch
 //! of cycles that stroke stands for before the next stroke is simulated.
 
+pub mod engine_f32;
+pub mod engine_f64;
 pub mod faults;
 mod jump;
 pub mod rig;
@@ -19,7 +23,7 @@ use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics, ToleranceSpec}
 use crate::scenario::{Params, Scenario, Side};
 use crate::trajectory::{Sample, Trajectory};
 use jump::CycleJumper;
-use rig::{RapierRig, RigFailure, StrokeMeasurement};
+use rig::{Rig, RigFailure, StrokeMeasurement};
 use self_check::HeldBlockSlip;
 use settings::RapierSettings;
 use wear::{Archard, WearHook};
@@ -29,26 +33,50 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RAPIER_RATE_RESOLUTION: f64 = 2e-3;
 
+/// The engine's floating-point precision: rapier3d-f64 or rapier3d (f32).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Precision {
+    #[default]
+    F64,
+    F32,
+}
+
 /// The rapier rig as a model; `faults` is empty except in `janus sensitivity`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RapierModel {
+    pub precision: Precision,
     pub faults: faults::EngineFaults,
 }
 
 impl Model for RapierModel {
     fn id(&self) -> ModelId {
-        ModelId::Rapier
+        match self.precision {
+            Precision::F64 => ModelId::Rapier,
+            Precision::F32 => ModelId::RapierF32,
+        }
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        match self.precision {
+            Precision::F64 => self.start_with::<engine_f64::RapierRig>(scenario),
+            Precision::F32 => self.start_with::<engine_f32::RapierRig>(scenario),
+        }
+    }
+}
+
+impl RapierModel {
+    fn start_with<R: Rig + 'static>(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        let model = self.id();
+        let failure = |e| failure(model, 0, e);
         let params = scenario.params();
         let settings =
             RapierSettings { faults: self.faults, ..RapierSettings::from_overrides(&scenario.rapier) };
-        let mut self_checks = self_check::run(&settings).map_err(|e| failure(0, e))?;
-        self_checks.extend(self_check::run_on_scenario(&params, &settings).map_err(|e| failure(0, e))?);
-        let mut rig = RapierRig::new(&params, &settings);
-        rig.set_worn_heights([0.0; 2]).map_err(|e| failure(0, e))?;
+        let mut self_checks = self_check::run::<R>(model, &settings).map_err(failure)?;
+        self_checks.extend(self_check::run_on_scenario::<R>(model, &params, &settings).map_err(failure)?);
+        let mut rig = R::new(&params, &settings);
+        rig.set_worn_heights([0.0; 2]).map_err(failure)?;
         Ok(Start::Iterating(Box::new(RapierRun {
+            model,
             hook: Archard::new(&params, &settings.faults),
             jumper: CycleJumper::new(settings.jump_error_budget, scenario.cycles),
             map: DimensionlessMap::new(&params),
@@ -67,13 +95,14 @@ impl Model for RapierModel {
     }
 }
 
-fn failure(cycle: u64, e: RigFailure) -> ModelFailure {
-    ModelFailure { model: ModelId::Rapier, cycle, reason: e.to_string() }
+fn failure(model: ModelId, cycle: u64, e: RigFailure) -> ModelFailure {
+    ModelFailure { model, cycle, reason: e.to_string() }
 }
 
-struct RapierRun {
+struct RapierRun<R> {
+    model: ModelId,
     params: Params,
-    rig: RapierRig,
+    rig: R,
     hook: Archard,
     jumper: CycleJumper,
     /// The reduced map of the same scenario, for the stability of a steady-wear end state.
@@ -105,7 +134,7 @@ struct Jump {
     wear_before: [f64; 2],
 }
 
-impl Stepper for RapierRun {
+impl<R: Rig> Stepper for RapierRun<R> {
     fn relative_rate_resolution(&self) -> f64 {
         RAPIER_RATE_RESOLUTION
     }
@@ -119,7 +148,7 @@ impl Stepper for RapierRun {
             if let Some(jump) = self.pending_jump.take() {
                 self.cycle = jump.start_cycle + jump.cycles;
                 self.worn_mm = jump.worn_mm;
-                self.rig.set_worn_heights(jump.worn_mm).map_err(|e| failure(self.cycle, e))?;
+                self.rig.set_worn_heights(jump.worn_mm).map_err(|e| failure(self.model, self.cycle, e))?;
                 self.last_jump = Some(jump);
             }
             let cycle = self.cycle;
@@ -128,7 +157,7 @@ impl Stepper for RapierRun {
             } else {
                 self.rig.stroke(None)
             }
-            .map_err(|e| failure(cycle, e))?;
+            .map_err(|e| failure(self.model, cycle, e))?;
             self.strokes += 1;
             self.held_slip.observe(&self.params, stroke.slip_mm);
             watch.frame(cycle, &self.rig.frame());
@@ -177,9 +206,9 @@ impl Stepper for RapierRun {
                 // Cycle jumping's total estimated dH error against its budget.
                 let budget = ToleranceSpec::Absolute(self.jumper.budget());
                 let mut checks = std::mem::take(&mut self.self_checks);
-                checks.extend(self.held_slip.checks(&self.params));
+                checks.extend(self.held_slip.checks(self.model, &self.params));
                 checks.push(Check::number(
-                    "rapier.jump_error".into(),
+                    format!("{}.jump_error", self.model),
                     0.0,
                     self.jumper.estimated_error(),
                     budget,

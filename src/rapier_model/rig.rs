@@ -1,24 +1,10 @@
-//! The Janus rig built in rapier3d (f64), in mm, tonne, s, N (so stiffness is N/mm):
-//!
-//! - a kinematic slider (a half-space, so it never runs out) driven along +x by position, one
-//!   stroke of L per cycle on a smooth profile that starts and ends at rest;
-//! - two blocks, cuboids with the scenario's footprint (side sqrt(A)), rotations locked and all
-//!   three translations free (locking z as well meets a rapier defect: docs/engine-findings.md);
-//!   each block's body origin is its top face, where the normal spring acts, and its collider
-//!   hangs below it, so wear (a shorter collider) lowers the contact face;
-//! - a load platen free to translate vertically only, pushed down by FT;
-//! - a constrained block (Sect. 2.4) held to the slider along x by a joint, so it is carried, not
-//!   special-cased: its slip is measured like the other block's;
-//! - normal springs (platen to block top) and lateral springs (block to a ground anchor) applied
-//!   as explicit spring-damper forces every step, critically damped.
-//!
-//! Nothing here computes a load or a slip from the paper's formulas: loads come from the contact
-//! solver's impulses, slips from body positions.
+//! What the rig is to the rest of janus, whatever the engine's precision: the narrow interface
+//! ([`Rig`]) that the rapier model, its self-checks and the benchmark steer it through, what one
+//! stroke measures, and why a simulation stops. The rig itself is in `engine.rs`.
 
 use super::settings::RapierSettings;
-use crate::observe::{BlockFrame, RigFrame};
-use crate::scenario::{Params, Side};
-use rapier3d_f64::prelude::*;
+use crate::observe::RigFrame;
+use crate::scenario::Params;
 
 /// What one stroke measured, per block.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,301 +28,46 @@ pub enum RigFailure {
     FellThrough(&'static str, f64),
 }
 
-/// The rig in a rapier world, with the handles janus steers it by.
-pub struct RapierRig {
-    world: PhysicsWorld,
-    settings: RapierSettings,
-    params: Params,
-    slider: RigidBodyHandle,
-    slider_collider: ColliderHandle,
-    platen: RigidBodyHandle,
-    blocks: [RigidBodyHandle; 2],
-    block_colliders: [ColliderHandle; 2],
-    /// Current collider height of each block [mm].
-    block_heights_mm: [f64; 2],
-    lateral_anchor_mm: [f64; 2],
-    slider_x_mm: f64,
-    steps: u64,
+/// The Janus rig in an engine: built from a scenario's parameters and the rapier settings, worn
+/// by setting block heights, driven one stroke at a time.
+pub trait Rig: Send + Sized {
+    fn new(params: &Params, settings: &RapierSettings) -> Self;
+
+    /// Physics steps taken so far.
+    fn steps(&self) -> u64;
+
+    /// Sets each block's collider height to nominal minus its wear beyond the common part, then
+    /// lets the rig settle. Only the difference matters to the load split; dropping the common
+    /// part keeps blocks from wearing away however long the run.
+    fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure>;
+
+    /// Steps with the slider at rest.
+    fn settle(&mut self, steps: u64) -> Result<(), RigFailure>;
+
+    /// Normal force of each block on the slider now [N], from the last step's contact impulses.
+    fn contact_load_n(&self) -> [f64; 2];
+
+    /// The geometry now.
+    fn frame(&self) -> RigFrame;
+
+    /// One stroke: relax the lateral springs, drive the slider through L, let the rig come to
+    /// rest, and measure. `watch`, if given, sees the rig after every step.
+    fn stroke(&mut self, watch: Option<&mut dyn FnMut(&RigFrame)>) -> Result<StrokeMeasurement, RigFailure>;
+
+    /// One engine step of the rig's bodies with nothing of the rig's own: no spring forces, no
+    /// slider target, no health check. The baseline `benches/rig.rs` measures a rig step against.
+    fn step_engine_only(&mut self);
 }
 
 /// Height of an unworn block's collider: room for the largest height difference the rig can
 /// reach (the whole load moved over, plus the offsets) three times over.
-fn nominal_block_height_mm(p: &Params) -> f64 {
+pub(super) fn nominal_block_height_mm(p: &Params) -> f64 {
     let k_min = p.blocks[0].normal_stiffness_n_per_mm.min(p.blocks[1].normal_stiffness_n_per_mm);
     let offsets = p.blocks[0].height_offset_mm.abs() + p.blocks[1].height_offset_mm.abs();
     3.0 * (p.total_load_n / k_min + offsets)
 }
 
 /// Free length of each normal spring [mm], long enough to stay compressed.
-fn spring_free_length_mm(p: &Params) -> f64 {
+pub(super) fn spring_free_length_mm(p: &Params) -> f64 {
     nominal_block_height_mm(p)
-}
-
-impl RapierRig {
-    pub fn new(params: &Params, settings: &RapierSettings) -> RapierRig {
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        settings.apply(&mut world.integration_parameters);
-
-        let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
-        let slider_collider = world.insert_collider(
-            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Y))
-                .friction(1.0)
-                .friction_combine_rule(friction_rule(settings))
-                .build(),
-            Some(slider),
-        );
-
-        let height = nominal_block_height_mm(params);
-        let half_side = 0.5 * params.contact_area_mm2.sqrt();
-        let spacing = 4.0 * half_side;
-        let mut blocks = [RigidBodyHandle::invalid(); 2];
-        let mut block_colliders = [ColliderHandle::invalid(); 2];
-        for side in Side::BOTH {
-            let z = if side == Side::A { -spacing } else { spacing };
-            let body = RigidBodyBuilder::dynamic()
-                .translation(Vector::new(0.0, height, z))
-                .lock_rotations()
-                .additional_mass(settings.block_mass_t)
-                .can_sleep(false)
-                .build();
-            blocks[side.index()] = world.insert_body(body);
-            block_colliders[side.index()] = world
-                .insert_collider(block_collider(params, settings, side, height), Some(blocks[side.index()]));
-            if params.block(side).constrained {
-                // Sect. 2.4's constrained block moves with the slider: a joint locks its x to the
-                // slider's and leaves it free to carry load vertically (contacts stay on).
-                let hold = GenericJointBuilder::new(JointAxesMask::LIN_X)
-                    .local_anchor1(Vector::new(0.0, height, z))
-                    .contacts_enabled(true);
-                world.insert_impulse_joint(slider, blocks[side.index()], hold);
-            }
-        }
-
-        let spring_length = spring_free_length_mm(params);
-        let mean_k =
-            0.5 * (params.blocks[0].normal_stiffness_n_per_mm + params.blocks[1].normal_stiffness_n_per_mm);
-        let platen_y = height + spring_length - 0.5 * params.total_load_n / mean_k;
-        let platen = world.insert_body(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(0.0, platen_y, 0.0))
-                .enabled_translations(false, true, false)
-                .lock_rotations()
-                .additional_mass(settings.platen_mass_t)
-                .can_sleep(false)
-                .build(),
-        );
-
-        RapierRig {
-            world,
-            settings: *settings,
-            params: *params,
-            slider,
-            slider_collider,
-            platen,
-            blocks,
-            block_colliders,
-            block_heights_mm: [height; 2],
-            lateral_anchor_mm: [0.0; 2],
-            slider_x_mm: 0.0,
-            steps: 0,
-        }
-    }
-
-    /// Physics steps taken so far.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
-    /// Sets each block's collider height to nominal minus its wear beyond the common part, then
-    /// lets the rig settle. Only the difference matters to the load split; dropping the common
-    /// part keeps blocks from wearing away however long the run.
-    pub fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure> {
-        let common = worn_mm[0].min(worn_mm[1]);
-        let nominal = nominal_block_height_mm(&self.params);
-        for side in Side::BOTH {
-            let i = side.index();
-            let height = nominal - (worn_mm[i] - common);
-            if height == self.block_heights_mm[i] {
-                continue;
-            }
-            if self.settings.faults.wear_through_set_shape {
-                let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
-                let collider = &mut self.world.colliders[self.block_colliders[i]];
-                collider.set_shape(SharedShape::cuboid(half_side, 0.5 * height, half_side));
-                collider.set_translation_wrt_parent(Vector::new(0.0, -0.5 * height, 0.0));
-            } else {
-                // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
-                // applies only half a `set_shape` height change to the contact
-                // (docs/engine-findings.md).
-                self.world.remove_collider(self.block_colliders[i]);
-                let collider = block_collider(&self.params, &self.settings, side, height);
-                self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
-            }
-            self.block_heights_mm[i] = height;
-        }
-        self.settle(self.settings.settle_steps)
-    }
-
-    /// Steps with the slider at rest.
-    pub fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
-        for _ in 0..steps {
-            self.step(self.slider_x_mm)?;
-        }
-        Ok(())
-    }
-
-    /// Normal force of each block on the slider now [N], from the last step's contact impulses.
-    pub fn contact_load_n(&self) -> [f64; 2] {
-        let dt = self.world.integration_parameters.dt;
-        self.block_colliders.map(|c| {
-            self.world
-                .narrow_phase
-                .contact_pair(c, self.slider_collider)
-                .map_or(0.0, |pair| pair.total_impulse().y.abs() / dt)
-        })
-    }
-
-    /// The geometry now.
-    pub fn frame(&self) -> RigFrame {
-        let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
-        let block = |i: usize| {
-            let t = self.world.bodies[self.blocks[i]].translation();
-            BlockFrame {
-                top_mm: [t.x, t.y, t.z],
-                height_mm: self.block_heights_mm[i],
-                half_side_mm: half_side,
-                anchor_x_mm: self.lateral_anchor_mm[i],
-            }
-        };
-        RigFrame {
-            step: self.steps,
-            slider_x_mm: self.world.bodies[self.slider].translation().x,
-            platen_y_mm: self.world.bodies[self.platen].translation().y,
-            blocks: [block(0), block(1)],
-        }
-    }
-
-    /// One stroke: relax the lateral springs, drive the slider through L, let the rig come to
-    /// rest, and measure. `watch`, if given, sees the rig after every step.
-    pub fn stroke(
-        &mut self,
-        mut watch: Option<&mut dyn FnMut(&RigFrame)>,
-    ) -> Result<StrokeMeasurement, RigFailure> {
-        let x0 = self.block_x_mm();
-        self.lateral_anchor_mm = x0;
-        let slider_start = self.slider_x_mm;
-        let stroke = self.params.stroke_mm;
-        let steps = self.settings.stroke_steps();
-        let mut impulse_sum = [0.0; 2];
-        let mut peak_speed = 0.0f64;
-        for k in 1..=steps {
-            let tau = k as f64 / steps as f64;
-            let target =
-                slider_start + stroke * (tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU);
-            self.step(target)?;
-            if let Some(watch) = watch.as_mut() {
-                watch(&self.frame());
-            }
-            let load = self.contact_load_n();
-            impulse_sum[0] += load[0];
-            impulse_sum[1] += load[1];
-            for body in self.blocks {
-                peak_speed = peak_speed.max(self.world.bodies[body].linvel().length());
-            }
-        }
-        self.slider_x_mm = slider_start + stroke;
-        self.settle(self.settings.settle_steps)?;
-        let x1 = self.block_x_mm();
-        Ok(StrokeMeasurement {
-            load_n: impulse_sum.map(|s| s / steps as f64),
-            slip_mm: [stroke - (x1[0] - x0[0]), stroke - (x1[1] - x0[1])],
-            peak_speed_mm_per_s: peak_speed,
-        })
-    }
-
-    fn block_x_mm(&self) -> [f64; 2] {
-        self.blocks.map(|b| self.world.bodies[b].translation().x)
-    }
-
-    /// One engine step of the rig's bodies with nothing of the rig's own: no spring forces, no
-    /// slider target, no health check. The baseline `benches/rig.rs` measures a rig step against.
-    pub fn step_engine_only(&mut self) {
-        self.world.step();
-    }
-
-    fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
-        self.world.bodies[self.slider].set_next_kinematic_translation(Vector::new(slider_x, 0.0, 0.0));
-        self.apply_spring_forces();
-        self.world.step();
-        self.steps += 1;
-        self.check_health()
-    }
-
-    fn apply_spring_forces(&mut self) {
-        let free_length = spring_free_length_mm(&self.params);
-        let (platen_y, platen_vy) = {
-            let p = &self.world.bodies[self.platen];
-            (p.translation().y, p.linvel().y)
-        };
-        let mut platen_force = -self.params.total_load_n;
-        for side in Side::BOTH {
-            let i = side.index();
-            let block = *self.params.block(side);
-            let body = &mut self.world.bodies[self.blocks[i]];
-            let (pos, vel) = (body.translation(), body.linvel());
-            let compression = free_length + block.height_offset_mm - (platen_y - pos.y);
-            let stiffness =
-                block.normal_stiffness_n_per_mm * (1.0 + self.settings.faults.normal_stiffness_error);
-            let normal = stiffness * compression + self.settings.damping(stiffness) * (vel.y - platen_vy);
-            let lateral = -block.lateral_stiffness_n_per_mm * (pos.x - self.lateral_anchor_mm[i])
-                - self.settings.damping(block.lateral_stiffness_n_per_mm) * vel.x;
-            body.reset_forces(false);
-            body.add_force(Vector::new(lateral, -normal, 0.0), true);
-            platen_force += normal;
-        }
-        let platen = &mut self.world.bodies[self.platen];
-        platen.reset_forces(false);
-        platen.add_force(Vector::new(0.0, platen_force, 0.0), true);
-    }
-
-    fn check_health(&self) -> Result<(), RigFailure> {
-        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.params.stroke_mm).max(1.0);
-        for side in Side::BOTH {
-            let i = side.index();
-            let body = &self.world.bodies[self.blocks[i]];
-            let (pos, vel) = (body.translation(), body.linvel());
-            if !(pos.is_finite() && vel.is_finite()) {
-                return Err(RigFailure::NotFinite);
-            }
-            if vel.length() > speed_limit {
-                return Err(RigFailure::RunawayVelocity(side.label(), vel.length()));
-            }
-            let face = pos.y - self.block_heights_mm[i];
-            if face < -0.5 * self.block_heights_mm[i] {
-                return Err(RigFailure::FellThrough(side.label(), -face));
-            }
-        }
-        Ok(())
-    }
-}
-
-fn block_collider(p: &Params, settings: &RapierSettings, side: Side, height_mm: f64) -> Collider {
-    let half_side = 0.5 * p.contact_area_mm2.sqrt();
-    ColliderBuilder::cuboid(half_side, 0.5 * height_mm, half_side)
-        .translation(Vector::new(0.0, -0.5 * height_mm, 0.0))
-        .density(0.0)
-        .friction(p.block(side).friction * (1.0 + settings.faults.friction_error))
-        .friction_combine_rule(friction_rule(settings))
-        .build()
-}
-
-/// Multiply with the slider's friction of 1 gives each block its own mu (unless a fault says
-/// otherwise).
-fn friction_rule(settings: &RapierSettings) -> CoefficientCombineRule {
-    if settings.faults.average_friction {
-        CoefficientCombineRule::Average
-    } else {
-        CoefficientCombineRule::Multiply
-    }
 }

@@ -3,10 +3,10 @@
 //! Table 1 rig ([`run`]) and on the scenario's own rig ([`run_on_scenario`], its own mu, kN, kL
 //! and offsets). They go into the report and fail the verdict when violated.
 
-use super::rig::{RapierRig, RigFailure};
+use super::rig::{Rig, RigFailure};
 use super::settings::RapierSettings;
 use crate::analytic::dimensional::load_split_n;
-use crate::outcome::{Check, ToleranceSpec};
+use crate::outcome::{Check, ModelId, ToleranceSpec};
 use crate::scenario::{Params, Scenario, Side};
 
 /// First-stroke slip, relative to Eq. 7's So.
@@ -20,18 +20,19 @@ pub const CREEP_TOLERANCE: f64 = 1e-4;
 /// map wears it not at all.
 pub const HELD_SLIP_TOLERANCE: f64 = 1e-3;
 
-fn check(name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
-    Check::number(format!("rapier.self_check.{name}"), expected, actual, tolerance)
+fn check(model: ModelId, name: &str, expected: f64, actual: f64, tolerance: ToleranceSpec) -> Check {
+    Check::number(format!("{model}.self_check.{name}"), expected, actual, tolerance)
 }
 
-pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+pub fn run<R: Rig>(model: ModelId, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+    let check = |name: &str, expected, actual, tolerance| check(model, name, expected, actual, tolerance);
     let mut checks = Vec::new();
     let table1 = Scenario::table1();
-    let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<RapierRig, RigFailure> {
+    let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<R, RigFailure> {
         let mut s = table1.clone();
         (s.a.friction, s.b.friction) = (mu_a, mu_b);
         let p = s.params();
-        let mut rig = RapierRig::new(&p, settings);
+        let mut rig = R::new(&p, settings);
         rig.set_worn_heights([0.0, 0.0])?;
         let stroke = rig.stroke(None)?;
         for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {
@@ -82,11 +83,16 @@ pub fn run(settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
 /// blocks), the load split at a 1 mm height difference with its own kN and offsets (Eq. 5), and
 /// the creep of a block that can stick under the whole load (mu FT >= kL L), when one can.
 /// A constrained block is checked over the whole run instead ([`HeldBlockSlip`]).
-pub fn run_on_scenario(p: &Params, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+pub fn run_on_scenario<R: Rig>(
+    model: ModelId,
+    p: &Params,
+    settings: &RapierSettings,
+) -> Result<Vec<Check>, RigFailure> {
+    let check = |name: &str, expected, actual, tolerance| check(model, name, expected, actual, tolerance);
     let mut checks = Vec::new();
     let name = |what: &str| format!("scenario.{what}");
     let creep = ToleranceSpec::Absolute(CREEP_TOLERANCE * p.stroke_mm);
-    let mut rig = RapierRig::new(p, settings);
+    let mut rig = R::new(p, settings);
     rig.set_worn_heights([0.0, 0.0])?;
     let stroke = rig.stroke(None)?;
     let load = load_split_n(p, [0.0, 0.0]);
@@ -167,12 +173,13 @@ impl HeldBlockSlip {
         }
     }
 
-    pub fn checks(&self, p: &Params) -> Vec<Check> {
+    pub fn checks(&self, model: ModelId, p: &Params) -> Vec<Check> {
         Side::BOTH
             .into_iter()
             .filter_map(|side| {
                 let worst = self.worst_mm[side.index()]?;
                 Some(check(
+                    model,
                     &format!("held_block_slip_mm_{}", side.label()),
                     0.0,
                     worst,
@@ -194,10 +201,10 @@ mod tests {
         let p = s.params(); // L = 50 mm: the limit is 0.05 mm
         let mut held = HeldBlockSlip::default();
         held.observe(&p, [30.0, 0.04]);
-        assert!(held.checks(&p).iter().all(|c| c.pass));
+        assert!(held.checks(ModelId::Rapier, &p).iter().all(|c| c.pass));
         held.observe(&p, [30.0, -0.06]);
         held.observe(&p, [30.0, 0.01]);
-        let checks = held.checks(&p);
+        let checks = held.checks(ModelId::Rapier, &p);
         assert_eq!(checks.len(), 1, "only the constrained block is checked");
         assert!(!checks[0].pass, "{:?}", checks[0]);
         assert_eq!(checks[0].actual, crate::outcome::CheckValue::Number(-0.06), "the worst stroke is kept");

@@ -4,7 +4,6 @@
 
 use super::faults::EngineFaults;
 use crate::scenario::{rapier_defaults, RapierOverrides};
-use rapier3d_f64::prelude::{IntegrationParameters, SpringCoefficients};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RapierSettings {
@@ -71,18 +70,5 @@ impl RapierSettings {
     /// Critical damping 2 sqrt(k m) of a spring of stiffness k on a block [N s/mm].
     pub fn damping(&self, stiffness_n_per_mm: f64) -> f64 {
         2.0 * (stiffness_n_per_mm * self.block_mass_t).sqrt()
-    }
-
-    /// Units mm / t / s / N, stiff contacts, friction solved in the stabilisation pass too
-    /// (without it a sticking block creeps ~0.03 mm per stroke).
-    pub fn apply(&self, ip: &mut IntegrationParameters) {
-        ip.dt = self.timestep_s;
-        ip.length_unit = 1000.0;
-        if !self.faults.default_contact_softness {
-            ip.contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
-            ip.static_contact_softness = SpringCoefficients::new(self.contact_frequency_hz, 1.0);
-        }
-        ip.friction_in_bias_pass = !self.faults.no_friction_in_bias_pass;
-        ip.num_solver_iterations = self.solver_iterations;
     }
 }

@@ -46,6 +46,8 @@ pub struct Recorder {
     path: PathBuf,
     partial: PathBuf,
     frames: Vec<(u64, RigFrame)>,
+    /// Rig models drawn so far (each one's drawing is offset from the last).
+    rigs_drawn: u32,
     watch_marks: Vec<u64>,
     recorded: Recorded,
     /// The first error met while sending a model's plots, reported by `close`.
@@ -72,6 +74,7 @@ impl Recorder {
             path: path.to_path_buf(),
             partial,
             frames: Vec::new(),
+            rigs_drawn: 0,
             watch_marks: Vec::new(),
             recorded: Recorded::new(&scenario.origin),
             send_error: None,
@@ -139,10 +142,15 @@ impl Recorder {
         Ok(())
     }
 
-    fn send_rig(&self) -> rerun::RecordingStreamResult<()> {
+    /// The rig frames of `model` under `rig/<model>/`; each rig model after the first is drawn
+    /// 150 mm further along z, so that both precisions' rigs stand side by side.
+    fn send_rig(&mut self, model: ModelId) -> rerun::RecordingStreamResult<()> {
         if self.frames.is_empty() {
             return Ok(());
         }
+        let z_offset_mm = 150.0 * self.rigs_drawn as f64;
+        self.rigs_drawn += 1;
+        let root = format!("{}/{model}", schema::RIG);
         let rows = self.frames.len();
         let index = || {
             [
@@ -153,7 +161,7 @@ impl Recorder {
                 ),
             ]
         };
-        let f32s = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
+        let f32s = |v: [f64; 3]| [v[0] as f32, v[1] as f32, (v[2] + z_offset_mm) as f32];
         let (mut centers, mut halves, mut strips) = (Vec::new(), Vec::new(), Vec::new());
         for (_, f) in &self.frames {
             for b in &f.blocks {
@@ -170,14 +178,14 @@ impl Recorder {
         let colors: Vec<Color> = (0..rows).flat_map(|_| [a, b]).collect();
         let strip_colors: Vec<Color> = (0..rows).flat_map(|_| [a, a, b, b]).collect();
         self.stream.send_columns(
-            format!("{}/blocks", schema::RIG),
+            format!("{root}/blocks"),
             index(),
             Boxes3D::from_centers_and_half_sizes(centers, halves)
                 .with_colors(colors)
                 .columns(std::iter::repeat_n(2, rows))?,
         )?;
         self.stream.send_columns(
-            format!("{}/springs", schema::RIG),
+            format!("{root}/springs"),
             index(),
             LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
         )?;
@@ -185,7 +193,7 @@ impl Recorder {
         let grey_boxes = |name: &str, half_size: [f32; 3], center: &dyn Fn(&RigFrame) -> [f64; 3]| {
             let centers: Vec<[f32; 3]> = self.frames.iter().map(|(_, f)| f32s(center(f))).collect();
             self.stream.send_columns(
-                format!("{}/{name}", schema::RIG),
+                format!("{root}/{name}"),
                 index(),
                 Boxes3D::from_centers_and_half_sizes(centers, vec![half_size; rows])
                     .with_colors(vec![color(RGB_RIG); rows])
@@ -222,7 +230,7 @@ impl Observe for Recorder {
 
     fn finish(&mut self, run: &ModelRun) {
         let sent = match &run.trajectory {
-            Some(t) => self.send_plots(run.model, t.samples()).and_then(|()| self.send_rig()),
+            Some(t) => self.send_plots(run.model, t.samples()).and_then(|()| self.send_rig(run.model)),
             None => Ok(()),
         };
         if let (Err(e), None) = (sent, &self.send_error) {

@@ -91,8 +91,10 @@ pub struct Block {
 pub struct Tolerances {
     /// closed forms vs the iterated map.
     pub closed_form: ToleranceOverrides,
-    /// the rapier rig vs the iterated map.
+    /// the rapier rig (f64) vs the iterated map.
     pub rapier: ToleranceOverrides,
+    /// the rapier rig in f32 vs the iterated map.
+    pub rapier_f32: ToleranceOverrides,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

@@ -40,7 +40,7 @@ const BISECTION_STEPS: usize = 8;
 
 /// The verdict and failing checks of the rig with `faults` against `map_run`.
 fn judge_with(scenario: &LoadedScenario, map_run: &ModelRun, faults: EngineFaults) -> (Verdict, Vec<String>) {
-    let model = RapierModel { faults };
+    let model = RapierModel { faults, ..RapierModel::default() };
     let stop = StopFlag::new();
     let runs = match execute(&model, &scenario.scenario, &mut Unobserved, &stop) {
         Ok(rig) => Runs { runs: vec![map_run.clone(), rig], failure: None, stopped: false },

@@ -1,0 +1,365 @@
+//! The Janus rig built in rapier3d, one source for both precisions: `engine_f64.rs` and
+//! `engine_f32.rs` each compile this file against their crate (`rapier`) and float type (`Real`).
+//! Janus's own arithmetic (spring forces, targets, measurements) stays in f64; only the engine's
+//! state is in `Real`. Units mm, tonne, s, N (so stiffness is N/mm):
+//!
+//! - a kinematic slider (a half-space, so it never runs out) driven along +x by position, one
+//!   stroke of L per cycle on a smooth profile that starts and ends at rest;
+//! - two blocks, cuboids with the scenario's footprint (side sqrt(A)), rotations locked and all
+//!   three translations free (locking z as well meets a rapier defect: docs/engine-findings.md);
+//!   each block's body origin is its top face, where the normal spring acts, and its collider
+//!   hangs below it, so wear (a shorter collider) lowers the contact face;
+//! - a load platen free to translate vertically only, pushed down by FT;
+//! - a constrained block (Sect. 2.4) held to the slider along x by a joint, so it is carried, not
+//!   special-cased: its slip is measured like the other block's;
+//! - normal springs (platen to block top) and lateral springs (block to a ground anchor) applied
+//!   as explicit spring-damper forces every step, critically damped.
+//!
+//! Nothing here computes a load or a slip from the paper's formulas: loads come from the contact
+//! solver's impulses, slips from body positions.
+
+use super::rapier::prelude::*;
+use super::Real;
+use crate::observe::{BlockFrame, RigFrame};
+use crate::rapier_model::faults::EngineFaults;
+use crate::rapier_model::rig::{
+    nominal_block_height_mm, spring_free_length_mm, Rig, RigFailure, StrokeMeasurement,
+};
+use crate::rapier_model::settings::RapierSettings;
+use crate::scenario::{Params, Side};
+
+/// A janus number (f64) as the engine's float.
+#[allow(clippy::unnecessary_cast)] // a no-op in the f64 build
+fn real(x: f64) -> Real {
+    x as Real
+}
+
+/// An engine float as a janus number.
+#[allow(clippy::useless_conversion)] // a no-op in the f64 build
+fn wide(x: Real) -> f64 {
+    f64::from(x)
+}
+
+fn vector(x: f64, y: f64, z: f64) -> Vector {
+    Vector::new(real(x), real(y), real(z))
+}
+
+/// The rig in a rapier world, with the handles janus steers it by.
+pub struct RapierRig {
+    world: PhysicsWorld,
+    settings: RapierSettings,
+    params: Params,
+    slider: RigidBodyHandle,
+    slider_collider: ColliderHandle,
+    platen: RigidBodyHandle,
+    blocks: [RigidBodyHandle; 2],
+    block_colliders: [ColliderHandle; 2],
+    /// Current collider height of each block [mm].
+    block_heights_mm: [f64; 2],
+    lateral_anchor_mm: [f64; 2],
+    /// The slider's position in the engine [mm]: 0 at the start of every stroke ([`RapierRig::recentre`]).
+    slider_x_mm: f64,
+    /// How far the rig has been moved back along x so far [mm]: engine x plus this is the slider's
+    /// travel since the start, which the frames show.
+    origin_x_mm: f64,
+    steps: u64,
+}
+
+impl Rig for RapierRig {
+    fn new(params: &Params, settings: &RapierSettings) -> RapierRig {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        apply_settings(settings, &mut world.integration_parameters);
+
+        let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
+        let slider_collider = world.insert_collider(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Y))
+                .friction(1.0)
+                .friction_combine_rule(friction_rule(&settings.faults))
+                .build(),
+            Some(slider),
+        );
+
+        let height = nominal_block_height_mm(params);
+        let half_side = 0.5 * params.contact_area_mm2.sqrt();
+        let spacing = 4.0 * half_side;
+        let mut blocks = [RigidBodyHandle::invalid(); 2];
+        let mut block_colliders = [ColliderHandle::invalid(); 2];
+        for side in Side::BOTH {
+            let z = if side == Side::A { -spacing } else { spacing };
+            let body = RigidBodyBuilder::dynamic()
+                .translation(vector(0.0, height, z))
+                .lock_rotations()
+                .additional_mass(real(settings.block_mass_t))
+                .can_sleep(false)
+                .build();
+            blocks[side.index()] = world.insert_body(body);
+            block_colliders[side.index()] = world.insert_collider(
+                block_collider(params, &settings.faults, side, height),
+                Some(blocks[side.index()]),
+            );
+            if params.block(side).constrained {
+                // Sect. 2.4's constrained block moves with the slider: a joint locks its x to the
+                // slider's and leaves it free to carry load vertically (contacts stay on).
+                let hold = GenericJointBuilder::new(JointAxesMask::LIN_X)
+                    .local_anchor1(vector(0.0, height, z))
+                    .contacts_enabled(true);
+                world.insert_impulse_joint(slider, blocks[side.index()], hold);
+            }
+        }
+
+        let spring_length = spring_free_length_mm(params);
+        let mean_k =
+            0.5 * (params.blocks[0].normal_stiffness_n_per_mm + params.blocks[1].normal_stiffness_n_per_mm);
+        let platen_y = height + spring_length - 0.5 * params.total_load_n / mean_k;
+        let platen = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(vector(0.0, platen_y, 0.0))
+                .enabled_translations(false, true, false)
+                .lock_rotations()
+                .additional_mass(real(settings.platen_mass_t))
+                .can_sleep(false)
+                .build(),
+        );
+
+        RapierRig {
+            world,
+            settings: *settings,
+            params: *params,
+            slider,
+            slider_collider,
+            platen,
+            blocks,
+            block_colliders,
+            block_heights_mm: [height; 2],
+            lateral_anchor_mm: [0.0; 2],
+            slider_x_mm: 0.0,
+            origin_x_mm: 0.0,
+            steps: 0,
+        }
+    }
+
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure> {
+        let common = worn_mm[0].min(worn_mm[1]);
+        let nominal = nominal_block_height_mm(&self.params);
+        for side in Side::BOTH {
+            let i = side.index();
+            let height = nominal - (worn_mm[i] - common);
+            if height == self.block_heights_mm[i] {
+                continue;
+            }
+            if self.settings.faults.wear_through_set_shape {
+                let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
+                let collider = &mut self.world.colliders[self.block_colliders[i]];
+                collider.set_shape(SharedShape::cuboid(real(half_side), real(0.5 * height), real(half_side)));
+                collider.set_translation_wrt_parent(vector(0.0, -0.5 * height, 0.0));
+            } else {
+                // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
+                // applies only half a `set_shape` height change to the contact
+                // (docs/engine-findings.md).
+                self.world.remove_collider(self.block_colliders[i]);
+                let collider = block_collider(&self.params, &self.settings.faults, side, height);
+                self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
+            }
+            self.block_heights_mm[i] = height;
+        }
+        self.settle(self.settings.settle_steps)
+    }
+
+    fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
+        for _ in 0..steps {
+            self.step(self.slider_x_mm)?;
+        }
+        Ok(())
+    }
+
+    fn contact_load_n(&self) -> [f64; 2] {
+        let dt = wide(self.world.integration_parameters.dt);
+        self.block_colliders.map(|c| {
+            self.world
+                .narrow_phase
+                .contact_pair(c, self.slider_collider)
+                .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
+        })
+    }
+
+    fn frame(&self) -> RigFrame {
+        let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
+        let block = |i: usize| {
+            let t = self.world.bodies[self.blocks[i]].translation();
+            BlockFrame {
+                top_mm: [wide(t.x) + self.origin_x_mm, wide(t.y), wide(t.z)],
+                height_mm: self.block_heights_mm[i],
+                half_side_mm: half_side,
+                anchor_x_mm: self.lateral_anchor_mm[i] + self.origin_x_mm,
+            }
+        };
+        RigFrame {
+            step: self.steps,
+            slider_x_mm: wide(self.world.bodies[self.slider].translation().x) + self.origin_x_mm,
+            platen_y_mm: wide(self.world.bodies[self.platen].translation().y),
+            blocks: [block(0), block(1)],
+        }
+    }
+
+    fn stroke(
+        &mut self,
+        mut watch: Option<&mut dyn FnMut(&RigFrame)>,
+    ) -> Result<StrokeMeasurement, RigFailure> {
+        self.recentre();
+        let x0 = self.block_x_mm();
+        self.lateral_anchor_mm = x0;
+        let slider_start = self.slider_x_mm;
+        let stroke = self.params.stroke_mm;
+        let steps = self.settings.stroke_steps();
+        let mut impulse_sum = [0.0; 2];
+        let mut peak_speed = 0.0f64;
+        for k in 1..=steps {
+            let tau = k as f64 / steps as f64;
+            let target =
+                slider_start + stroke * (tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU);
+            self.step(target)?;
+            if let Some(watch) = watch.as_mut() {
+                watch(&self.frame());
+            }
+            let load = self.contact_load_n();
+            impulse_sum[0] += load[0];
+            impulse_sum[1] += load[1];
+            for body in self.blocks {
+                peak_speed = peak_speed.max(wide(self.world.bodies[body].linvel().length()));
+            }
+        }
+        self.slider_x_mm = slider_start + stroke;
+        self.settle(self.settings.settle_steps)?;
+        let x1 = self.block_x_mm();
+        Ok(StrokeMeasurement {
+            load_n: impulse_sum.map(|s| s / steps as f64),
+            slip_mm: [stroke - (x1[0] - x0[0]), stroke - (x1[1] - x0[1])],
+            peak_speed_mm_per_s: peak_speed,
+        })
+    }
+
+    fn step_engine_only(&mut self) {
+        self.world.step();
+    }
+}
+
+impl RapierRig {
+    /// Moves the slider and the blocks back along x so that the slider starts the stroke at the
+    /// origin. The rig is the same anywhere along the slider (a half-space), and the joints and
+    /// contacts see no change. Without it the slider's travel, L per stroke, reaches 1e4 mm within
+    /// 200 strokes, where f32 resolves only ~1e-3 mm and a block that should stick creeps by
+    /// rounding (measured on table1: enough to keep it wearing, FN_a/FT ending at 1e-3, not 0).
+    fn recentre(&mut self) {
+        let shift = self.slider_x_mm;
+        if shift == 0.0 {
+            return;
+        }
+        for body in [self.slider, self.blocks[0], self.blocks[1]] {
+            let body = &mut self.world.bodies[body];
+            let t = body.translation();
+            body.set_translation(Vector::new(t.x - real(shift), t.y, t.z), false);
+        }
+        self.origin_x_mm += shift;
+        self.slider_x_mm = 0.0;
+    }
+
+    fn block_x_mm(&self) -> [f64; 2] {
+        self.blocks.map(|b| wide(self.world.bodies[b].translation().x))
+    }
+
+    fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
+        self.world.bodies[self.slider].set_next_kinematic_translation(vector(slider_x, 0.0, 0.0));
+        self.apply_spring_forces();
+        self.world.step();
+        self.steps += 1;
+        self.check_health()
+    }
+
+    fn apply_spring_forces(&mut self) {
+        let free_length = spring_free_length_mm(&self.params);
+        let (platen_y, platen_vy) = {
+            let p = &self.world.bodies[self.platen];
+            (wide(p.translation().y), wide(p.linvel().y))
+        };
+        let mut platen_force = -self.params.total_load_n;
+        for side in Side::BOTH {
+            let i = side.index();
+            let block = *self.params.block(side);
+            let body = &mut self.world.bodies[self.blocks[i]];
+            let (pos, vel) = (body.translation(), body.linvel());
+            let (x, y, vx, vy) = (wide(pos.x), wide(pos.y), wide(vel.x), wide(vel.y));
+            let compression = free_length + block.height_offset_mm - (platen_y - y);
+            let stiffness =
+                block.normal_stiffness_n_per_mm * (1.0 + self.settings.faults.normal_stiffness_error);
+            let normal = stiffness * compression + self.settings.damping(stiffness) * (vy - platen_vy);
+            let lateral = -block.lateral_stiffness_n_per_mm * (x - self.lateral_anchor_mm[i])
+                - self.settings.damping(block.lateral_stiffness_n_per_mm) * vx;
+            body.reset_forces(false);
+            body.add_force(vector(lateral, -normal, 0.0), true);
+            platen_force += normal;
+        }
+        let platen = &mut self.world.bodies[self.platen];
+        platen.reset_forces(false);
+        platen.add_force(vector(0.0, platen_force, 0.0), true);
+    }
+
+    fn check_health(&self) -> Result<(), RigFailure> {
+        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.params.stroke_mm).max(1.0);
+        for side in Side::BOTH {
+            let i = side.index();
+            let body = &self.world.bodies[self.blocks[i]];
+            let (pos, vel) = (body.translation(), body.linvel());
+            if !(pos.is_finite() && vel.is_finite()) {
+                return Err(RigFailure::NotFinite);
+            }
+            let speed = wide(vel.length());
+            if speed > speed_limit {
+                return Err(RigFailure::RunawayVelocity(side.label(), speed));
+            }
+            let face = wide(pos.y) - self.block_heights_mm[i];
+            if face < -0.5 * self.block_heights_mm[i] {
+                return Err(RigFailure::FellThrough(side.label(), -face));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn block_collider(p: &Params, faults: &EngineFaults, side: Side, height_mm: f64) -> Collider {
+    let half_side = 0.5 * p.contact_area_mm2.sqrt();
+    ColliderBuilder::cuboid(real(half_side), real(0.5 * height_mm), real(half_side))
+        .translation(vector(0.0, -0.5 * height_mm, 0.0))
+        .density(0.0)
+        .friction(real(p.block(side).friction * (1.0 + faults.friction_error)))
+        .friction_combine_rule(friction_rule(faults))
+        .build()
+}
+
+/// Multiply with the slider's friction of 1 gives each block its own mu (unless a fault says
+/// otherwise).
+fn friction_rule(faults: &EngineFaults) -> CoefficientCombineRule {
+    if faults.average_friction {
+        CoefficientCombineRule::Average
+    } else {
+        CoefficientCombineRule::Multiply
+    }
+}
+
+/// Units mm / t / s / N, stiff contacts, friction solved in the stabilisation pass too (without
+/// it a sticking block creeps ~0.03 mm per stroke): docs/rapier-settings.md.
+pub fn apply_settings(settings: &RapierSettings, ip: &mut IntegrationParameters) {
+    ip.dt = real(settings.timestep_s);
+    ip.length_unit = 1000.0;
+    if !settings.faults.default_contact_softness {
+        let stiff = SpringCoefficients::new(real(settings.contact_frequency_hz), 1.0);
+        ip.contact_softness = stiff;
+        ip.static_contact_softness = stiff;
+    }
+    ip.friction_in_bias_pass = !settings.faults.no_friction_in_bias_pass;
+    ip.num_solver_iterations = settings.solver_iterations;
+}

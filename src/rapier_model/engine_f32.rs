@@ -1,0 +1,10 @@
+//! The rig in rapier3d (f32): `engine.rs` compiled against this crate and float type.
+
+pub use rapier3d as rapier;
+pub type Real = f32;
+
+// The same source as the other precision's on purpose: one rig, two float types.
+#[allow(clippy::duplicate_mod)]
+#[path = "engine.rs"]
+mod engine;
+pub use engine::{apply_settings, RapierRig};

@@ -1,0 +1,10 @@
+//! The rig in rapier3d_f64 (f64): `engine.rs` compiled against this crate and float type.
+
+pub use rapier3d_f64 as rapier;
+pub type Real = f64;
+
+// The same source as the other precision's on purpose: one rig, two float types.
+#[allow(clippy::duplicate_mod)]
+#[path = "engine.rs"]
+mod engine;
+pub use engine::{apply_settings, RapierRig};
