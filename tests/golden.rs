@@ -54,6 +54,7 @@ fn result() -> ScenarioResult {
                 at_cycle: None,
                 loosened: false,
                 reason: None,
+                recorded: false,
             },
             Check::number(
                 "closed-form.final_load_fraction_a".into(),

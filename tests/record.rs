@@ -25,6 +25,43 @@ fn table(stdout: &[u8]) -> String {
     lines.join("\n")
 }
 
+/// What replay adds to validate's output: the `(recorded)` marks on checks taken from the
+/// recording and the line that counts them. Returns the table without them and the marked names.
+fn without_replay_marks(stdout: &[u8]) -> (String, Vec<String>) {
+    let mut marked = Vec::new();
+    let mut lines = Vec::new();
+    for line in table(stdout).lines() {
+        if line.trim_start().starts_with("replayed: ") {
+            continue;
+        }
+        match line.strip_suffix(" (recorded)") {
+            Some(rest) => {
+                marked.push(rest.split_whitespace().next().unwrap().to_string());
+                lines.push(rest.to_string());
+            }
+            None => lines.push(line.to_string()),
+        }
+    }
+    (lines.join("\n"), marked)
+}
+
+/// A recording holds the rig's self-checks as measured; replay can only take them as they are.
+fn taken_from_the_recording(check_name: &str) -> bool {
+    check_name.contains(".self_check.") || check_name.ends_with(".jump_error")
+}
+
+/// The report's checks with the `recorded` marks removed, and the names of the marked ones.
+fn unmarked_checks(report: &mut serde_json::Value) -> Vec<String> {
+    let mut marked = Vec::new();
+    for check in report["scenarios"][0]["checks"].as_array_mut().unwrap() {
+        let check = check.as_object_mut().unwrap();
+        if check.remove("recorded") == Some(serde_json::Value::Bool(true)) {
+            marked.push(check["name"].as_str().unwrap().to_string());
+        }
+    }
+    marked
+}
+
 /// The exact value of `"<key>": <number>` after `"<section>": {` in pretty JSON text (serde_json's
 /// own float parser may be off by an ulp).
 fn json_number_after(json: &str, section: &str, key: &str) -> f64 {
@@ -52,11 +89,14 @@ fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
     assert_eq!(validated.status.code(), Some(expected_status), "{}", text(&validated.stdout));
     let replayed = janus(&["replay", rrd.to_str().unwrap(), "--report", second.to_str().unwrap()]);
     assert_eq!(replayed.status.code(), validated.status.code(), "{}", text(&replayed.stderr));
-    assert_eq!(table(&replayed.stdout), table(&validated.stdout));
+    let (replay_table, marked) = without_replay_marks(&replayed.stdout);
+    assert_eq!(replay_table, table(&validated.stdout));
     let parse = |p: &Path| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
     };
-    let (v, r) = (parse(&first), parse(&second));
+    let (v, mut r) = (parse(&first), parse(&second));
+    assert_eq!(unmarked_checks(&mut r), marked, "the table and the JSON mark the same checks");
+    assert!(marked.iter().all(|name| taken_from_the_recording(name)), "{marked:?}");
     // Field by field, so a difference names its place.
     let vs = &v["scenarios"][0];
     let rs = &r["scenarios"][0];
@@ -94,8 +134,30 @@ fn replaying_an_agreeing_recording_gives_the_same_report_and_the_plots_end_at_it
     let replayed = dir.path().join("r.json");
     let again = janus(&["replay", rrd.to_str().unwrap(), "--report", replayed.to_str().unwrap()]);
     assert_eq!(again.status.code(), Some(0), "{}", text(&again.stderr));
-    assert_eq!(table(&again.stdout), table(&out.stdout));
-    assert_eq!(std::fs::read_to_string(&replayed).unwrap(), std::fs::read_to_string(&report).unwrap());
+    let (replay_table, marked) = without_replay_marks(&again.stdout);
+    assert_eq!(replay_table, table(&out.stdout));
+    // Only what the engine measured is taken as recorded, and all of it is marked: the
+    // trajectories' checks and the closed forms are derived again.
+    let parse = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (validated, mut replayed) = (parse(&report), parse(&replayed));
+    let all: Vec<String> = validated["scenarios"][0]["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap().to_string())
+        .collect();
+    let expected_marks: Vec<String> = all.iter().filter(|n| taken_from_the_recording(n)).cloned().collect();
+    assert!(expected_marks.len() >= 26, "{expected_marks:?}"); // 13 per rig model
+    assert_eq!(marked, expected_marks);
+    assert_eq!(unmarked_checks(&mut replayed), expected_marks);
+    assert_eq!(replayed, validated, "apart from the marks, the same report");
+    assert!(text(&again.stdout).contains(&format!(
+        "replayed: {} checks re-derived from the recorded samples and scenario; {} (recorded) taken as the engine measured them",
+        all.len() - expected_marks.len(),
+        expected_marks.len()
+    )));
     let contents = read_contents(&rrd).unwrap();
     let json = std::fs::read_to_string(&report).unwrap();
     for model in ["map", "rapier"] {

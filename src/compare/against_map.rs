@@ -34,6 +34,7 @@ pub(super) fn checks(
         at_cycle: None,
         loosened: false,
         reason: None,
+        recorded: false,
     }];
     let numeric = [
         (
@@ -70,6 +71,7 @@ pub(super) fn checks(
                 at_cycle: None,
                 loosened: false,
                 reason: None,
+                recorded: false,
             },
             field,
             why_loosened,
@@ -148,6 +150,7 @@ pub(super) fn trajectory_checks(
                 at_cycle: None,
                 loosened: false,
                 reason: None,
+                recorded: false,
             },
             "runaway_cycles",
             why_loosened,

@@ -22,6 +22,10 @@ pub struct Check {
     /// The scenario's reason for loosening it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// Taken from a recording as the engine measured it, not re-derived (`janus replay`: the
+    /// engine self-checks, which only the engine can measure again).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub recorded: bool,
 }
 
 /// A value a check compares.
@@ -84,6 +88,7 @@ impl Check {
             at_cycle: None,
             loosened: false,
             reason: None,
+            recorded: false,
         }
     }
 }

@@ -1,11 +1,15 @@
 //! Reading a recording back (`janus replay`): every model's samples are rebuilt from the plots,
-//! their outcomes re-derived exactly as `validate` derived them, and the checks re-run.
+//! their outcomes re-derived exactly as `validate` derived them, the closed forms computed again
+//! from the recorded scenario, and the checks re-run. What only the engine could measure again
+//! (the rig's self-checks) is taken from the recording and marked `recorded`.
 
 use super::schema::{self, Recorded, SERIES};
+use crate::analytic::closed_form::ClosedForm;
 use crate::analytic::dimensionless::DimensionlessMap;
 use crate::compare::{self, ScenarioResult};
-use crate::execute::Runs;
-use crate::outcome::ModelId;
+use crate::execute::{execute, Runs, StopFlag};
+use crate::observe::Unobserved;
+use crate::outcome::{Check, ModelId};
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{self, ModelRun, Trajectory};
 use rerun::external::re_log_encoding::DecoderApp;
@@ -87,6 +91,7 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
     // The stability of a steady-wear end state is re-derived from the map, as the executor does.
     let map = DimensionlessMap::new(&scenario.params());
     let mut runs = Vec::new();
+    let mut notes = Vec::new();
     for m in &recorded.models {
         let mut trajectory = None;
         let outcome = match (m.relative_rate_resolution, &m.outcome) {
@@ -100,21 +105,38 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
                 outcome.set_fixed_point_growth_rate(Some(map.growth_rate_per_cycle(end)));
                 outcome
             }
-            (None, Some(outcome)) => outcome.clone(),
-            (None, None) => {
-                return Err(not_janus(&format!("model {} has neither plots nor an outcome", m.model.name())))
+            (None, Some(recorded_outcome)) if m.model == ModelId::ClosedForm => {
+                let again = execute(&ClosedForm, &scenario, &mut Unobserved, &StopFlag::new())
+                    .map_err(|e| not_janus(&format!("the closed forms of its scenario fail: {e}")))?;
+                if again.outcome != *recorded_outcome {
+                    notes.push(
+                        "the closed forms computed again differ from the recorded ones (recorded by \
+                         another janus version?): the checks use the ones computed now"
+                            .to_string(),
+                    );
+                }
+                again.outcome
+            }
+            (None, _) => {
+                return Err(not_janus(&format!(
+                    "model {} has no plots to re-derive its outcome from",
+                    m.model.name()
+                )))
             }
         };
         runs.push(ModelRun {
             model: m.model,
             outcome,
             trajectory,
-            self_checks: m.self_checks.clone(),
+            self_checks: m.self_checks.iter().map(|c| Check { recorded: true, ..c.clone() }).collect(),
             wall_time_s: None,
         });
     }
     let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
-    Ok(compare::judge(&loaded, Runs { runs, failure: recorded.failure, stopped: recorded.stopped }))
+    let mut result =
+        compare::judge(&loaded, Runs { runs, failure: recorded.failure, stopped: recorded.stopped });
+    result.notes.extend(notes);
+    Ok(result)
 }
 
 fn collect(chunk: &Chunk, contents: &mut Contents) {

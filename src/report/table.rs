@@ -85,7 +85,12 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             c.expected.to_string(),
             c.actual.to_string(),
             format!("{}{}", c.tolerance, if c.loosened { "*" } else { "" }),
-            if c.pass { "pass" } else { "FAIL" }
+            match (c.pass, c.recorded) {
+                (true, false) => "pass",
+                (false, false) => "FAIL",
+                (true, true) => "pass (recorded)",
+                (false, true) => "FAIL (recorded)",
+            }
         )?;
         if let Some(cycle) = c.at_cycle {
             writeln!(out, "  {:<width$} (worst at cycle {cycle})", "")?;
@@ -93,6 +98,15 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         if let Some(reason) = c.reason.as_deref().filter(|_| c.loosened) {
             writeln!(out, "  {:<width$} * loosened by the scenario: {reason}", "")?;
         }
+    }
+    let recorded = r.checks.iter().filter(|c| c.recorded).count();
+    if recorded > 0 {
+        writeln!(
+            out,
+            "  replayed: {} checks re-derived from the recorded samples and scenario; {recorded} \
+             (recorded) taken as the engine measured them",
+            r.checks.len() - recorded
+        )?;
     }
     let passed = r.checks.iter().filter(|c| c.pass).count();
     let verdict = match r.verdict {
