@@ -21,17 +21,9 @@ const GOOD: &str = r#"Scenario(
 )"#;
 
 #[test]
-fn table1_agrees_and_exits_zero() {
-    let out = janus(&["validate", "scenarios/table1.ron"]);
-    let stdout = text(&out.stdout);
-    assert_eq!(out.status.code(), Some(0), "{stdout}{}", text(&out.stderr));
-    assert!(stdout.contains("verdict: agree"), "{stdout}");
-    assert!(stdout.contains("zero_wear"), "{stdout}");
-}
-
-#[test]
 fn without_arguments_the_built_in_table1_runs() {
-    // The rig is exercised by table1_agrees_and_exits_zero; here only the built-in file matters.
+    // README command one with every model runs in tests/record.rs (table1, recorded and replayed);
+    // here only the built-in file matters.
     let out = janus(&["validate", "--models", "map,closed-form"]);
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stdout).contains("table1 (<built-in scenarios/table1.ron>)"));

@@ -15,8 +15,11 @@ fn a_jumped_run_matches_an_unjumped_run_within_its_error_estimate() {
     let mut every_stroke = jumped_scenario.clone();
     every_stroke.rapier.jump_error_budget = Some(0.0); // every stroke simulated
 
-    let jumped = run(ModelId::Rapier, &jumped_scenario);
-    let unjumped = run(ModelId::Rapier, &every_stroke);
+    // The two runs side by side: the unjumped one alone is 601 strokes.
+    let (jumped, unjumped) = std::thread::scope(|threads| {
+        let unjumped = threads.spawn(|| run(ModelId::Rapier, &every_stroke));
+        (run(ModelId::Rapier, &jumped_scenario), unjumped.join().unwrap())
+    });
     let (js, us) = (jumped.outcome.statistics.unwrap(), unjumped.outcome.statistics.unwrap());
     assert_eq!(us.strokes_simulated, every_stroke.cycles + 1, "one stroke per cycle, plus the last state");
     assert_eq!(us.estimated_jump_error, 0.0);

@@ -130,7 +130,10 @@ fn replaying_an_agreeing_recording_gives_the_same_report_and_the_plots_end_at_it
         "--report",
         report.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    // README command one (every model on table1), recorded: it agrees on zero wear.
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}{}", text(&out.stderr));
+    assert!(stdout.contains("verdict: agree") && stdout.contains("zero_wear"), "{stdout}");
     let replayed = dir.path().join("r.json");
     let again = janus(&["replay", rrd.to_str().unwrap(), "--report", replayed.to_str().unwrap()]);
     assert_eq!(again.status.code(), Some(0), "{}", text(&again.stderr));
@@ -175,7 +178,14 @@ fn identical_runs_record_identical_contents() {
     let dir = tempfile::tempdir().unwrap();
     let paths = [dir.path().join("one.rrd"), dir.path().join("two.rrd")];
     for p in &paths {
-        let out = janus(&["validate", "scenarios/steady_wear.ron", "--rrd", p.to_str().unwrap()]);
+        let out = janus(&[
+            "validate",
+            "scenarios/steady_wear.ron",
+            "--models",
+            "map,closed-form,rapier",
+            "--rrd",
+            p.to_str().unwrap(),
+        ]);
         assert_eq!(out.status.code(), Some(0));
     }
     assert_eq!(read_contents(&paths[0]).unwrap(), read_contents(&paths[1]).unwrap());
@@ -275,9 +285,13 @@ fn ctrl_c_finishes_the_recording_and_the_report() {
 fn every_series_is_also_on_the_log_cycle_timeline() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("f.rrd");
+    let scenario = dir.path().join("million.ron");
+    let table1 =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/table1.ron")).unwrap();
+    std::fs::write(&scenario, table1.replace("cycles: 100000", "cycles: 1000000")).unwrap();
     let out = janus(&[
         "validate",
-        "scenarios/fig4_low_wear.ron",
+        scenario.to_str().unwrap(),
         "--models",
         "map,closed-form",
         "--rrd",
@@ -288,7 +302,7 @@ fn every_series_is_also_on_the_log_cycle_timeline() {
     let log = &contents.log_series["plots/height_difference/map"];
     let cycles = &contents.series["plots/height_difference/map"];
     assert_eq!(log.len(), cycles.len());
-    // 1000 log10(cycle + 1): cycle 0 at 0, a billion cycles at 9000.
+    // 1000 log10(cycle + 1): cycle 0 at 0, a million cycles at 6000.
     assert_eq!(log.first().unwrap().0, 0);
-    assert_eq!(log.iter().map(|p| p.0).max(), Some(9000));
+    assert_eq!(log.iter().map(|p| p.0).max(), Some(6000));
 }
