@@ -9,7 +9,8 @@ use janus::outcome::ModelId;
 fn fig5_writes_svg_png_and_csv_and_its_map_points_follow_eq24() {
     let dir = tempfile::tempdir().unwrap();
     let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
-    let files = janus::figures::make("fig5", dir.path(), 2, &models).unwrap();
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: None };
+    let files = janus::figures::make("fig5", dir.path(), &inputs).unwrap();
     let names: Vec<String> =
         files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
     assert_eq!(names, ["fig5.svg", "fig5.png", "fig5.csv"]);
@@ -34,6 +35,41 @@ fn fig5_writes_svg_png_and_csv_and_its_map_points_follow_eq24() {
 #[test]
 fn an_unknown_figure_is_named_with_the_ones_there_are() {
     let dir = tempfile::tempdir().unwrap();
-    let e = janus::figures::make("fig9", dir.path(), 1, &[]).unwrap_err();
+    let e = janus::figures::make(
+        "fig9",
+        dir.path(),
+        &janus::figures::Inputs { threads: 1, models: &[], rig: None },
+    )
+    .unwrap_err();
     assert!(e.contains("fig3, fig4, fig5, regime_map, variability"), "{e}");
+}
+
+/// The rig's strokes over Fig. 5 (ignored by plain `cargo test` for its ~5 s of rapier; `.ci/run`
+/// runs it): every stroke's H_a lies on the map's curve within the rig's trajectory tolerance.
+#[test]
+#[ignore]
+fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
+    use janus::analytic::dimensionless::DimensionlessMap;
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let rig = model(ModelId::Rapier);
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: Some(rig.as_ref()) };
+    let files = janus::figures::make("fig5", dir.path(), &inputs).unwrap();
+    assert!(files.iter().any(|f| f.ends_with("fig5_rapier.csv")), "{files:?}");
+
+    // Fig. 5a/b's scenario: Table 1, mu_a = 0.90, block b constrained, K = 1e-5.
+    let mut s = janus::scenario::Scenario::table1();
+    (s.a.friction, s.b.constrained) = (0.90, true);
+    let map = DimensionlessMap::new(&s.params());
+    let mut state = map.start();
+    let csv = std::fs::read_to_string(dir.path().join("fig5_rapier.csv")).unwrap();
+    let mut strokes = 0;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        map.run_to(&mut state, v[0] as u64);
+        let tolerance = janus::compare::tolerance::RAPIER.trajectory_height_difference;
+        assert!((v[2] - state.heights[0]).abs() <= tolerance, "{line}: map H_a {}", state.heights[0]);
+        strokes += 1;
+    }
+    assert!(strokes > 100, "{strokes} strokes drawn");
 }

@@ -91,6 +91,9 @@ pub enum Command {
         /// Threads [default: the number of cores].
         #[arg(long)]
         jobs: Option<usize>,
+        /// Leave out the rapier rig's strokes drawn over Figs. 3 and 5 (and their CSVs).
+        #[arg(long)]
+        no_rig: bool,
     },
     /// Run the rapier rig under each named engine fault (injected into the rig only) and report
     /// which checks catch it, and the smallest friction and kN errors the gate detects.
@@ -133,7 +136,7 @@ pub fn main() -> ExitCode {
         Command::Merge { reports, report, csv } => {
             sweep::run_merge(&reports, sweep::Outputs { report: Some(&report), csv: csv.as_deref() })
         }
-        Command::Figures { out, jobs } => figures(&out, jobs),
+        Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
         Command::Sensitivity { scenarios, report } => validate::sensitivity(&scenarios, report.as_deref()),
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
     };
@@ -246,7 +249,7 @@ fn stop_on_ctrl_c() -> StopFlag {
 }
 
 /// `janus figures`: every figure, with a progress line per figure on a terminal.
-fn figures(out: &Path, jobs: Option<usize>) -> Result<u8, CliError> {
+fn figures(out: &Path, jobs: Option<usize>, with_rig: bool) -> Result<u8, CliError> {
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let bar = indicatif::ProgressBar::with_draw_target(Some(5), indicatif::ProgressDrawTarget::stderr());
     bar.set_style(
@@ -255,7 +258,9 @@ fn figures(out: &Path, jobs: Option<usize>) -> Result<u8, CliError> {
             .progress_chars("=> "),
     );
     let models = models::selection(&[ModelId::Map, ModelId::ClosedForm])?;
-    let made = crate::figures::make_all(out, threads, &models, |name| {
+    let rig = with_rig.then(|| models::model(ModelId::Rapier));
+    let inputs = crate::figures::Inputs { threads, models: &models, rig: rig.as_deref() };
+    let made = crate::figures::make_all(out, &inputs, |name| {
         bar.set_message(name.to_string());
         bar.inc(1);
     });

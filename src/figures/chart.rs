@@ -34,8 +34,17 @@ pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub color: RGBColor,
-    /// Markers instead of a line.
-    pub markers: bool,
+    pub mark: Mark,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mark {
+    Line,
+    /// A dot per point.
+    Dots,
+    /// A cross per point: a simulated rapier stroke over the map's curves.
+    Crosses,
 }
 
 /// A filled rectangle in data coordinates.
@@ -152,17 +161,24 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                 .map(|&(x, y)| (to_axis(&panel.x, x), to_axis(&panel.y, y)))
                 .collect();
             let color = s.color;
-            let drawn = if s.markers {
-                chart
+            let drawn = match s.mark {
+                Mark::Dots => chart
                     .draw_series(points.into_iter().map(move |p| Circle::new(p, 3, color.filled())))
-                    .map_err(e)?
-            } else {
-                chart.draw_series(LineSeries::new(points, color.stroke_width(2))).map_err(e)?
+                    .map_err(e)?,
+                Mark::Crosses => chart
+                    .draw_series(points.into_iter().map(move |p| Cross::new(p, 4, color.stroke_width(2))))
+                    .map_err(e)?,
+                Mark::Line => chart.draw_series(LineSeries::new(points, color.stroke_width(2))).map_err(e)?,
             };
             if !s.label.is_empty() {
-                drawn
-                    .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+                let mark = s.mark;
+                drawn.label(&s.label).legend(move |(x, y)| -> DynElement<'static, _, _> {
+                    match mark {
+                        Mark::Line => PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)).into_dyn(),
+                        Mark::Dots => Circle::new((x + 8, y), 3, color.filled()).into_dyn(),
+                        Mark::Crosses => Cross::new((x + 8, y), 4, color.stroke_width(2)).into_dyn(),
+                    }
+                });
             }
         }
         if panel.series.iter().any(|s| !s.label.is_empty()) {

@@ -11,7 +11,8 @@ use crate::execute::{execute, Model, StopFlag};
 use crate::observe::Unobserved;
 use crate::scenario::Scenario;
 use crate::study::{self, report, run, Shard};
-use chart::{Axis, Cell, Panel, Series, PALETTE};
+use crate::trajectory::Sample;
+use chart::{Axis, Cell, Mark, Panel, Series, PALETTE};
 use plotters::style::RGBColor;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -26,7 +27,18 @@ pub struct Made {
 /// The figures by name, in the order `make_all` makes them.
 pub const NAMES: [&str; 5] = ["fig3", "fig4", "fig5", "regime_map", "variability"];
 
-type Maker = fn(&Path, usize, &[Box<dyn Model>]) -> Result<Vec<String>, String>;
+/// What the figures run on.
+pub struct Inputs<'a> {
+    /// Threads for independent runs.
+    pub threads: usize,
+    /// The models the studies run: the map first, then the closed forms (the command line's
+    /// registry).
+    pub models: &'a [Box<dyn Model>],
+    /// The rapier rig, if its simulated strokes are to be drawn over Figs. 3 and 5.
+    pub rig: Option<&'a dyn Model>,
+}
+
+type Maker = fn(&Path, &Inputs) -> Result<Vec<String>, String>;
 
 fn maker(name: &str) -> Option<Maker> {
     Some(match name {
@@ -40,31 +52,20 @@ fn maker(name: &str) -> Option<Maker> {
 }
 
 /// Makes one figure (see [`NAMES`]) in `dir` and returns the files it wrote.
-pub fn make(
-    name: &str,
-    dir: &Path,
-    threads: usize,
-    models: &[Box<dyn Model>],
-) -> Result<Vec<PathBuf>, String> {
+pub fn make(name: &str, dir: &Path, inputs: &Inputs) -> Result<Vec<PathBuf>, String> {
     let make = maker(name)
         .ok_or_else(|| format!("no figure named {name:?}; the figures are {}", NAMES.join(", ")))?;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-    Ok(make(dir, threads, models)?.into_iter().map(|f| dir.join(f)).collect())
+    Ok(make(dir, inputs)?.into_iter().map(|f| dir.join(f)).collect())
 }
 
-/// Makes every figure in `dir`. `progress` is told each figure's name as it starts; `models`
-/// are the map and closed forms the studies run (from the command line's registry).
-pub fn make_all(
-    dir: &Path,
-    threads: usize,
-    models: &[Box<dyn Model>],
-    mut progress: impl FnMut(&str),
-) -> Result<Made, String> {
+/// Makes every figure in `dir`. `progress` is told each figure's name as it starts.
+pub fn make_all(dir: &Path, inputs: &Inputs, mut progress: impl FnMut(&str)) -> Result<Made, String> {
     let mut made = Made { files: Vec::new(), timings: Vec::new() };
     for name in NAMES {
         progress(name);
         let started = Instant::now();
-        made.files.extend(make(name, dir, threads, models)?);
+        made.files.extend(make(name, dir, inputs)?);
         made.timings.push((name.to_string(), started.elapsed().as_secs_f64()));
     }
     Ok(made)
@@ -90,14 +91,24 @@ fn table1(mu_b: f64, dmu: f64, wear_rate: f64) -> Scenario {
 }
 
 const BILLION: u64 = 1_000_000_000;
+/// How far the rig's strokes are drawn on Fig. 3.
+const RIG_CYCLES: u64 = 300_000;
 
 /// Fig. 3: H_a, H_b and the load split on the Table 1 rig (Xs = 5e-4) for mu_b below, at and
 /// above 1/2, a billion exact cycles each.
-fn fig3(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     let cases = [(0.40, 0.05), (0.50, 0.05), (0.60, 0.05)];
-    let maps: Vec<DimensionlessMap> =
-        cases.iter().map(|&(mu_b, dmu)| DimensionlessMap::new(&table1(mu_b, dmu, 1e-5).params())).collect();
-    let runs = lanes::run_all(&maps, BILLION, threads);
+    let scenarios: Vec<Scenario> =
+        cases.iter().map(|&(mu_b, dmu)| Scenario { cycles: BILLION, ..table1(mu_b, dmu, 1e-5) }).collect();
+    let maps: Vec<DimensionlessMap> = scenarios.iter().map(|s| DimensionlessMap::new(&s.params())).collect();
+    let runs = lanes::run_all(&maps, BILLION, inputs.threads);
+    // The rig to RIG_CYCLES only: spread over 1e9 cycles, cycle jumping's error budget leaves a
+    // steady-wear rig's batches at a few cycles (its per-stroke rate scatter exceeds the share),
+    // so a billion cycles would take about as many strokes. By 3e5 cycles every case has
+    // bifurcated.
+    let rig_scenarios: Vec<Scenario> =
+        scenarios.iter().map(|s| Scenario { cycles: RIG_CYCLES, ..s.clone() }).collect();
+    let rig_runs = run_rig(inputs, &rig_scenarios)?;
     let mut csv = String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
     let cycles = Axis { label: "cycles", range: (1.0, 1e9), log: true };
     let mut heights = Panel::new(
@@ -117,28 +128,50 @@ fn fig3(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>,
             csv += &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.heights[0], s.heights[1], load(s));
         }
         let color = PALETTE[k];
-        let series = |label: String, f: &dyn Fn(&MapState) -> f64, markers| Series {
+        let series = |label: String, f: &dyn Fn(&MapState) -> f64, mark| Series {
             label,
             points: states.iter().map(|s| (s.cycle as f64, f(s))).collect(),
             color,
-            markers,
+            mark,
         };
-        heights.series.push(series(format!("mu_b = {mu_b}: H_a"), &|s| s.heights[0], false));
-        heights.series.push(series(String::new(), &|s| s.heights[1], true));
-        loads.series.push(series(format!("mu_b = {mu_b}: FN_a/FT"), &load, false));
-        loads.series.push(series(String::new(), &|s| 1.0 - load(s), true));
+        heights.series.push(series(format!("mu_b = {mu_b}: H_a"), &|s| s.heights[0], Mark::Line));
+        heights.series.push(series(String::new(), &|s| s.heights[1], Mark::Dots));
+        loads.series.push(series(format!("mu_b = {mu_b}: FN_a/FT"), &load, Mark::Line));
+        loads.series.push(series(String::new(), &|s| 1.0 - load(s), Mark::Dots));
+    }
+    let mut rig_csv =
+        String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
+    for (k, ((mu_b, dmu), strokes)) in cases.iter().zip(&rig_runs).enumerate() {
+        for s in strokes {
+            rig_csv +=
+                &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.height_a, s.height_b, s.load_fraction_a);
+        }
+        let label = if k == 0 { "rapier strokes to 3e5 cycles (crosses)".to_string() } else { String::new() };
+        let crosses = |label: String, f: &dyn Fn(&Sample) -> f64| Series {
+            label,
+            points: strokes.iter().map(|s| (s.cycle as f64, f(s))).collect(),
+            color: PALETTE[k],
+            mark: Mark::Crosses,
+        };
+        heights.series.push(crosses(label.clone(), &|s| s.height_a));
+        heights.series.push(crosses(String::new(), &|s| s.height_b));
+        loads.series.push(crosses(label, &|s| s.load_fraction_a));
+        loads.series.push(crosses(String::new(), &|s| 1.0 - s.load_fraction_a));
     }
     let mut files = save(&[heights, loads], dir, "fig3")?;
     files.push(write(dir, "fig3.csv", csv)?);
+    if inputs.rig.is_some() {
+        files.push(write(dir, "fig3_rapier.csv", rig_csv)?);
+    }
     Ok(files)
 }
 
 /// Fig. 4: mu_b = 0.95, dmu = 0.05, K from 1e-3 to 1e-9 mm^3/(N mm), a billion exact cycles each.
-fn fig4(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+fn fig4(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     let rates: Vec<f64> = (3..=9).map(|k| 10f64.powi(-k)).collect();
     let maps: Vec<DimensionlessMap> =
         rates.iter().map(|&k| DimensionlessMap::new(&table1(0.95, 0.05, k).params())).collect();
-    let runs = lanes::run_all(&maps, BILLION, threads);
+    let runs = lanes::run_all(&maps, BILLION, inputs.threads);
     let mut csv = String::from("wear_rate,cycle,height_a,height_b\n");
     let mut panel = Panel::new(
         "Fig. 4: H_a (line) and H_b (markers), K = 1e-3 .. 1e-9",
@@ -155,9 +188,9 @@ fn fig4(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>,
             label: format!("K = {rate:e}"),
             points: points(0),
             color,
-            markers: false,
+            mark: Mark::Line,
         });
-        panel.series.push(Series { label: String::new(), points: points(1), color, markers: true });
+        panel.series.push(Series { label: String::new(), points: points(1), color, mark: Mark::Dots });
     }
     panel.legend = chart::SeriesLabelPosition::LowerRight;
     let mut files = save(&[panel], dir, "fig4")?;
@@ -167,8 +200,8 @@ fn fig4(dir: &Path, threads: usize, _: &[Box<dyn Model>]) -> Result<Vec<String>,
 
 /// Fig. 5: block b constrained (Sect. 2.4): (a) block a's wear per cycle and (b) H_a, map and
 /// Eq. 23; (c) Ns against So* for three Xs, Eq. 24 as curves and the map as points.
-fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
-    let map_model = models.first().expect("the map is the first model").as_ref();
+fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+    let map_model = inputs.models.first().expect("the map is the first model").as_ref();
     let constrained_scenario = |mu_a: f64, wear_rate: f64, cycles: u64| {
         let mut s = table1(0.95, 0.95 - mu_a, wear_rate);
         s.b.constrained = true;
@@ -179,6 +212,7 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
         |s: &Scenario| execute(map_model, s, &mut Unobserved, &StopFlag::new()).map_err(|e| e.to_string());
     let s = constrained_scenario(0.90, 1e-5, 60_000);
     let run = run_map(&s)?;
+    let rig_strokes = run_rig(inputs, std::slice::from_ref(&s))?.pop().unwrap_or_default();
     let solution = constrained::solve(&s.params()).expect("one block is constrained");
     let samples = run.trajectory.as_ref().expect("the map has a trajectory").samples().to_vec();
     let cycles = Axis { label: "cycles", range: (0.0, 60_000.0), log: false };
@@ -191,7 +225,7 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
         label: "map".into(),
         points: samples.iter().map(|p| (p.cycle as f64, p.wear_per_cycle[0])).collect(),
         color: PALETTE[0],
-        markers: false,
+        mark: Mark::Line,
     });
     let mut height = Panel::new(
         "Fig. 5b: H_a, block b constrained",
@@ -202,7 +236,7 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
         label: "map".into(),
         points: samples.iter().map(|p| (p.cycle as f64, p.height_a)).collect(),
         color: PALETTE[0],
-        markers: false,
+        mark: Mark::Line,
     });
     height.series.push(Series {
         label: "Eq. 23".into(),
@@ -210,8 +244,22 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
             .map(|k| (k as f64 * 1000.0, solution.height_difference(k as f64 * 1000.0)))
             .collect(),
         color: PALETTE[1],
-        markers: true,
+        mark: Mark::Dots,
     });
+    let mut rig_csv = String::from("cycle,wear_per_cycle_a,height_a\n");
+    for p in &rig_strokes {
+        rig_csv += &format!("{},{},{}\n", p.cycle, p.wear_per_cycle[0], p.height_a);
+    }
+    if !rig_strokes.is_empty() {
+        let crosses = |f: fn(&Sample) -> f64| Series {
+            label: "rapier strokes".into(),
+            points: rig_strokes.iter().map(|p| (p.cycle as f64, f(p))).collect(),
+            color: PALETTE[2],
+            mark: Mark::Crosses,
+        };
+        wear.series.push(crosses(|p| p.wear_per_cycle[0]));
+        height.series.push(crosses(|p| p.height_a));
+    }
     let mut csv = String::from("so_star,xs,time_constant_cycles_eq24,time_constant_cycles_map\n");
     let mut ns = Panel::new(
         "Fig. 5c: Ns against So* (Eq. 24 lines, map points)",
@@ -237,9 +285,9 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
             label: format!("Xs = {xs:e}"),
             points: curve,
             color: PALETTE[k],
-            markers: false,
+            mark: Mark::Line,
         });
-        ns.series.push(Series { label: String::new(), points, color: PALETTE[k], markers: true });
+        ns.series.push(Series { label: String::new(), points, color: PALETTE[k], mark: Mark::Dots });
     }
     (wear.legend, height.legend, ns.legend) = (
         chart::SeriesLabelPosition::UpperRight,
@@ -248,7 +296,31 @@ fn fig5(dir: &Path, _: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, 
     );
     let mut files = save(&[wear, height, ns], dir, "fig5")?;
     files.push(write(dir, "fig5.csv", csv)?);
+    if inputs.rig.is_some() {
+        files.push(write(dir, "fig5_rapier.csv", rig_csv)?);
+    }
     Ok(files)
+}
+
+/// The rig's simulated strokes on each scenario, run side by side on up to `inputs.threads`
+/// threads; none without a rig.
+fn run_rig(inputs: &Inputs, scenarios: &[Scenario]) -> Result<Vec<Vec<Sample>>, String> {
+    let Some(rig) = inputs.rig else { return Ok(Vec::new()) };
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![Ok(Vec::new()); scenarios.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..inputs.threads.clamp(1, scenarios.len().max(1)) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(s) = scenarios.get(i) else { break };
+                let run = execute(rig, s, &mut Unobserved, &StopFlag::new())
+                    .map(|r| r.trajectory.map(|t| t.samples().to_vec()).unwrap_or_default())
+                    .map_err(|e| format!("the rapier rig on {}: {e}", s.name));
+                results.lock().expect("no worker panics holding the lock")[i] = run;
+            });
+        }
+    });
+    results.into_inner().expect("the workers have ended").into_iter().collect()
 }
 
 /// Runs a sweep (from its RON text) and returns its members' records and CSV text.
@@ -289,7 +361,8 @@ fn number(r: &report::MemberRecord, path: &str) -> f64 {
 
 /// The regime map: regime per (mu_b, dmu) cell shaded by time constant, with the criterion
 /// mu_b FT = kL L; and the same over FT/(L kL), where the criterion moves (mu_b = L kL / FT).
-fn regime_map(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+fn regime_map(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+    let (threads, models) = (inputs.threads, inputs.models);
     let (records, csv) =
         sweep(include_str!("../../scenarios/regime_map.ron"), "scenarios/regime_map.ron", threads, models)?;
     let mut grid = Panel::new(
@@ -311,7 +384,7 @@ fn regime_map(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<V
         label: "criterion mu_b FT = kL L".into(),
         points: vec![(0.5, 0.0), (0.5, 0.12)],
         color: RGBColor(0, 0, 0),
-        markers: false,
+        mark: Mark::Line,
     });
     grid.note = Some("rows: dmu = 0.01, 0.05, 0.10".into());
     grid.legend = chart::SeriesLabelPosition::UpperRight;
@@ -349,7 +422,7 @@ fn regime_map(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<V
             .filter(|p| p.1 <= 1.0)
             .collect(),
         color: RGBColor(0, 0, 0),
-        markers: false,
+        mark: Mark::Line,
     });
     over_ratio.legend = chart::SeriesLabelPosition::UpperRight;
     let mut files = save(&[grid, over_ratio], dir, "regime_map")?;
@@ -360,7 +433,8 @@ fn regime_map(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<V
 
 /// Sect. 4: histograms of runaway_cycles over 1000 scattered rigs above the criterion, beside the
 /// same scatter below it.
-fn variability(dir: &Path, threads: usize, models: &[Box<dyn Model>]) -> Result<Vec<String>, String> {
+fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+    let (threads, models) = (inputs.threads, inputs.models);
     let mut panels = Vec::new();
     let mut files = Vec::new();
     for (text, name) in [
