@@ -294,3 +294,29 @@ fn a_jump_error_budget_above_half_the_dh_tolerance_is_refused() {
     );
     assert_eq!(janus(&["validate", &modest, "--models", "map,closed-form"]).status.code(), Some(0));
 }
+
+#[test]
+fn view_without_a_viewer_says_how_to_get_one_and_runs_nothing() {
+    // No `rerun` on PATH and (on a test machine) none listening: status 2 before any model runs.
+    let empty = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "--view", "--models", "map,closed-form", "--report"])
+        .arg(empty.path().join("r.json"))
+        .env("PATH", empty.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cannot reach or start a Rerun viewer"), "{stderr}");
+    assert!(stderr.contains("pip install rerun-sdk==0.36.3"), "{stderr}");
+    assert!(text(&out.stdout).is_empty(), "nothing ran: {}", text(&out.stdout));
+    assert!(!empty.path().join("r.json").exists(), "nothing was written");
+}
+
+#[test]
+fn view_and_rrd_are_exclusive() {
+    let out = janus(&["validate", "--view", "--rrd", "x.rrd"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cannot be used with"), "{}", text(&out.stderr));
+}

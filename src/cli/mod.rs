@@ -49,6 +49,10 @@ pub enum Command {
         /// beside it for each of several.
         #[arg(long, value_name = "FILE.rrd")]
         rrd: Option<PathBuf>,
+        /// Stream each scenario live to a Rerun viewer instead: one already listening on the
+        /// default port, else one spawned from PATH (`rerun`, version 0.36.3).
+        #[arg(long, conflicts_with = "rrd")]
+        view: bool,
     },
     /// Run a sweep: every member of a grid or of random samples through the same models and
     /// checks as `validate`, in parallel. Exit status as `validate`.
@@ -122,8 +126,8 @@ pub enum Command {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Validate { scenarios, models, report, rrd } => {
-            validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref())
+        Command::Validate { scenarios, models, report, rrd, view } => {
+            validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref(), view)
         }
         Command::Sweep { sweep: file, models, jobs, shard, report, csv } => sweep::run_sweep(
             &file,

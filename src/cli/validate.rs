@@ -5,7 +5,7 @@ use crate::compare::{self, tolerance, ScenarioResult};
 use crate::execute;
 use crate::observe::{Observe, Observers, Progress};
 use crate::outcome::ModelId;
-use crate::record::{recording_path, Recorder};
+use crate::record::{recording_path, Recorder, Sink};
 use crate::scenario::{self, LoadedScenario, Scenario, TABLE1_ORIGIN};
 use std::path::{Path, PathBuf};
 
@@ -15,6 +15,7 @@ pub(super) fn run(
     model_ids: &[ModelId],
     report_path: Option<&Path>,
     rrd_path: Option<&Path>,
+    view: bool,
 ) -> Result<u8, CliError> {
     let models = models::selection(model_ids)?;
     let scenarios = load_all(paths)?;
@@ -27,15 +28,24 @@ pub(super) fn run(
     let mut results: Vec<ScenarioResult> = Vec::with_capacity(scenarios.len());
     for scenario in &scenarios {
         let mut progress = Progress::new();
-        let mut recorder = rrd_path.and_then(|base| {
-            let path = recording_path(base, &scenario.scenario.name, scenarios.len() > 1);
-            Recorder::create(&path, scenario)
-                .map_err(|e| {
-                    eprintln!("janus: {e}");
-                    write_errors.push(e.to_string());
-                })
-                .ok()
-        });
+        let sink = match rrd_path {
+            Some(base) => {
+                Some(Sink::File(recording_path(base, &scenario.scenario.name, scenarios.len() > 1)))
+            }
+            None => view.then_some(Sink::Viewer),
+        };
+        let recorder = sink.map(|sink| Recorder::create(&sink, scenario));
+        let mut recorder = match recorder {
+            // No viewer for the first scenario: nothing has run yet, so stop here (status 2).
+            Some(Err(e)) if view && results.is_empty() => return Err(CliError::Usage(e.to_string())),
+            Some(Err(e)) => {
+                eprintln!("janus: {e}");
+                write_errors.push(e.to_string());
+                None
+            }
+            Some(Ok(recorder)) => Some(recorder),
+            None => None,
+        };
         let mut observers: Vec<&mut dyn Observe> = vec![&mut progress];
         if let Some(recorder) = recorder.as_mut() {
             observers.push(recorder);

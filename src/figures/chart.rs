@@ -174,7 +174,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                 let mark = s.mark;
                 drawn.label(&s.label).legend(move |(x, y)| -> DynElement<'static, _, _> {
                     match mark {
-                        Mark::Line => PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)).into_dyn(),
+                        Mark::Line => {
+                            PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)).into_dyn()
+                        }
                         Mark::Dots => Circle::new((x + 8, y), 3, color.filled()).into_dyn(),
                         Mark::Crosses => Cross::new((x + 8, y), 4, color.stroke_width(2)).into_dyn(),
                     }

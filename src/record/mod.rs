@@ -10,4 +10,4 @@ pub mod schema;
 mod writer;
 
 pub use replay::ReplayError;
-pub use writer::{recording_path, Recorder, RecordingError};
+pub use writer::{recording_path, Recorder, RecordingError, Sink};

@@ -17,6 +17,17 @@ use std::path::{Path, PathBuf};
 pub enum RecordingError {
     #[error("{path}: cannot write the recording: {message} (nothing was left at that path; check the disk and the directory's permissions, then run again)")]
     Write { path: String, message: String },
+    #[error("cannot reach or start a Rerun viewer: {message} (--view spawns `rerun` from PATH, or streams to one already listening on port 9876: install it with `pip install rerun-sdk==0.36.3` or `cargo install rerun-cli --version 0.36.3`, or record to a file with --rrd)")]
+    Viewer { message: String },
+}
+
+/// Where a recording goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Sink {
+    /// A `.rrd` file, written under `<path>.partial` and renamed when complete.
+    File(PathBuf),
+    /// A Rerun viewer, live: a running one on the default port, else one spawned from PATH.
+    Viewer,
 }
 
 /// Where the recording of `scenario_name` goes: `base` itself when one scenario is recorded,
@@ -43,8 +54,8 @@ fn color([r, g, b]: [u8; 3]) -> Color {
 /// partial file is removed and the error returned, never dropped.
 pub struct Recorder {
     stream: RecordingStream,
-    path: PathBuf,
-    partial: PathBuf,
+    /// The file and its partial name; `None` when streaming to a viewer.
+    file: Option<(PathBuf, PathBuf)>,
     frames: Vec<(u64, RigFrame)>,
     /// Rig models drawn so far (each one's drawing is offset from the last).
     rigs_drawn: u32,
@@ -55,24 +66,29 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    pub fn create(path: &Path, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
-        let partial = path.with_extension("rrd.partial");
-        let fail = |e: &dyn std::fmt::Display| RecordingError::Write {
-            path: path.display().to_string(),
-            message: e.to_string(),
+    pub fn create(sink: &Sink, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
+        let fail = |e: &dyn std::fmt::Display| match sink {
+            Sink::File(path) => {
+                RecordingError::Write { path: path.display().to_string(), message: e.to_string() }
+            }
+            Sink::Viewer => RecordingError::Viewer { message: e.to_string() },
         };
-        let stream = RecordingStreamBuilder::new(schema::APPLICATION_ID)
-            .recording_id(format!("janus-{}", scenario.scenario.name))
-            .save(&partial)
-            .map_err(|e| fail(&e))?;
+        let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
+            .recording_id(format!("janus-{}", scenario.scenario.name));
+        let (stream, file) = match sink {
+            Sink::File(path) => {
+                let partial = path.with_extension("rrd.partial");
+                (builder.save(&partial).map_err(|e| fail(&e))?, Some((path.clone(), partial)))
+            }
+            Sink::Viewer => (builder.spawn().map_err(|e| fail(&e))?, None),
+        };
         stream.set_log_time_enabled(false);
         layout_views().send(&stream, BlueprintActivation::default()).map_err(|e| fail(&e))?;
         let text = scenario_ron(&scenario.scenario);
         stream.log_static(schema::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
         Ok(Recorder {
             stream,
-            path: path.to_path_buf(),
-            partial,
+            file,
             frames: Vec::new(),
             rigs_drawn: 0,
             watch_marks: Vec::new(),
@@ -84,18 +100,20 @@ impl Recorder {
     /// Logs the verdict, the checks and what replay needs, and closes the file. On failure
     /// nothing is left at the path or beside it.
     pub fn close(self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
-        let partial = self.partial.clone();
+        let partial = self.file.as_ref().map(|(_, partial)| partial.clone());
         let closed = self.write_verdict_and_close(result, table);
-        if closed.is_err() {
+        if let (Err(_), Some(partial)) = (&closed, partial) {
             let _ = std::fs::remove_file(&partial);
         }
         closed
     }
 
     fn write_verdict_and_close(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
-        let fail = |e: &dyn std::fmt::Display| RecordingError::Write {
-            path: self.path.display().to_string(),
-            message: e.to_string(),
+        let fail = |e: &dyn std::fmt::Display| match &self.file {
+            Some((path, _)) => {
+                RecordingError::Write { path: path.display().to_string(), message: e.to_string() }
+            }
+            None => RecordingError::Viewer { message: e.to_string() },
         };
         if let Some(message) = &self.send_error {
             return Err(fail(message));
@@ -119,8 +137,9 @@ impl Recorder {
                 .map_err(|e| fail(&e))?;
         }
         self.stream.flush_blocking().map_err(|e| fail(&e))?;
-        let Recorder { stream, path, partial, .. } = self;
+        let Recorder { stream, file, .. } = self;
         drop(stream); // writes the footer
+        let Some((path, partial)) = file else { return Ok(()) };
         std::fs::rename(&partial, &path)
             .map_err(|e| RecordingError::Write { path: path.display().to_string(), message: e.to_string() })
     }
@@ -222,6 +241,24 @@ impl Observe for Recorder {
             self.watch_marks.retain(|&mark| mark > cycle);
         }
         due
+    }
+
+    /// Live (to a viewer), each sample is sent as it arrives; `finish` then sends the whole
+    /// trajectory as for a file.
+    fn sample(&mut self, model: ModelId, sample: &Sample) {
+        if self.file.is_some() || self.send_error.is_some() {
+            return;
+        }
+        self.stream.set_time_sequence(schema::CYCLE_TIMELINE, sample.cycle as i64);
+        self.stream.set_time_sequence(schema::LOG_CYCLE_TIMELINE, schema::log_cycle(sample.cycle));
+        for q in &SERIES {
+            if let Err(e) =
+                self.stream.log(schema::series_path(q.name, model), &Scalars::single((q.get)(sample)))
+            {
+                self.send_error = Some(format!("{model} plots: {e}"));
+                return;
+            }
+        }
     }
 
     fn rig_frame(&mut self, _model: ModelId, cycle: u64, frame: &RigFrame) {
