@@ -5,7 +5,7 @@ use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{ModelRun, Sample};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView,
+    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TimePanel, TextDocumentView, TimeSeriesView,
     Vertical,
 };
 use rerun::{
@@ -288,7 +288,12 @@ fn layout_views() -> Blueprint {
         Spatial3DView::new("rig").with_origin(schema::RIG).into(),
         TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
     ]);
-    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]))
+    // The first look shows the whole run: the cycle timeline, with the time cursor following the
+    // data to its end (playing from cycle 0 showed the plots' first 10 cycles only).
+    let time = TimePanel::new()
+        .with_timeline(schema::CYCLE_TIMELINE)
+        .with_play_state(rerun::blueprint::components::PlayState::Following);
+    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()])).with_time_panel(time)
 }
 
 /// The scenario as RON that `Scenario::from_ron` reads back to the same value.
