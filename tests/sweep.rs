@@ -169,3 +169,28 @@ fn samples_are_reproducible_by_seed_and_independent_of_the_number_of_jobs() {
         "Normal(0.95, 0.00475) draws: mean {mean}"
     );
 }
+
+#[test]
+fn a_recorded_sweep_holds_every_members_trajectory_ending_at_its_reported_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("small.rrd");
+    let (status, _, csv) = sweep(dir.path(), "small_sweep.ron", &["--rrd", rrd.to_str().unwrap()]);
+    assert_eq!(status, 0);
+    assert!(!dir.path().join("small.rrd.partial").exists());
+    let contents = janus::record::replay::read_contents(&rrd).unwrap();
+    let csv = String::from_utf8(read(&csv)).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = header.iter().position(|h| *h == "map.final_height_difference").unwrap();
+    let mut members = 0;
+    for line in lines {
+        let row: Vec<&str> = line.split(',').collect();
+        let index = row[0];
+        let series = &contents.series[&format!("plots/height_difference/map/{index}")];
+        let last = series.iter().max_by_key(|(cycle, _)| *cycle).unwrap().1;
+        assert_eq!(last, row[column].parse::<f64>().unwrap(), "member {index}");
+        assert!(contents.texts[&format!("members/{index}")].contains("b.friction = "), "member {index}");
+        members += 1;
+    }
+    assert_eq!(members, 12);
+}

@@ -74,6 +74,9 @@ pub enum Command {
         /// Write one CSV row per member (replaced atomically).
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
+        /// Record every member's trajectories to one Rerun file (written whole or not at all).
+        #[arg(long, value_name = "FILE.rrd")]
+        rrd: Option<PathBuf>,
     },
     /// Combine the shard reports of one sweep run into the report of the unsharded run (byte for
     /// byte); refuses reports of different runs and missing or duplicate members (exit 2).
@@ -129,12 +132,13 @@ pub fn main() -> ExitCode {
         Command::Validate { scenarios, models, report, rrd, view } => {
             validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref(), view)
         }
-        Command::Sweep { sweep: file, models, jobs, shard, report, csv } => sweep::run_sweep(
+        Command::Sweep { sweep: file, models, jobs, shard, report, csv, rrd } => sweep::run_sweep(
             &file,
             &models,
             jobs,
             shard.unwrap_or(Shard::WHOLE),
             sweep::Outputs { report: report.as_deref(), csv: csv.as_deref() },
+            rrd.as_deref(),
             &stop_on_ctrl_c(),
         ),
         Command::Merge { reports, report, csv } => {

@@ -3,6 +3,7 @@ use super::output::Stdout;
 use super::{exit_status, models, writable_dir};
 use crate::execute::StopFlag;
 use crate::outcome::ModelId;
+use crate::record::SweepRecorder;
 use crate::report::write_atomically;
 use crate::study::merge::{self, ShardReport};
 use crate::study::report::{self, Header, MemberRecord};
@@ -23,13 +24,18 @@ pub(super) fn run_sweep(
     jobs: Option<usize>,
     shard: Shard,
     outputs: Outputs,
+    rrd: Option<&Path>,
     stop: &StopFlag,
 ) -> Result<u8, CliError> {
     let models = models::selection(model_ids)?;
     let sweep = study::load(path)?;
-    for p in outputs.report.into_iter().chain(outputs.csv) {
+    for p in outputs.report.into_iter().chain(outputs.csv).chain(rrd) {
         writable_dir(p)?;
     }
+    let recorder = rrd
+        .map(|p| SweepRecorder::create(p, &sweep.file.name))
+        .transpose()
+        .map_err(|e| CliError::Usage(format!("{e}\nnothing was run.")))?;
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let taken = sweep.members.iter().filter(|m| shard.takes(m.index)).count();
     let bar = ProgressBar::with_draw_target(Some(taken as u64), ProgressDrawTarget::stderr());
@@ -39,8 +45,20 @@ pub(super) fn run_sweep(
             .progress_chars("=> "),
     );
     bar.set_prefix(sweep.file.name.clone());
-    let results = run::run(&sweep, shard, &models, jobs, stop, || bar.inc(1));
+    let results = run::run(&sweep, shard, &models, jobs, stop, |member| {
+        if let Some(recorder) = &recorder {
+            recorder.member(member.member.index, &member.member.parameters, &member.result);
+        }
+        bar.inc(1);
+    });
     bar.finish_and_clear();
+    let recorded = match recorder.map(SweepRecorder::close) {
+        Some(Err(e)) => {
+            eprintln!("janus: {e}");
+            false
+        }
+        _ => true,
+    };
 
     let model_names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
     let definition = ron::ser::to_string(&sweep.file).expect("a sweep serialises");
@@ -65,7 +83,7 @@ pub(super) fn run_sweep(
         .map(|(_, l)| MemberRecord::parse(l).expect("a member line parses back"))
         .collect();
     let written = write_outputs(&shard_report, &records, shard, &sweep.parameter_paths, &outputs);
-    Ok(exit_status(!written, interrupted, &verdicts))
+    Ok(exit_status(!(written && recorded), interrupted, &verdicts))
 }
 
 /// `janus merge`: every shard report is read and checked before anything is written.

@@ -331,7 +331,7 @@ fn sweep(
     models: &[Box<dyn Model>],
 ) -> Result<(Vec<report::MemberRecord>, String), String> {
     let sweep = study::Sweep::from_ron(text, origin).map_err(|e| e.to_string())?;
-    let results = run::run(&sweep, Shard::WHOLE, models, threads, &StopFlag::new(), || {});
+    let results = run::run(&sweep, Shard::WHOLE, models, threads, &StopFlag::new(), |_| {});
     let records: Vec<report::MemberRecord> = results
         .iter()
         .map(|r| report::MemberRecord::parse(&report::member_line(r)).expect("a member line parses back"))

@@ -7,7 +7,9 @@
 
 pub mod replay;
 pub mod schema;
+mod sweep;
 mod writer;
 
 pub use replay::ReplayError;
+pub use sweep::SweepRecorder;
 pub use writer::{recording_path, Recorder, RecordingError, Sink};

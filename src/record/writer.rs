@@ -5,8 +5,8 @@ use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{ModelRun, Sample};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TimePanel, TextDocumentView, TimeSeriesView,
-    Vertical,
+    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
+    TimeSeriesView, Vertical,
 };
 use rerun::{
     Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, TextDocument, TimeColumn,
@@ -145,20 +145,7 @@ impl Recorder {
     }
 
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
-        let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
-        let log_cycles: Vec<i64> = samples.iter().map(|s| schema::log_cycle(s.cycle)).collect();
-        for q in &SERIES {
-            let values: Vec<f64> = samples.iter().map(q.get).collect();
-            self.stream.send_columns(
-                schema::series_path(q.name, model),
-                [
-                    TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone()),
-                    TimeColumn::new_sequence(schema::LOG_CYCLE_TIMELINE, log_cycles.clone()),
-                ],
-                Scalars::new(values).columns_of_unit_batches()?,
-            )?;
-        }
-        Ok(())
+        send_series(&self.stream, samples, |quantity| schema::series_path(quantity, model))
     }
 
     /// The rig frames of `model` under `rig/<model>/`; each rig model after the first is drawn
@@ -294,6 +281,29 @@ fn layout_views() -> Blueprint {
         .with_timeline(schema::CYCLE_TIMELINE)
         .with_play_state(rerun::blueprint::components::PlayState::Following);
     Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()])).with_time_panel(time)
+}
+
+/// Every quantity of [`SERIES`] over `samples`, as one column each at `path(quantity)`, on the
+/// cycle and log-cycle timelines.
+pub(super) fn send_series(
+    stream: &RecordingStream,
+    samples: &[Sample],
+    path: impl Fn(&str) -> String,
+) -> rerun::RecordingStreamResult<()> {
+    let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
+    let log_cycles: Vec<i64> = samples.iter().map(|s| schema::log_cycle(s.cycle)).collect();
+    for q in &SERIES {
+        let values: Vec<f64> = samples.iter().map(q.get).collect();
+        stream.send_columns(
+            path(q.name),
+            [
+                TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone()),
+                TimeColumn::new_sequence(schema::LOG_CYCLE_TIMELINE, log_cycles.clone()),
+            ],
+            Scalars::new(values).columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(())
 }
 
 /// The scenario as RON that `Scenario::from_ron` reads back to the same value.

@@ -49,14 +49,15 @@ pub struct MemberResult {
 
 /// Runs the members of `shard` and returns their results in member order; members the stop
 /// flag kept from starting are left out (the caller reports the run as interrupted).
-/// `on_member_done` is called as each member finishes (the progress bar).
+/// `on_member_done` sees each member as it finishes, trajectories included (the progress bar, the
+/// recorder); only the outcomes are kept after it.
 pub fn run(
     sweep: &Sweep,
     shard: Shard,
     models: &[Box<dyn Model>],
     jobs: usize,
     stop: &StopFlag,
-    on_member_done: impl Fn() + Sync,
+    on_member_done: impl Fn(&MemberResult) + Sync,
 ) -> Vec<MemberResult> {
     let members: Vec<&Member> = sweep.members.iter().filter(|m| shard.takes(m.index)).collect();
     let next = AtomicUsize::new(0);
@@ -73,16 +74,17 @@ pub fn run(
                     origin: format!("{} member {}", sweep.origin, member.index),
                     scenario: member.scenario.clone(),
                 };
-                let mut result = compare::judge(
+                let result = compare::judge(
                     &loaded,
                     execute::run_models(&loaded.scenario, models, &mut Unobserved, stop),
                 );
-                for run in &mut result.runs {
+                let mut finished = MemberResult { member: member.clone(), result };
+                on_member_done(&finished);
+                // Only the outcomes are kept: memory stays flat in the member count.
+                for run in &mut finished.result.runs {
                     run.trajectory = None;
                 }
-                done.lock().expect("no worker panics while holding the lock")[i] =
-                    Some(MemberResult { member: member.clone(), result });
-                on_member_done();
+                done.lock().expect("no worker panics while holding the lock")[i] = Some(finished);
             });
         }
     });
