@@ -62,7 +62,9 @@ pub const RAPIER: PairTolerance = PairTolerance {
     runaway_cycles: 2e-2,
 };
 
-/// The rapier rig in f32 vs the map: the same rig and the same reasons as [`RAPIER`].
+/// The rapier rig in f32 vs the map: the same rig and the same reasons as [`RAPIER`]. Measured on
+/// every shipped scenario, f32 uses at most 5 % of any of these (docs/rapier-settings.md), so it
+/// needs no looser tolerance of its own.
 pub const RAPIER_F32: PairTolerance = RAPIER;
 
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
