@@ -21,6 +21,50 @@ pub enum RecordingError {
     Viewer { message: String },
 }
 
+/// A recording file written under `<path>.partial` and renamed to `path` once whole; on failure
+/// nothing is left at either name.
+pub(super) struct PartialFile {
+    path: PathBuf,
+    partial: PathBuf,
+}
+
+impl PartialFile {
+    /// The stream writing to `path`'s partial file.
+    pub(super) fn save(
+        builder: RecordingStreamBuilder,
+        path: &Path,
+    ) -> Result<(RecordingStream, PartialFile), RecordingError> {
+        let file = PartialFile { path: path.to_path_buf(), partial: path.with_extension("rrd.partial") };
+        let stream = builder.save(&file.partial).map_err(|e| file.error(&e))?;
+        Ok((stream, file))
+    }
+
+    pub(super) fn error(&self, e: &dyn std::fmt::Display) -> RecordingError {
+        RecordingError::Write { path: self.path.display().to_string(), message: e.to_string() }
+    }
+
+    /// Flushes and closes `stream` (which writes the footer) and renames the file into place;
+    /// on any failure the file is removed.
+    pub(super) fn finish(self, stream: RecordingStream) -> Result<(), RecordingError> {
+        if let Err(e) = stream.flush_blocking() {
+            let error = self.error(&e);
+            return Err(self.abandon(stream, error));
+        }
+        drop(stream);
+        std::fs::rename(&self.partial, &self.path).map_err(|e| {
+            let _ = std::fs::remove_file(&self.partial);
+            self.error(&e)
+        })
+    }
+
+    /// Closes `stream` and removes the file, returning `error` (why it was abandoned).
+    pub(super) fn abandon(self, stream: RecordingStream, error: RecordingError) -> RecordingError {
+        drop(stream);
+        let _ = std::fs::remove_file(&self.partial);
+        error
+    }
+}
+
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Sink {
@@ -54,8 +98,8 @@ fn color([r, g, b]: [u8; 3]) -> Color {
 /// partial file is removed and the error returned, never dropped.
 pub struct Recorder {
     stream: RecordingStream,
-    /// The file and its partial name; `None` when streaming to a viewer.
-    file: Option<(PathBuf, PathBuf)>,
+    /// The file; `None` when streaming to a viewer.
+    file: Option<PartialFile>,
     frames: Vec<(u64, RigFrame)>,
     /// Rig models drawn so far (each one's drawing is offset from the last).
     rigs_drawn: u32,
@@ -67,25 +111,31 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn create(sink: &Sink, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
-        let fail = |e: &dyn std::fmt::Display| match sink {
-            Sink::File(path) => {
-                RecordingError::Write { path: path.display().to_string(), message: e.to_string() }
-            }
-            Sink::Viewer => RecordingError::Viewer { message: e.to_string() },
-        };
         let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-{}", scenario.scenario.name));
         let (stream, file) = match sink {
             Sink::File(path) => {
-                let partial = path.with_extension("rrd.partial");
-                (builder.save(&partial).map_err(|e| fail(&e))?, Some((path.clone(), partial)))
+                PartialFile::save(builder, path).map(|(stream, file)| (stream, Some(file)))?
             }
-            Sink::Viewer => (builder.spawn().map_err(|e| fail(&e))?, None),
+            Sink::Viewer => {
+                (builder.spawn().map_err(|e| RecordingError::Viewer { message: e.to_string() })?, None)
+            }
         };
-        stream.set_log_time_enabled(false);
-        layout_views().send(&stream, BlueprintActivation::default()).map_err(|e| fail(&e))?;
-        let text = scenario_ron(&scenario.scenario);
-        stream.log_static(schema::SCENARIO, &TextDocument::new(text)).map_err(|e| fail(&e))?;
+        let started = (|| {
+            stream.set_log_time_enabled(false);
+            layout_views().send(&stream, BlueprintActivation::default())?;
+            let text = scenario_ron(&scenario.scenario);
+            stream.log_static(schema::SCENARIO, &TextDocument::new(text))
+        })();
+        if let Err(e) = started {
+            return Err(match file {
+                Some(file) => {
+                    let error = file.error(&e);
+                    file.abandon(stream, error)
+                }
+                None => RecordingError::Viewer { message: e.to_string() },
+            });
+        }
         Ok(Recorder {
             stream,
             file,
@@ -99,31 +149,35 @@ impl Recorder {
 
     /// Logs the verdict, the checks and what replay needs, and closes the file. On failure
     /// nothing is left at the path or beside it.
-    pub fn close(self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
-        let partial = self.file.as_ref().map(|(_, partial)| partial.clone());
-        let closed = self.write_verdict_and_close(result, table);
-        if let (Err(_), Some(partial)) = (&closed, partial) {
-            let _ = std::fs::remove_file(&partial);
+    pub fn close(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
+        let written = self.write_verdict(result, table);
+        let Recorder { stream, file, .. } = self;
+        match (file, written) {
+            (Some(file), Ok(())) => file.finish(stream),
+            (Some(file), Err(message)) => {
+                let error = file.error(&message);
+                Err(file.abandon(stream, error))
+            }
+            (None, Ok(())) => {
+                stream.flush_blocking().map_err(|e| RecordingError::Viewer { message: e.to_string() })
+            }
+            (None, Err(message)) => Err(RecordingError::Viewer { message }),
         }
-        closed
     }
 
-    fn write_verdict_and_close(mut self, result: &ScenarioResult, table: &str) -> Result<(), RecordingError> {
-        let fail = |e: &dyn std::fmt::Display| match &self.file {
-            Some((path, _)) => {
-                RecordingError::Write { path: path.display().to_string(), message: e.to_string() }
-            }
-            None => RecordingError::Viewer { message: e.to_string() },
-        };
-        if let Some(message) = &self.send_error {
-            return Err(fail(message));
+    fn write_verdict(&mut self, result: &ScenarioResult, table: &str) -> Result<(), String> {
+        if let Some(message) = self.send_error.take() {
+            return Err(message);
         }
         self.recorded.failure = result.failure.clone();
         self.recorded.stopped = result.verdict == crate::compare::Verdict::Interrupted;
         let recorded = ron::ser::to_string_pretty(&self.recorded, ron::ser::PrettyConfig::default())
-            .map_err(|e| fail(&e))?;
-        self.stream.log_static(schema::RECORDED, &TextDocument::new(recorded)).map_err(|e| fail(&e))?;
-        self.stream.log_static(schema::VERDICT_TABLE, &TextDocument::new(table)).map_err(|e| fail(&e))?;
+            .map_err(|e| e.to_string())?;
+        let log = |path: String, text: String| {
+            self.stream.log_static(path, &TextDocument::new(text)).map_err(|e| e.to_string())
+        };
+        log(schema::RECORDED.to_string(), recorded)?;
+        log(schema::VERDICT_TABLE.to_string(), table.to_string())?;
         for c in &result.checks {
             let text = format!(
                 "{}\nexpected {}\nactual {}\ntolerance {}",
@@ -132,16 +186,9 @@ impl Recorder {
                 c.actual,
                 c.tolerance
             );
-            self.stream
-                .log_static(format!("{}/{}", schema::CHECKS, c.name), &TextDocument::new(text))
-                .map_err(|e| fail(&e))?;
+            log(format!("{}/{}", schema::CHECKS, c.name), text)?;
         }
-        self.stream.flush_blocking().map_err(|e| fail(&e))?;
-        let Recorder { stream, file, .. } = self;
-        drop(stream); // writes the footer
-        let Some((path, partial)) = file else { return Ok(()) };
-        std::fs::rename(&partial, &path)
-            .map_err(|e| RecordingError::Write { path: path.display().to_string(), message: e.to_string() })
+        Ok(())
     }
 
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
