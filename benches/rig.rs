@@ -4,14 +4,14 @@
 //! Run: `cargo bench --profile dev --bench rig`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use janus::rapier_model::rig::Rig;
+use janus::rapier_model::rig::EngineRig;
 use janus::rapier_model::settings::RapierSettings;
 use janus::rapier_model::{engine_f32, engine_f64};
 use janus::scenario::Scenario;
 
 const STEPS: u64 = 1000;
 
-fn rig_in<R: Rig>(c: &mut Criterion, precision: &str) {
+fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
     let params = Scenario::table1().params();
     let settings = RapierSettings::default();
     let settled = || {

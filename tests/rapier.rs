@@ -174,7 +174,7 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
     // crept by rounding (table1 ended with FN_a/FT = 1e-3, not 0). Block a lifted clear, block
     // b under the whole load (mu FT = 950 N > kL L = 500 N) must stay stuck stroke after stroke.
     use janus::rapier_model::engine_f32::RapierRig;
-    use janus::rapier_model::rig::Rig;
+    use janus::rapier_model::rig::EngineRig;
     let p = janus::scenario::Scenario::table1().params();
     let mut rig = RapierRig::new(&p, &janus::rapier_model::settings::RapierSettings::default());
     rig.set_worn_heights([p.height_scale_mm() + 2.0, 0.0]).unwrap();

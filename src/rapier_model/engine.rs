@@ -23,7 +23,7 @@ use super::Real;
 use crate::observe::{BlockFrame, RigFrame};
 use crate::rapier_model::faults::EngineFaults;
 use crate::rapier_model::rig::{
-    nominal_block_height_mm, spring_free_length_mm, Rig, RigFailure, StrokeMeasurement,
+    nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure, StrokeMeasurement,
 };
 use crate::rapier_model::settings::RapierSettings;
 use crate::scenario::{Params, Side};
@@ -65,7 +65,7 @@ pub struct RapierRig {
     steps: u64,
 }
 
-impl Rig for RapierRig {
+impl EngineRig for RapierRig {
     fn new(params: &Params, settings: &RapierSettings) -> RapierRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;

@@ -23,7 +23,7 @@ use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics, ToleranceSpec}
 use crate::scenario::{Params, Scenario, Side};
 use crate::trajectory::{Sample, Trajectory};
 use jump::CycleJumper;
-use rig::{Rig, RigFailure, StrokeMeasurement};
+use rig::{EngineRig, RigFailure, StrokeMeasurement};
 use self_check::HeldBlockSlip;
 use settings::RapierSettings;
 use wear::{Archard, WearHook};
@@ -65,7 +65,7 @@ impl Model for RapierModel {
 }
 
 impl RapierModel {
-    fn start_with<R: Rig + 'static>(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+    fn start_with<R: EngineRig + 'static>(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let model = self.id();
         let failure = |e| failure(model, 0, e);
         let params = scenario.params();
@@ -134,7 +134,7 @@ struct Jump {
     wear_before: [f64; 2],
 }
 
-impl<R: Rig> Stepper for RapierRun<R> {
+impl<R: EngineRig> Stepper for RapierRun<R> {
     fn relative_rate_resolution(&self) -> f64 {
         RAPIER_RATE_RESOLUTION
     }

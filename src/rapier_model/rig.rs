@@ -1,5 +1,5 @@
 //! What the rig is to the rest of janus, whatever the engine's precision: the narrow interface
-//! ([`Rig`]) that the rapier model, its self-checks and the benchmark steer it through, what one
+//! ([`EngineRig`]) that the rapier model, its self-checks and the benchmark steer it through, what one
 //! stroke measures, and why a simulation stops. The rig itself is in `engine.rs`.
 
 use super::settings::RapierSettings;
@@ -30,7 +30,7 @@ pub enum RigFailure {
 
 /// The Janus rig in an engine: built from a scenario's parameters and the rapier settings, worn
 /// by setting block heights, driven one stroke at a time.
-pub trait Rig: Send + Sized {
+pub trait EngineRig: Send + Sized {
     fn new(params: &Params, settings: &RapierSettings) -> Self;
 
     /// Physics steps taken so far.

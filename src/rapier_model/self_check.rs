@@ -3,7 +3,7 @@
 //! Table 1 rig ([`run`]) and on the scenario's own rig ([`run_on_scenario`], its own mu, kN, kL
 //! and offsets). They go into the report and fail the verdict when violated.
 
-use super::rig::{Rig, RigFailure};
+use super::rig::{EngineRig, RigFailure};
 use super::settings::RapierSettings;
 use crate::analytic::dimensional::load_split_n;
 use crate::outcome::{Check, ModelId, ToleranceSpec};
@@ -24,7 +24,7 @@ fn check(model: ModelId, name: &str, expected: f64, actual: f64, tolerance: Tole
     Check::number(format!("{model}.self_check.{name}"), expected, actual, tolerance)
 }
 
-pub fn run<R: Rig>(model: ModelId, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+pub fn run<R: EngineRig>(model: ModelId, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
     let check = |name: &str, expected, actual, tolerance| check(model, name, expected, actual, tolerance);
     let mut checks = Vec::new();
     let table1 = Scenario::table1();
@@ -83,7 +83,7 @@ pub fn run<R: Rig>(model: ModelId, settings: &RapierSettings) -> Result<Vec<Chec
 /// blocks), the load split at a 1 mm height difference with its own kN and offsets (Eq. 5), and
 /// the creep of a block that can stick under the whole load (mu FT >= kL L), when one can.
 /// A constrained block is checked over the whole run instead ([`HeldBlockSlip`]).
-pub fn run_on_scenario<R: Rig>(
+pub fn run_on_scenario<R: EngineRig>(
     model: ModelId,
     p: &Params,
     settings: &RapierSettings,
