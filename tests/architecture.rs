@@ -4,6 +4,9 @@
 //! naming a cycle. Print the graph with:
 //!
 //!     cargo test --test architecture -- --nocapture
+//!
+//! and another tree's (an older commit checked out with `git worktree add`) with
+//! `JANUS_SRC=<its src/> cargo test --test architecture imports -- --nocapture`.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -121,7 +124,8 @@ fn the_reference_scanner_reads_groups_and_skips_comments() {
 
 #[test]
 fn imports_between_top_level_modules_flow_one_way() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let src = std::env::var_os("JANUS_SRC")
+        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("src"), Into::into);
     let graph = import_graph(&src);
     for (from, to) in &graph {
         let to: Vec<&str> = to.iter().map(String::as_str).collect();
