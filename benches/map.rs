@@ -24,14 +24,29 @@ fn eq12_loop(xs: [f64; 2], traction: [f64; 2], cycles: u64) -> f64 {
 }
 
 /// The map's inner loop with the clamp checks removed: one fixed piece, the floor for this form.
+/// Compiled for FMA where the CPU has it, as the map's own loop is (`Quadratic::eval` is fused
+/// multiply-adds, a library call otherwise).
 fn bare_quadratic_loop(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
-    let (mut y, mut ha, mut hb) = (0.0f64, 0.0f64, 0.0f64);
-    for _ in 0..cycles {
-        ha += wear_a.eval(y);
-        hb += wear_b.eval(y);
-        y += increment.eval(y);
+    #[inline(always)]
+    fn bare(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
+        let (mut y, mut ha, mut hb) = (0.0f64, 0.0f64, 0.0f64);
+        for _ in 0..cycles {
+            ha += wear_a.eval(y);
+            hb += wear_b.eval(y);
+            y += increment.eval(y);
+        }
+        y + ha - hb
     }
-    y + ha - hb
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "fma")]
+        fn fused(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
+            bare(increment, wear_a, wear_b, cycles)
+        }
+        // SAFETY: the CPU has FMA, checked just above.
+        return unsafe { fused(increment, wear_a, wear_b, cycles) };
+    }
+    bare(increment, wear_a, wear_b, cycles)
 }
 
 /// The same step with the add of y folded into a three-term sum, ((y + c0) + c1 y) + c2 y^2: one

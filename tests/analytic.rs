@@ -229,3 +229,53 @@ fn a_block_constrained_on_either_side_wears_the_other_to_lift_off() {
         assert_relative_eq!(t.height_difference.abs(), 1.0, max_relative = 1e-12);
     }
 }
+
+/// y + c0 + c1 y + c2 y^2 in double-double arithmetic (about 106 bits), the reference for the
+/// map's rounding.
+fn double_double_step(c: [f64; 3], y: (f64, f64)) -> (f64, f64) {
+    fn two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let v = s - a;
+        (s, (a - (s - v)) + (b - v))
+    }
+    fn add(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+        let (s, e) = two_sum(a.0, b.0);
+        two_sum(s, e + a.1 + b.1)
+    }
+    fn mul(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+        let p = a.0 * b.0;
+        two_sum(p, a.0.mul_add(b.0, -p) + a.0 * b.1 + a.1 * b.0)
+    }
+    let inner = add(mul((c[2], 0.0), y), (c[1], 0.0));
+    add(y, add(mul(inner, y), (c[0], 0.0)))
+}
+
+#[test]
+fn the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle() {
+    // Steady wear at Fig. 4's smallest wear potential, where each cycle moves y by ~1e-9 of itself:
+    // a form whose rounding is biased (for example (y + c0) rounded first, then the rest fused)
+    // drifts by 1.3e-14 after 1e6 cycles (docs/errata.md, "The map's arithmetic"); the map's
+    // fused Horner form plus one add stays at 7e-17. The reference is the same recurrence in
+    // double-double; the limit, 1e-15, is 15 ulp of y ~ 2.5e-3.
+    let mut s = with_wear_potential(Scenario::table1(), 5e-8);
+    (s.a.friction, s.b.friction) = (0.30, 0.40);
+    let p = s.params();
+    let (xs, ra, rb) = (p.wear_potential(Side::A), p.traction_ratio(Side::A), p.traction_ratio(Side::B));
+    // Equal blocks, both slipping: f = (1 - y)/2, dH_a - dH_b as a quadratic in y (Eq. 12).
+    let c = [
+        xs * (0.5 - ra * 0.25) - xs * (0.5 - rb * 0.25),
+        xs * (-0.5 + ra * 0.5) + xs * (-0.5 + rb * 0.5),
+        -xs * ra * 0.25 + xs * rb * 0.25,
+    ];
+    let map = DimensionlessMap::new(&p);
+    let mut state = map.start();
+    let mut reference = (0.0, 0.0);
+    for _ in 0..1_000 {
+        map.advance(&mut state, 1_000);
+        for _ in 0..1_000 {
+            reference = double_double_step(c, reference);
+        }
+    }
+    let error = (state.height_difference - (reference.0 + reference.1)).abs();
+    assert!(error <= 1e-15, "y = {:e}, off the double-double iteration by {error:e}", state.height_difference);
+}

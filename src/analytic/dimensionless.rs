@@ -17,6 +17,32 @@
 
 use crate::scenario::{Params, Side};
 
+/// Evaluates `$call` (an inlined loop of `mul_add`s) compiled for AVX2 and FMA when this CPU has
+/// them, else as built for the baseline target (where each `mul_add` is a library call, about 4x
+/// slower, with the same bits). Only the instructions differ: a fused multiply-add rounds once
+/// either way.
+macro_rules! with_fma {
+    ($call:expr) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2,fma")]
+            fn compiled_for_fma<R>(run: impl FnOnce() -> R) -> R {
+                run()
+            }
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU has both features, checked just above.
+                return unsafe {
+                    compiled_for_fma(
+                        #[inline(always)]
+                        || $call,
+                    )
+                };
+            }
+        }
+        $call
+    }};
+}
+
 /// c0 + c1 x + c2 x^2.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Quadratic {
@@ -26,11 +52,16 @@ pub struct Quadratic {
 }
 
 impl Quadratic {
-    /// Evaluated as (c0 + c1 x) + c2 (x x): the two halves run in parallel, which keeps the
-    /// cycle-to-cycle dependency chain short.
+    /// Horner's rule with fused multiply-adds, c0 + x (c1 + c2 x), each `mul_add` rounding once.
+    /// From x that is two fused operations (8 clock cycles on x86-64 against 12 for the
+    /// (c0 + c1 x) + c2 (x x) of earlier versions), which sets the speed of a billion-cycle run;
+    /// its rounding error against a double-double iteration is the same (docs/errata.md, "The
+    /// map's arithmetic"). `mul_add` is fused on every machine (a library call where the CPU has
+    /// no FMA), so results are bit-identical everywhere; `with_fma!` compiles the hot loops for
+    /// the FMA instruction where the CPU has one.
     #[inline(always)]
     pub fn eval(&self, x: f64) -> f64 {
-        (self.c0 + self.c1 * x) + self.c2 * (x * x)
+        self.c2.mul_add(x, self.c1).mul_add(x, self.c0)
     }
 
     /// p(alpha - beta y) as a quadratic in y.
@@ -157,6 +188,11 @@ impl DimensionlessMap {
     /// to its new piece, when a clamp engages or releases (a block starts or stops sticking, or
     /// lifts off): callers record those moments.
     pub fn advance(&self, state: &mut MapState, cycles: u64) -> u64 {
+        with_fma!(self.advance_portable(state, cycles))
+    }
+
+    #[inline(always)]
+    fn advance_portable(&self, state: &mut MapState, cycles: u64) -> u64 {
         let piece = self.pieces[state.piece];
         let (mut y, [mut height_a, mut height_b]) = (state.height_difference, state.heights);
         let mut done = 0;
@@ -175,67 +211,51 @@ impl DimensionlessMap {
         done
     }
 
-    /// Runs `N` independent maps together for up to `cycles` cycles each, interleaved in one loop
-    /// so that their dependency chains overlap (one chain alone waits on its floating-point
+    /// Runs [`LANES`] independent maps together for up to `cycles` cycles each, interleaved in one
+    /// loop so that their dependency chains overlap (one chain alone waits on its floating-point
     /// latency). Each lane does exactly what [`advance`](Self::advance) does, in the same order of
     /// operations, so its state is bit-identical; a lane whose clamp changes stops there (it is
     /// moved to its new piece) while the others go on. Lanes with `active[i] == false` stay put.
     /// Returns the cycles each lane ran.
-    pub fn advance_lanes<const N: usize>(
-        maps: [&DimensionlessMap; N],
-        states: &mut [MapState; N],
-        active: [bool; N],
+    pub fn advance_lanes(
+        maps: [&DimensionlessMap; LANES],
+        states: &mut [MapState; LANES],
+        active: [bool; LANES],
         cycles: u64,
-    ) -> [u64; N] {
-        Self::advance_lanes_portable(maps, states, active, cycles)
+    ) -> [u64; LANES] {
+        with_fma!(Self::advance_lanes_portable(maps, states, active, cycles))
     }
 
     #[inline(always)]
-    fn advance_lanes_portable<const N: usize>(
-        maps: [&DimensionlessMap; N],
-        states: &mut [MapState; N],
-        active: [bool; N],
+    fn advance_lanes_portable(
+        maps: [&DimensionlessMap; LANES],
+        states: &mut [MapState; LANES],
+        active: [bool; LANES],
         cycles: u64,
-    ) -> [u64; N] {
-        let pieces: [Piece; N] = std::array::from_fn(|i| maps[i].pieces[states[i].piece]);
-        let mut y: [f64; N] = std::array::from_fn(|i| states[i].height_difference);
-        let mut height_a: [f64; N] = std::array::from_fn(|i| states[i].heights[0]);
-        let mut height_b: [f64; N] = std::array::from_fn(|i| states[i].heights[1]);
-        let mut done = [0u64; N];
+    ) -> [u64; LANES] {
+        let pieces: [Piece; LANES] = std::array::from_fn(|i| maps[i].pieces[states[i].piece]);
+        let mut y: [f64; LANES] = std::array::from_fn(|i| states[i].height_difference);
+        let mut height_a: [f64; LANES] = std::array::from_fn(|i| states[i].heights[0]);
+        let mut height_b: [f64; LANES] = std::array::from_fn(|i| states[i].heights[1]);
+        let mut done = [0u64; LANES];
         // Fast path: blocks of cycles stepped unconditionally, each lane's piece bounds checked
         // beside its chain. A block is kept only if every active lane stayed in its piece
         // throughout (then it is exactly what the careful loop below would have done);
-        // otherwise it is undone and the careful loop takes over. The coefficients are laid out
-        // lane by lane (one array per coefficient) so the lanes can share vector registers.
-        const BLOCK: u64 = 64;
-        let lane = |f: fn(&Piece) -> f64| -> [f64; N] { std::array::from_fn(|i| f(&pieces[i])) };
-        let (lo, hi) = (lane(|p| p.y_lo), lane(|p| p.y_hi));
-        let (a0, a1, a2) = (lane(|p| p.wear_a.c0), lane(|p| p.wear_a.c1), lane(|p| p.wear_a.c2));
-        let (b0, b1, b2) = (lane(|p| p.wear_b.c0), lane(|p| p.wear_b.c1), lane(|p| p.wear_b.c2));
-        let (i0, i1, i2) = (lane(|p| p.increment.c0), lane(|p| p.increment.c1), lane(|p| p.increment.c2));
+        // otherwise it is undone and the careful loop takes over.
+        let lanes = LanePieces::of(&pieces);
         let mut remaining = cycles;
-        while remaining >= BLOCK {
+        while remaining >= LANE_BLOCK {
             let saved = (y, height_a, height_b);
-            let mut inside = [true; N];
-            for _ in 0..BLOCK {
-                for i in 0..N {
-                    let (x, xx) = (y[i], y[i] * y[i]);
-                    inside[i] &= (x >= lo[i]) & (x < hi[i]);
-                    // Quadratic::eval's order of operations: (c0 + c1 x) + c2 (x x).
-                    height_a[i] += (a0[i] + a1[i] * x) + a2[i] * xx;
-                    height_b[i] += (b0[i] + b1[i] * x) + b2[i] * xx;
-                    y[i] = x + ((i0[i] + i1[i] * x) + i2[i] * xx);
-                }
-            }
-            if (0..N).all(|i| inside[i] || !active[i]) {
-                for i in 0..N {
+            let inside = lanes.block(&mut y, &mut height_a, &mut height_b);
+            if (0..LANES).all(|i| inside[i] || !active[i]) {
+                for i in 0..LANES {
                     if active[i] {
-                        done[i] += BLOCK;
+                        done[i] += LANE_BLOCK;
                     } else {
                         (y[i], height_a[i], height_b[i]) = (saved.0[i], saved.1[i], saved.2[i]);
                     }
                 }
-                remaining -= BLOCK;
+                remaining -= LANE_BLOCK;
             } else {
                 (y, height_a, height_b) = saved;
                 break;
@@ -245,7 +265,7 @@ impl DimensionlessMap {
         let mut running = active;
         for _ in 0..remaining {
             let mut any = false;
-            for i in 0..N {
+            for i in 0..LANES {
                 let p = &pieces[i];
                 let inside = running[i] && y[i] >= p.y_lo && y[i] < p.y_hi;
                 let (a, b, next) = (
@@ -264,7 +284,7 @@ impl DimensionlessMap {
                 break;
             }
         }
-        for i in 0..N {
+        for i in 0..LANES {
             let state = &mut states[i];
             state.cycle += done[i];
             state.height_difference = y[i];
@@ -295,6 +315,113 @@ impl DimensionlessMap {
     }
 }
 
+/// Maps run together by [`DimensionlessMap::advance_lanes`]: four fill one AVX2 vector.
+pub const LANES: usize = 4;
+
+/// Cycles the lanes' fast path steps between checks that every lane is still in its piece.
+const LANE_BLOCK: u64 = 64;
+
+/// Each lane's piece, laid out one array per coefficient so that the lanes share vector
+/// registers.
+struct LanePieces {
+    y_lo: [f64; LANES],
+    y_hi: [f64; LANES],
+    wear_a: [[f64; LANES]; 3],
+    wear_b: [[f64; LANES]; 3],
+    increment: [[f64; LANES]; 3],
+}
+
+impl LanePieces {
+    fn of(pieces: &[Piece; LANES]) -> LanePieces {
+        let lane = |f: &dyn Fn(&Piece) -> f64| -> [f64; LANES] { std::array::from_fn(|i| f(&pieces[i])) };
+        let coefficients = |q: fn(&Piece) -> Quadratic| -> [[f64; LANES]; 3] {
+            [lane(&|p| q(p).c0), lane(&|p| q(p).c1), lane(&|p| q(p).c2)]
+        };
+        LanePieces {
+            y_lo: lane(&|p| p.y_lo),
+            y_hi: lane(&|p| p.y_hi),
+            wear_a: coefficients(|p| p.wear_a),
+            wear_b: coefficients(|p| p.wear_b),
+            increment: coefficients(|p| p.increment),
+        }
+    }
+
+    /// [`LANE_BLOCK`] cycles of every lane, unconditionally. Returns, per lane, whether it started
+    /// every one of them inside its piece.
+    #[inline(always)]
+    fn block(
+        &self,
+        y: &mut [f64; LANES],
+        height_a: &mut [f64; LANES],
+        height_b: &mut [f64; LANES],
+    ) -> [bool; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has both features, checked just above.
+            return unsafe { self.block_avx2(y, height_a, height_b) };
+        }
+        self.block_portable(y, height_a, height_b)
+    }
+
+    #[inline(always)]
+    fn block_portable(
+        &self,
+        y: &mut [f64; LANES],
+        height_a: &mut [f64; LANES],
+        height_b: &mut [f64; LANES],
+    ) -> [bool; LANES] {
+        let eval = |c: &[[f64; LANES]; 3], i: usize, x: f64| c[2][i].mul_add(x, c[1][i]).mul_add(x, c[0][i]);
+        let mut inside = [true; LANES];
+        for _ in 0..LANE_BLOCK {
+            for i in 0..LANES {
+                let x = y[i];
+                inside[i] &= (x >= self.y_lo[i]) & (x < self.y_hi[i]);
+                height_a[i] += eval(&self.wear_a, i, x);
+                height_b[i] += eval(&self.wear_b, i, x);
+                y[i] = x + eval(&self.increment, i, x);
+            }
+        }
+        inside
+    }
+
+    /// The same operations in the same order as [`block_portable`](Self::block_portable), four
+    /// lanes to a vector: an add and a fused multiply-add round alike in either form.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn block_avx2(
+        &self,
+        y: &mut [f64; LANES],
+        height_a: &mut [f64; LANES],
+        height_b: &mut [f64; LANES],
+    ) -> [bool; LANES] {
+        use std::arch::x86_64::*;
+        // SAFETY: every pointer is to a [f64; 4], which an unaligned 256-bit load or store covers.
+        let load = |a: &[f64; LANES]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let store = |a: &mut [f64; LANES], v| unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+        let quadratic = |c: &[[f64; LANES]; 3]| [load(&c[0]), load(&c[1]), load(&c[2])];
+        let eval = |c: &[__m256d; 3], x| _mm256_fmadd_pd(_mm256_fmadd_pd(c[2], x, c[1]), x, c[0]);
+        let (lo, hi) = (load(&self.y_lo), load(&self.y_hi));
+        let (wear_a, wear_b, increment) =
+            (quadratic(&self.wear_a), quadratic(&self.wear_b), quadratic(&self.increment));
+        let (mut yv, mut a, mut b) = (load(y), load(height_a), load(height_b));
+        let mut inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+        for _ in 0..LANE_BLOCK {
+            let x = yv;
+            let in_piece =
+                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(x, lo), _mm256_cmp_pd::<_CMP_LT_OQ>(x, hi));
+            inside = _mm256_and_pd(inside, in_piece);
+            a = _mm256_add_pd(a, eval(&wear_a, x));
+            b = _mm256_add_pd(b, eval(&wear_b, x));
+            yv = _mm256_add_pd(x, eval(&increment, x));
+        }
+        store(y, yv);
+        store(height_a, a);
+        store(height_b, b);
+        let mask = _mm256_movemask_pd(inside);
+        std::array::from_fn(|i| mask & (1 << i) != 0)
+    }
+}
+
 /// dH_a and dH_b per cycle as quadratics in block a's load fraction f, with the clamps that hold
 /// at `f` (Eq. 12: Xs x load fraction x slip fraction).
 fn wear_in_load_fraction(f: f64, xa: f64, xb: f64, ra: f64, rb: f64) -> (Quadratic, Quadratic) {
@@ -313,4 +440,43 @@ fn wear_in_load_fraction(f: f64, xa: f64, xb: f64, ra: f64, rb: f64) -> (Quadrat
         constant(0.0)
     };
     (wear_a, wear_b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    fn steady_and_zero_wear_maps() -> [DimensionlessMap; LANES] {
+        std::array::from_fn(|k| {
+            let mut s = Scenario::table1();
+            s.b.friction = [0.40, 0.95, 0.52, 0.48][k];
+            s.a.friction = s.b.friction - 0.05;
+            DimensionlessMap::new(&s.params())
+        })
+    }
+
+    /// The loops compiled for FMA give the same bits as the baseline build, in which each
+    /// `mul_add` is the library's correctly rounded fma.
+    #[test]
+    fn the_fma_loops_give_the_bits_of_the_baseline_build() {
+        for map in &steady_and_zero_wear_maps() {
+            let (mut fast, mut baseline) = (map.start(), map.start());
+            for _ in 0..20 {
+                map.advance(&mut fast, 997);
+                map.advance_portable(&mut baseline, 997);
+            }
+            assert_eq!(fast, baseline);
+        }
+        let maps = steady_and_zero_wear_maps();
+        let pieces: [Piece; LANES] = std::array::from_fn(|i| maps[i].pieces[maps[i].start().piece]);
+        let lanes = LanePieces::of(&pieces);
+        let start = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let (mut fast, mut baseline) = (start, start);
+        for _ in 0..50 {
+            let inside_fast = lanes.block(&mut fast.0, &mut fast.1, &mut fast.2);
+            let inside_baseline = lanes.block_portable(&mut baseline.0, &mut baseline.1, &mut baseline.2);
+            assert_eq!((inside_fast, fast), (inside_baseline, baseline));
+        }
+    }
 }

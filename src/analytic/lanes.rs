@@ -6,8 +6,7 @@
 use super::dimensionless::{DimensionlessMap, MapState};
 use crate::trajectory::SampleSchedule;
 
-/// Runs interleaved in one loop. Measured (benches/map.rs): 4 chains give most of the gain.
-pub const LANES: usize = 4;
+pub use super::dimensionless::LANES;
 
 /// Every run's states at its sample cycles (cycle 0, then as the map model samples: on the
 /// schedule and at every clamp change), for `cycles` cycles each, on `threads` threads.
