@@ -3,9 +3,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use janus::analytic::dimensional;
-use janus::analytic::dimensionless::{DimensionlessMap, Quadratic};
+use janus::analytic::dimensionless::{DimensionlessMap, Quadratic, ORIGIN_PERIOD};
 use janus::analytic::lanes;
 use janus::scenario::{Scenario, Side};
+use janus::trajectory::SampleSchedule;
 use std::hint::black_box;
 
 const CYCLES: u64 = 1_000_000;
@@ -23,41 +24,58 @@ fn eq12_loop(xs: [f64; 2], traction: [f64; 2], cycles: u64) -> f64 {
     ha - hb
 }
 
-/// The map's inner loop with the clamp checks removed: one fixed piece, the floor for this form.
-/// Compiled for FMA where the CPU has it, as the map's own loop is (`Quadratic::eval` is fused
-/// multiply-adds, a library call otherwise).
-fn bare_quadratic_loop(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
-    #[inline(always)]
-    fn bare(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
-        let (mut y, mut ha, mut hb) = (0.0f64, 0.0f64, 0.0f64);
-        for _ in 0..cycles {
-            ha += wear_a.eval(y);
-            hb += wear_b.eval(y);
-            y += increment.eval(y);
-        }
-        y + ha - hb
-    }
+/// Runs `body` compiled for FMA where the CPU has it, as the map's own loops are
+/// (`Quadratic::eval` is fused multiply-adds, a library call otherwise). The loops it runs are
+/// `#[inline(always)]`, so they are compiled inside it.
+fn with_fma(body: impl FnOnce() -> f64) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("fma") {
         #[target_feature(enable = "fma")]
-        fn fused(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
-            bare(increment, wear_a, wear_b, cycles)
+        fn fused(body: impl FnOnce() -> f64) -> f64 {
+            body()
         }
         // SAFETY: the CPU has FMA, checked just above.
-        return unsafe { fused(increment, wear_a, wear_b, cycles) };
+        return unsafe { fused(body) };
     }
-    bare(increment, wear_a, wear_b, cycles)
+    body()
 }
 
-/// The same step with the add of y folded into a three-term sum, ((y + c0) + c1 y) + c2 y^2: one
-/// dependent add shorter, but each of the three adds rounds at ulp(y), so near a fixed point the
-/// step can go backwards by an ulp. Measured to show what the precise form costs.
-fn three_term_sum_loop(increment: Quadratic, cycles: u64) -> f64 {
-    let mut y = 0.0f64;
-    for _ in 0..cycles {
-        y = ((y + increment.c0) + increment.c1 * y) + increment.c2 * (y * y);
+/// p(origin + z) as a quadratic in z.
+#[inline(always)]
+fn about(p: Quadratic, origin: f64) -> Quadratic {
+    Quadratic { c0: p.eval(origin), c1: p.c1 + 2.0 * p.c2 * origin, c2: p.c2 }
+}
+
+/// The map's recurrence with the clamp checks removed, one fixed piece: y as an origin plus an
+/// offset, the origin moved every ORIGIN_PERIOD cycles (`MapState`). The floor for the map.
+#[inline(always)]
+fn bare_loop(increment: Quadratic, wear_a: Quadratic, cycles: u64) -> f64 {
+    let (mut origin, mut height_a, mut height_b) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..cycles / ORIGIN_PERIOD {
+        let mut next_offset = about(increment, origin);
+        next_offset.c1 += 1.0;
+        let wear = about(wear_a, origin);
+        let (mut z, mut worn_a) = (0.0f64, 0.0f64);
+        for _ in 0..ORIGIN_PERIOD {
+            worn_a += wear.eval(z);
+            z = next_offset.eval(z);
+        }
+        (height_a, height_b, origin) = (height_a + worn_a, height_b + (worn_a - z), origin + z);
     }
-    y
+    origin + height_a - height_b
+}
+
+/// The plain form of the step, y + q(y) with fused q, and both heights summed every cycle: one
+/// add longer per cycle (12 clock cycles), y rounded every cycle (docs/errata.md).
+#[inline(always)]
+fn plain_loop(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles: u64) -> f64 {
+    let (mut y, mut ha, mut hb) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..cycles {
+        ha += wear_a.eval(y);
+        hb += wear_b.eval(y);
+        y += increment.eval(y);
+    }
+    y + ha - hb
 }
 
 fn map(c: &mut Criterion) {
@@ -80,24 +98,29 @@ fn map(c: &mut Criterion) {
             let map = DimensionlessMap::new(black_box(&p));
             let mut state = map.start();
             map.run_to(&mut state, CYCLES);
-            state.height_difference
+            state.height_difference()
         })
     });
     group.bench_function("hand_eq12_with_clamps", |b| {
         b.iter(|| eq12_loop(black_box(xs), black_box(traction), CYCLES))
     });
-    group.bench_function("hand_bare_quadratic", |b| {
-        b.iter(|| bare_quadratic_loop(black_box(increment), black_box(wa), black_box(wb), CYCLES))
+    group.bench_function("hand_bare_same_recurrence", |b| {
+        b.iter(|| with_fma(|| bare_loop(black_box(increment), black_box(wa), CYCLES)))
     });
-    group.bench_function("hand_three_term_sum", |b| {
-        b.iter(|| three_term_sum_loop(black_box(increment), CYCLES))
+    group.bench_function("hand_plain_y_plus_quadratic", |b| {
+        b.iter(|| with_fma(|| plain_loop(black_box(increment), black_box(wa), black_box(wb), CYCLES)))
     });
     group.bench_function("dimensional_eqs1_5", |b| b.iter(|| dimensional::iterate(black_box(&p), CYCLES)));
     group.finish();
 }
 
-/// Fig. 4's seven members (mu_b = 0.95, dmu = 0.05, K over six decades), 1e6 cycles each: one
-/// chain after another against interleaved lanes on one thread, per chain-cycle.
+/// Cycles per member in the lanes group: enough that, as in a billion-cycle run, most cycles fall
+/// in sample intervals of more than ORIGIN_PERIOD cycles (the lanes' fast path).
+const LANE_CYCLES: u64 = 10_000_000;
+
+/// Fig. 4's seven members (mu_b = 0.95, dmu = 0.05, K over six decades), 1e7 cycles each, sampled
+/// on the map model's schedule: one chain after another against interleaved lanes on one thread,
+/// per chain-cycle.
 fn lanes(c: &mut Criterion) {
     let maps: Vec<DimensionlessMap> = (0..7)
         .map(|k| {
@@ -106,21 +129,27 @@ fn lanes(c: &mut Criterion) {
             DimensionlessMap::new(&s.params())
         })
         .collect();
-    let mut group = c.benchmark_group("fig4_7_members_1e6_cycles");
-    group.throughput(Throughput::Elements(7 * CYCLES));
+    let schedule = SampleSchedule::default();
+    let mut group = c.benchmark_group("fig4_7_members_1e7_cycles");
+    group.throughput(Throughput::Elements(7 * LANE_CYCLES));
+    group.sample_size(10);
     group.bench_function("single_chains", |b| {
         b.iter(|| {
             maps.iter()
                 .map(|map| {
                     let mut state = map.start();
-                    map.run_to(&mut state, CYCLES);
-                    state.height_difference
+                    while state.cycle < LANE_CYCLES {
+                        let cycles = schedule.next_after(state.cycle).min(LANE_CYCLES) - state.cycle;
+                        map.advance(&mut state, cycles);
+                    }
+                    state.height_difference()
                 })
                 .sum::<f64>()
         })
     });
-    group
-        .bench_function("lanes_one_thread", |b| b.iter(|| lanes::run_all(black_box(&maps), CYCLES, 1).len()));
+    group.bench_function("lanes_one_thread", |b| {
+        b.iter(|| lanes::run_all(black_box(&maps), LANE_CYCLES, 1).len())
+    });
     group.finish();
 }
 

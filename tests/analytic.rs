@@ -42,7 +42,7 @@ fn dimensionless_run(p: &Params, cycles: u64) -> Vec<(f64, f64, f64)> {
     (0..cycles)
         .map(|_| {
             map.step(&mut state);
-            (state.heights[0], state.heights[1], state.height_difference)
+            (state.heights()[0], state.heights()[1], state.height_difference())
         })
         .collect()
 }
@@ -89,15 +89,21 @@ proptest! {
         }
     }
 
-    /// The height difference moves monotonically towards its terminal value and never past it.
+    /// The height difference moves monotonically towards its terminal value and never past it,
+    /// to within one rounding of y: the map iterates y as an origin plus a finely rounded offset
+    /// (src/analytic/dimensionless.rs), and where the change per cycle is below ulp(y) the
+    /// rounded sum can fall back by one ulp. It never falls further behind its furthest value.
     #[test]
     fn the_approach_is_monotone(s in arbitrary_scenario(5e-3)) {
         let p = s.params();
         let terminal = terminal::terminal_state(&p);
         let ys: Vec<f64> = dimensionless_run(&p, 20_000).into_iter().map(|(_, _, y)| y).collect();
         let direction = terminal.height_difference.signum();
+        let mut furthest = ys[0] * direction;
         for w in ys.windows(2) {
-            prop_assert!((w[1] - w[0]) * direction >= 0.0, "moved backwards: {} -> {}", w[0], w[1]);
+            let (y, ulp) = (w[1] * direction, f64::EPSILON * w[1].abs().max(f64::MIN_POSITIVE));
+            prop_assert!(y >= furthest - ulp, "moved backwards: {} -> {}", w[0], w[1]);
+            furthest = furthest.max(y);
         }
         let last = *ys.last().unwrap();
         prop_assert!((last - terminal.height_difference) * direction <= 1e-9, "overshot: {last} vs {}", terminal.height_difference);
@@ -129,8 +135,8 @@ proptest! {
         let mut state = map.start();
         for n in [100u64, 1000, 3000, 10_000] {
             map.run_to(&mut state, n);
-            prop_assert!((state.height_difference - solution.height_difference(n as f64)).abs() < 2e-3,
-                "n = {n}: map {} vs Eq. 23 {}", state.height_difference, solution.height_difference(n as f64));
+            prop_assert!((state.height_difference() - solution.height_difference(n as f64)).abs() < 2e-3,
+                "n = {n}: map {} vs Eq. 23 {}", state.height_difference(), solution.height_difference(n as f64));
         }
         let terminal = terminal::terminal_state(&p);
         prop_assert!((solution.height_difference(1e9) - terminal.height_difference).abs() < 1e-9);
@@ -276,6 +282,10 @@ fn the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle() {
             reference = double_double_step(c, reference);
         }
     }
-    let error = (state.height_difference - (reference.0 + reference.1)).abs();
-    assert!(error <= 1e-15, "y = {:e}, off the double-double iteration by {error:e}", state.height_difference);
+    let error = (state.height_difference() - (reference.0 + reference.1)).abs();
+    assert!(
+        error <= 1e-15,
+        "y = {:e}, off the double-double iteration by {error:e}",
+        state.height_difference()
+    );
 }

@@ -68,7 +68,7 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         map.run_to(&mut state, v[0] as u64);
         let tolerance = janus::compare::tolerance::RAPIER.trajectory_height_difference;
-        assert!((v[2] - state.heights[0]).abs() <= tolerance, "{line}: map H_a {}", state.heights[0]);
+        assert!((v[2] - state.heights()[0]).abs() <= tolerance, "{line}: map H_a {}", state.heights()[0]);
         strokes += 1;
     }
     assert!(strokes > 100, "{strokes} strokes drawn");

@@ -13,7 +13,8 @@
 //! each factor clamped to its physical range. With equal blocks and no offset, f = (1 - y)/2 and
 //! 1 - r_a f = So*_a + (1 - So*_a) y, which is Eq. 12 as printed. Between the points where a clamp
 //! engages both wear terms are quadratics in y, so one cycle costs two quadratic evaluations and no
-//! clamping: this is what makes billion-cycle runs cheap.
+//! clamping: this is what makes billion-cycle runs cheap. How y is iterated (an origin plus an
+//! offset) is in [`MapState`].
 
 use crate::scenario::{Params, Side};
 
@@ -52,13 +53,10 @@ pub struct Quadratic {
 }
 
 impl Quadratic {
-    /// Horner's rule with fused multiply-adds, c0 + x (c1 + c2 x), each `mul_add` rounding once.
-    /// From x that is two fused operations (8 clock cycles on x86-64 against 12 for the
-    /// (c0 + c1 x) + c2 (x x) of earlier versions), which sets the speed of a billion-cycle run;
-    /// its rounding error against a double-double iteration is the same (docs/errata.md, "The
-    /// map's arithmetic"). `mul_add` is fused on every machine (a library call where the CPU has
-    /// no FMA), so results are bit-identical everywhere; `with_fma!` compiles the hot loops for
-    /// the FMA instruction where the CPU has one.
+    /// Horner's rule with fused multiply-adds, c0 + x (c1 + c2 x), each `mul_add` rounding once:
+    /// two dependent operations from x (8 clock cycles on x86-64). `mul_add` is fused on every
+    /// machine (a library call where the CPU has no FMA), so results are bit-identical
+    /// everywhere; `with_fma!` compiles the hot loops for the FMA instruction where there is one.
     #[inline(always)]
     pub fn eval(&self, x: f64) -> f64 {
         self.c2.mul_add(x, self.c1).mul_add(x, self.c0)
@@ -71,6 +69,11 @@ impl Quadratic {
             c1: -beta * (self.c1 + 2.0 * self.c2 * alpha),
             c2: self.c2 * beta * beta,
         }
+    }
+
+    /// p(origin + z) as a quadratic in z.
+    fn about(self, origin: f64) -> Quadratic {
+        Quadratic { c0: self.eval(origin), c1: self.slope(origin), c2: self.c2 }
     }
 
     /// d/dx at x.
@@ -88,13 +91,32 @@ impl Quadratic {
 struct Piece {
     y_lo: f64,
     y_hi: f64,
-    /// Change of y in one cycle, dH_a - dH_b. Added to y rather than folded into a quadratic for
-    /// the new y: folding puts 1 + O(Xs) in a coefficient, whose rounding would bias every cycle.
+    /// Change of y in one cycle, dH_a - dH_b.
     increment: Quadratic,
-    /// dH_a and dH_b in one cycle.
+    /// dH_a in one cycle (dH_b is dH_a less the change of y).
     wear_a: Quadratic,
-    wear_b: Quadratic,
 }
+
+impl Piece {
+    /// The piece's cycle as functions of the offset z = y - origin.
+    fn about(&self, origin: f64) -> LocalCycle {
+        let mut next_offset = self.increment.about(origin);
+        next_offset.c1 += 1.0;
+        LocalCycle { next_offset, wear_a: self.wear_a.about(origin) }
+    }
+}
+
+/// One cycle about an origin (see [`MapState`]): z -> next_offset(z), and each block's wear.
+#[derive(Debug, Clone, Copy)]
+struct LocalCycle {
+    /// z + dy(origin + z) = c0 + z (c1 + c2 z), with c1 = 1 + dy'(origin): its rounding of the
+    /// 1 weighs on z, which stays below ORIGIN_PERIOD cycles' change, not on y.
+    next_offset: Quadratic,
+    wear_a: Quadratic,
+}
+
+/// Cycles between origins: the state's y is rounded once per period, not once per cycle.
+pub const ORIGIN_PERIOD: u64 = 1024;
 
 /// The map, prepared for one parameter set.
 #[derive(Debug, Clone)]
@@ -105,15 +127,44 @@ pub struct DimensionlessMap {
 }
 
 /// The map's state after `cycle` cycles: heights H of Eq. 9, each the sum of its wear (Eq. 4).
-/// The difference y is iterated on its own (it alone drives the map), so it is not recomputed
-/// from two large, nearly equal heights.
+///
+/// The difference y drives the map and is iterated on its own (not recomputed from two large,
+/// nearly equal heights), as an origin plus an offset: every [`ORIGIN_PERIOD`] cycles y is rounded
+/// once into a new origin, and in between the offset z = y - origin is iterated with the cycle
+/// re-expanded about that origin. Two things follow. y rounds at ulp(y) once a period instead of
+/// every cycle; and the cycle-to-cycle chain is two fused multiply-adds (8 clock cycles on
+/// x86-64), not two and an add (12), which sets the speed of a billion-cycle run (docs/errata.md,
+/// "The map's arithmetic"). The wear since the origin is summed the same way.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MapState {
     pub cycle: u64,
-    /// y = H_a - H_b.
-    pub height_difference: f64,
-    pub heights: [f64; 2],
     piece: usize,
+    origin: f64,
+    origin_heights: [f64; 2],
+    /// y - origin.
+    offset: f64,
+    /// Block a's wear since the origin; block b's is that less the offset (the change of y).
+    worn_a: f64,
+    /// Cycles since the origin, below [`ORIGIN_PERIOD`].
+    since_origin: u64,
+}
+
+impl MapState {
+    /// y = H_a - H_b.
+    pub fn height_difference(&self) -> f64 {
+        self.origin + self.offset
+    }
+
+    /// H_a and H_b.
+    pub fn heights(&self) -> [f64; 2] {
+        [self.origin_heights[0] + self.worn_a, self.origin_heights[1] + (self.worn_a - self.offset)]
+    }
+
+    /// Ends a period: y and the heights are rounded into the new origin.
+    fn move_origin(&mut self) {
+        (self.origin, self.origin_heights) = (self.height_difference(), self.heights());
+        (self.offset, self.worn_a, self.since_origin) = (0.0, 0.0, 0);
+    }
 }
 
 impl DimensionlessMap {
@@ -157,7 +208,7 @@ impl DimensionlessMap {
                 let (wear_a_f, wear_b_f) = wear_in_load_fraction(f, xa, xb, ra, rb);
                 let wear_a = wear_a_f.of_affine(load_at_zero, load_slope);
                 let wear_b = wear_b_f.of_affine(load_at_zero, load_slope);
-                Piece { y_lo: lo, y_hi: hi, increment: wear_a.minus(wear_b), wear_a, wear_b }
+                Piece { y_lo: lo, y_hi: hi, increment: wear_a.minus(wear_b), wear_a }
             })
             .collect();
         DimensionlessMap { pieces, load_at_zero, load_slope }
@@ -165,12 +216,15 @@ impl DimensionlessMap {
 
     /// Unworn blocks at cycle 0.
     pub fn start(&self) -> MapState {
-        self.state_at(0, 0.0, [0.0, 0.0])
-    }
-
-    /// A state to resume from (for example a recorded sample).
-    pub fn state_at(&self, cycle: u64, height_difference: f64, heights: [f64; 2]) -> MapState {
-        MapState { cycle, height_difference, heights, piece: self.locate(height_difference) }
+        MapState {
+            cycle: 0,
+            piece: self.locate(0.0),
+            origin: 0.0,
+            origin_heights: [0.0, 0.0],
+            offset: 0.0,
+            worn_a: 0.0,
+            since_origin: 0,
+        }
     }
 
     /// Block a's load fraction FN_a/FT at height difference y, clamped to [0, 1].
@@ -194,19 +248,29 @@ impl DimensionlessMap {
     #[inline(always)]
     fn advance_portable(&self, state: &mut MapState, cycles: u64) -> u64 {
         let piece = self.pieces[state.piece];
-        let (mut y, [mut height_a, mut height_b]) = (state.height_difference, state.heights);
+        let mut local = piece.about(state.origin);
         let mut done = 0;
-        while done < cycles && y >= piece.y_lo && y < piece.y_hi {
-            height_a += piece.wear_a.eval(y);
-            height_b += piece.wear_b.eval(y);
-            y += piece.increment.eval(y);
-            done += 1;
-        }
-        state.cycle += done;
-        state.height_difference = y;
-        state.heights = [height_a, height_b];
-        if done < cycles {
-            state.piece = self.locate(y);
+        while done < cycles {
+            let run = (cycles - done).min(ORIGIN_PERIOD - state.since_origin);
+            let (origin, mut z, mut worn_a) = (state.origin, state.offset, state.worn_a);
+            let mut ran = 0;
+            while ran < run && (piece.y_lo..piece.y_hi).contains(&(origin + z)) {
+                worn_a += local.wear_a.eval(z);
+                z = local.next_offset.eval(z);
+                ran += 1;
+            }
+            (state.offset, state.worn_a) = (z, worn_a);
+            state.since_origin += ran;
+            state.cycle += ran;
+            done += ran;
+            if state.since_origin == ORIGIN_PERIOD {
+                state.move_origin();
+                local = piece.about(state.origin);
+            }
+            if ran < run {
+                state.piece = self.locate(state.height_difference());
+                break;
+            }
         }
         done
     }
@@ -233,67 +297,29 @@ impl DimensionlessMap {
         active: [bool; LANES],
         cycles: u64,
     ) -> [u64; LANES] {
-        let pieces: [Piece; LANES] = std::array::from_fn(|i| maps[i].pieces[states[i].piece]);
-        let mut y: [f64; LANES] = std::array::from_fn(|i| states[i].height_difference);
-        let mut height_a: [f64; LANES] = std::array::from_fn(|i| states[i].heights[0]);
-        let mut height_b: [f64; LANES] = std::array::from_fn(|i| states[i].heights[1]);
+        // Fast path: blocks of ORIGIN_PERIOD cycles stepped unconditionally, each lane's piece
+        // bounds checked beside its chain. A block is kept only if every active lane stayed in its
+        // piece throughout (then it is exactly what `advance` would have done); otherwise it is
+        // undone, and each lane finishes the cycles alone through `advance`, stopping at its
+        // clamp change.
+        let mut lanes = Lanes::of(maps.map(|m| &m.pieces[..]), states);
         let mut done = [0u64; LANES];
-        // Fast path: blocks of cycles stepped unconditionally, each lane's piece bounds checked
-        // beside its chain. A block is kept only if every active lane stayed in its piece
-        // throughout (then it is exactly what the careful loop below would have done);
-        // otherwise it is undone and the careful loop takes over.
-        let lanes = LanePieces::of(&pieces);
         let mut remaining = cycles;
-        while remaining >= LANE_BLOCK {
-            let saved = (y, height_a, height_b);
-            let inside = lanes.block(&mut y, &mut height_a, &mut height_b);
-            if (0..LANES).all(|i| inside[i] || !active[i]) {
-                for i in 0..LANES {
-                    if active[i] {
-                        done[i] += LANE_BLOCK;
-                    } else {
-                        (y[i], height_a[i], height_b[i]) = (saved.0[i], saved.1[i], saved.2[i]);
-                    }
-                }
-                remaining -= LANE_BLOCK;
-            } else {
-                (y, height_a, height_b) = saved;
+        while remaining >= ORIGIN_PERIOD {
+            let saved = lanes.state;
+            let inside = lanes.period();
+            if (0..LANES).any(|i| active[i] && !inside[i]) {
+                lanes.state = saved;
                 break;
             }
+            remaining -= ORIGIN_PERIOD;
+            (0..LANES).for_each(|i| done[i] += ORIGIN_PERIOD);
         }
-        // Careful loop: a lane stops at the first cycle it starts outside its piece.
-        let mut running = active;
-        for _ in 0..remaining {
-            let mut any = false;
-            for i in 0..LANES {
-                let p = &pieces[i];
-                let inside = running[i] && y[i] >= p.y_lo && y[i] < p.y_hi;
-                let (a, b, next) = (
-                    height_a[i] + p.wear_a.eval(y[i]),
-                    height_b[i] + p.wear_b.eval(y[i]),
-                    y[i] + p.increment.eval(y[i]),
-                );
-                if inside {
-                    (height_a[i], height_b[i], y[i]) = (a, b, next);
-                    done[i] += 1;
-                }
-                running[i] = inside;
-                any |= inside;
-            }
-            if !any {
-                break;
-            }
+        for i in (0..LANES).filter(|&i| active[i]) {
+            lanes.state.store(i, done[i], &mut states[i]);
+            done[i] += maps[i].advance_portable(&mut states[i], remaining);
         }
-        for i in 0..LANES {
-            let state = &mut states[i];
-            state.cycle += done[i];
-            state.height_difference = y[i];
-            state.heights = [height_a[i], height_b[i]];
-            if active[i] && done[i] < cycles {
-                state.piece = maps[i].locate(y[i]);
-            }
-        }
-        done
+        std::array::from_fn(|i| if active[i] { done[i] } else { 0 })
     }
 
     /// Runs until `state` reaches `cycle` (through any clamp changes).
@@ -318,105 +344,158 @@ impl DimensionlessMap {
 /// Maps run together by [`DimensionlessMap::advance_lanes`]: four fill one AVX2 vector.
 pub const LANES: usize = 4;
 
-/// Cycles the lanes' fast path steps between checks that every lane is still in its piece.
-const LANE_BLOCK: u64 = 64;
-
-/// Each lane's piece, laid out one array per coefficient so that the lanes share vector
-/// registers.
-struct LanePieces {
+/// Lanes run together: each one's current piece and its state, one array per quantity so that
+/// the lanes share vector registers.
+struct Lanes<'a> {
+    pieces: [&'a Piece; LANES],
     y_lo: [f64; LANES],
     y_hi: [f64; LANES],
-    wear_a: [[f64; LANES]; 3],
-    wear_b: [[f64; LANES]; 3],
-    increment: [[f64; LANES]; 3],
+    state: LaneStates,
 }
 
-impl LanePieces {
-    fn of(pieces: &[Piece; LANES]) -> LanePieces {
-        let lane = |f: &dyn Fn(&Piece) -> f64| -> [f64; LANES] { std::array::from_fn(|i| f(&pieces[i])) };
-        let coefficients = |q: fn(&Piece) -> Quadratic| -> [[f64; LANES]; 3] {
-            [lane(&|p| q(p).c0), lane(&|p| q(p).c1), lane(&|p| q(p).c2)]
+/// [`MapState`] for every lane, with each lane's [`LocalCycle`] about its origin.
+#[derive(Clone, Copy)]
+struct LaneStates {
+    origin: [f64; LANES],
+    origin_heights: [[f64; LANES]; 2],
+    offset: [f64; LANES],
+    worn_a: [f64; LANES],
+    since_origin: [u64; LANES],
+    /// c0, c1, c2 of each lane's next_offset and wear_a.
+    next_offset: [[f64; LANES]; 3],
+    wear_a: [[f64; LANES]; 3],
+}
+
+impl LaneStates {
+    /// Writes lane `i` back into its state, `cycles` cycles on (its piece is unchanged).
+    fn store(&self, i: usize, cycles: u64, state: &mut MapState) {
+        state.cycle += cycles;
+        state.origin = self.origin[i];
+        state.origin_heights = [self.origin_heights[0][i], self.origin_heights[1][i]];
+        state.offset = self.offset[i];
+        state.worn_a = self.worn_a[i];
+        state.since_origin = self.since_origin[i];
+    }
+}
+
+impl<'a> Lanes<'a> {
+    fn of(pieces: [&'a [Piece]; LANES], states: &[MapState; LANES]) -> Lanes<'a> {
+        let lane = |f: &dyn Fn(&MapState) -> f64| -> [f64; LANES] { std::array::from_fn(|i| f(&states[i])) };
+        let zeros = [[0.0; LANES]; 3];
+        let pieces: [&Piece; LANES] = std::array::from_fn(|i| &pieces[i][states[i].piece]);
+        let mut lanes = Lanes {
+            pieces,
+            y_lo: std::array::from_fn(|i| pieces[i].y_lo),
+            y_hi: std::array::from_fn(|i| pieces[i].y_hi),
+            state: LaneStates {
+                origin: lane(&|s| s.origin),
+                origin_heights: [lane(&|s| s.origin_heights[0]), lane(&|s| s.origin_heights[1])],
+                offset: lane(&|s| s.offset),
+                worn_a: lane(&|s| s.worn_a),
+                since_origin: std::array::from_fn(|i| states[i].since_origin),
+                next_offset: zeros,
+                wear_a: zeros,
+            },
         };
-        LanePieces {
-            y_lo: lane(&|p| p.y_lo),
-            y_hi: lane(&|p| p.y_hi),
-            wear_a: coefficients(|p| p.wear_a),
-            wear_b: coefficients(|p| p.wear_b),
-            increment: coefficients(|p| p.increment),
+        (0..LANES).for_each(|i| lanes.expand_about_origin(i));
+        lanes
+    }
+
+    /// Lane `i`'s cycle about its current origin, as [`Piece::about`] gives it.
+    fn expand_about_origin(&mut self, i: usize) {
+        let local = self.pieces[i].about(self.state.origin[i]);
+        let st = &mut self.state;
+        for (to, q) in [(&mut st.next_offset, local.next_offset), (&mut st.wear_a, local.wear_a)] {
+            (to[0][i], to[1][i], to[2][i]) = (q.c0, q.c1, q.c2);
         }
     }
 
-    /// [`LANE_BLOCK`] cycles of every lane, unconditionally. Returns, per lane, whether it started
-    /// every one of them inside its piece.
+    /// [`ORIGIN_PERIOD`] cycles of every lane, unconditionally, each lane moving its origin where
+    /// `advance` would (once in the period: its cycles since the origin are the same at the end).
+    /// Returns, per lane, whether it started every cycle inside its piece.
     #[inline(always)]
-    fn block(
-        &self,
-        y: &mut [f64; LANES],
-        height_a: &mut [f64; LANES],
-        height_b: &mut [f64; LANES],
-    ) -> [bool; LANES] {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has both features, checked just above.
-            return unsafe { self.block_avx2(y, height_a, height_b) };
-        }
-        self.block_portable(y, height_a, height_b)
-    }
-
-    #[inline(always)]
-    fn block_portable(
-        &self,
-        y: &mut [f64; LANES],
-        height_a: &mut [f64; LANES],
-        height_b: &mut [f64; LANES],
-    ) -> [bool; LANES] {
-        let eval = |c: &[[f64; LANES]; 3], i: usize, x: f64| c[2][i].mul_add(x, c[1][i]).mul_add(x, c[0][i]);
-        let mut inside = [true; LANES];
-        for _ in 0..LANE_BLOCK {
-            for i in 0..LANES {
-                let x = y[i];
-                inside[i] &= (x >= self.y_lo[i]) & (x < self.y_hi[i]);
-                height_a[i] += eval(&self.wear_a, i, x);
-                height_b[i] += eval(&self.wear_b, i, x);
-                y[i] = x + eval(&self.increment, i, x);
+    fn period(&mut self) -> [bool; LANES] {
+        let due: [u64; LANES] = std::array::from_fn(|i| ORIGIN_PERIOD - self.state.since_origin[i]);
+        let mut ends = [0; LANES + 1];
+        ends[..LANES].copy_from_slice(&due);
+        ends[LANES] = ORIGIN_PERIOD;
+        ends.sort_unstable();
+        let (mut inside, mut at) = ([true; LANES], 0);
+        for end in ends {
+            if end == at {
+                continue;
+            }
+            let ran = self.run(end - at);
+            inside = std::array::from_fn(|i| inside[i] & ran[i]);
+            at = end;
+            for i in (0..LANES).filter(|&i| due[i] == end) {
+                let st = &mut self.state;
+                // MapState::move_origin's operations.
+                st.origin_heights[0][i] += st.worn_a[i];
+                st.origin_heights[1][i] += st.worn_a[i] - st.offset[i];
+                st.origin[i] += st.offset[i];
+                (st.offset[i], st.worn_a[i]) = (0.0, 0.0);
+                self.expand_about_origin(i);
             }
         }
         inside
     }
 
-    /// The same operations in the same order as [`block_portable`](Self::block_portable), four
-    /// lanes to a vector: an add and a fused multiply-add round alike in either form.
+    /// `cycles` cycles of every lane about its origin. Returns, per lane, whether it started
+    /// every one inside its piece.
+    #[inline(always)]
+    fn run(&mut self, cycles: u64) -> [bool; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has both features, checked just above.
+            return unsafe { self.run_avx2(cycles) };
+        }
+        self.run_portable(cycles)
+    }
+
+    /// The loop of [`DimensionlessMap::advance`], lane by lane.
+    #[inline(always)]
+    fn run_portable(&mut self, cycles: u64) -> [bool; LANES] {
+        let eval = |c: &[[f64; LANES]; 3], i: usize, z: f64| c[2][i].mul_add(z, c[1][i]).mul_add(z, c[0][i]);
+        let st = &mut self.state;
+        let mut inside = [true; LANES];
+        for _ in 0..cycles {
+            for (i, inside) in inside.iter_mut().enumerate() {
+                let z = st.offset[i];
+                *inside &= (self.y_lo[i]..self.y_hi[i]).contains(&(st.origin[i] + z));
+                st.worn_a[i] += eval(&st.wear_a, i, z);
+                st.offset[i] = eval(&st.next_offset, i, z);
+            }
+        }
+        inside
+    }
+
+    /// The same operations in the same order as [`run_portable`](Self::run_portable), four lanes
+    /// to a vector: an add, a comparison and a fused multiply-add round alike in either form.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn block_avx2(
-        &self,
-        y: &mut [f64; LANES],
-        height_a: &mut [f64; LANES],
-        height_b: &mut [f64; LANES],
-    ) -> [bool; LANES] {
+    fn run_avx2(&mut self, cycles: u64) -> [bool; LANES] {
         use std::arch::x86_64::*;
         // SAFETY: every pointer is to a [f64; 4], which an unaligned 256-bit load or store covers.
         let load = |a: &[f64; LANES]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
         let store = |a: &mut [f64; LANES], v| unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
         let quadratic = |c: &[[f64; LANES]; 3]| [load(&c[0]), load(&c[1]), load(&c[2])];
-        let eval = |c: &[__m256d; 3], x| _mm256_fmadd_pd(_mm256_fmadd_pd(c[2], x, c[1]), x, c[0]);
-        let (lo, hi) = (load(&self.y_lo), load(&self.y_hi));
-        let (wear_a, wear_b, increment) =
-            (quadratic(&self.wear_a), quadratic(&self.wear_b), quadratic(&self.increment));
-        let (mut yv, mut a, mut b) = (load(y), load(height_a), load(height_b));
+        let eval = |c: &[__m256d; 3], z| _mm256_fmadd_pd(_mm256_fmadd_pd(c[2], z, c[1]), z, c[0]);
+        let st = &mut self.state;
+        let (lo, hi, origin) = (load(&self.y_lo), load(&self.y_hi), load(&st.origin));
+        let (next_offset, wear_a) = (quadratic(&st.next_offset), quadratic(&st.wear_a));
+        let (mut z, mut worn_a) = (load(&st.offset), load(&st.worn_a));
         let mut inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-        for _ in 0..LANE_BLOCK {
-            let x = yv;
+        for _ in 0..cycles {
+            let y = _mm256_add_pd(origin, z);
             let in_piece =
-                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(x, lo), _mm256_cmp_pd::<_CMP_LT_OQ>(x, hi));
+                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(y, lo), _mm256_cmp_pd::<_CMP_LT_OQ>(y, hi));
             inside = _mm256_and_pd(inside, in_piece);
-            a = _mm256_add_pd(a, eval(&wear_a, x));
-            b = _mm256_add_pd(b, eval(&wear_b, x));
-            yv = _mm256_add_pd(x, eval(&increment, x));
+            worn_a = _mm256_add_pd(worn_a, eval(&wear_a, z));
+            z = eval(&next_offset, z);
         }
-        store(y, yv);
-        store(height_a, a);
-        store(height_b, b);
+        store(&mut st.offset, z);
+        store(&mut st.worn_a, worn_a);
         let mask = _mm256_movemask_pd(inside);
         std::array::from_fn(|i| mask & (1 << i) != 0)
     }
@@ -469,14 +548,43 @@ mod tests {
             assert_eq!(fast, baseline);
         }
         let maps = steady_and_zero_wear_maps();
-        let pieces: [Piece; LANES] = std::array::from_fn(|i| maps[i].pieces[maps[i].start().piece]);
-        let lanes = LanePieces::of(&pieces);
-        let start = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let (mut fast, mut baseline) = (start, start);
-        for _ in 0..50 {
-            let inside_fast = lanes.block(&mut fast.0, &mut fast.1, &mut fast.2);
-            let inside_baseline = lanes.block_portable(&mut baseline.0, &mut baseline.1, &mut baseline.2);
-            assert_eq!((inside_fast, fast), (inside_baseline, baseline));
+        let states: [MapState; LANES] = std::array::from_fn(|i| maps[i].start());
+        let pieces = std::array::from_fn(|i| &maps[i].pieces[..]);
+        let (mut fast, mut baseline) = (Lanes::of(pieces, &states), Lanes::of(pieces, &states));
+        for cycles in [1, 63, 64, 200, 5] {
+            let (inside_fast, inside_baseline) = (fast.run(cycles), baseline.run_portable(cycles));
+            assert_eq!(inside_fast, inside_baseline);
+            assert_eq!(
+                (fast.state.offset, fast.state.worn_a),
+                (baseline.state.offset, baseline.state.worn_a)
+            );
+        }
+    }
+
+    /// Lanes at different points of their origin period (one stopped at a clamp change, the
+    /// others not) still move each origin where a run alone would.
+    #[test]
+    fn lanes_out_of_phase_match_runs_alone() {
+        let maps = steady_and_zero_wear_maps();
+        let refs: [&DimensionlessMap; LANES] = std::array::from_fn(|i| &maps[i]);
+        let mut states: [MapState; LANES] = std::array::from_fn(|i| maps[i].start());
+        let mut alone = states;
+        for (i, cycles) in [5, 17, 40, 63].into_iter().enumerate() {
+            maps[i].advance(&mut states[i], cycles);
+            maps[i].advance(&mut alone[i], cycles);
+        }
+        for _ in 0..30 {
+            let done = DimensionlessMap::advance_lanes(refs, &mut states, [true; LANES], 1000);
+            for i in 0..LANES {
+                let mut left = done[i];
+                while left > 0 {
+                    left -= maps[i].advance(&mut alone[i], left);
+                }
+            }
+            // The run alone moves to its new piece only on its next call; all else is the same.
+            let iterated =
+                |s: &MapState| (s.cycle, s.origin, s.offset, s.origin_heights, s.worn_a, s.since_origin);
+            assert_eq!(states.map(|s| iterated(&s)), alone.map(|s| iterated(&s)));
         }
     }
 }

@@ -30,7 +30,7 @@ impl Model for IteratedMap {
             map,
             schedule: SampleSchedule::default(),
             last_cycle: scenario.cycles,
-            sampled_start: false,
+            sampled: Vec::new(),
         })))
     }
 }
@@ -41,7 +41,9 @@ struct MapRun {
     state: MapState,
     schedule: SampleSchedule,
     last_cycle: u64,
-    sampled_start: bool,
+    /// The state at every sample so far, to replay a stretch from (a sample's y and heights are
+    /// rounded, the state is not).
+    sampled: Vec<MapState>,
 }
 
 impl Stepper for MapRun {
@@ -50,15 +52,16 @@ impl Stepper for MapRun {
     }
 
     fn next_sample(&mut self, _rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {
-        if !self.sampled_start {
-            self.sampled_start = true;
-        } else if self.state.cycle >= self.last_cycle {
-            return Ok(None);
-        } else {
+        // The first sample is the start.
+        if !self.sampled.is_empty() {
+            if self.state.cycle >= self.last_cycle {
+                return Ok(None);
+            }
             let cycles = self.schedule.next_after(self.state.cycle).min(self.last_cycle) - self.state.cycle;
             // Returns early at a clamp change, which is then sampled.
             self.map.advance(&mut self.state, cycles);
         }
+        self.sampled.push(self.state);
         Ok(Some(sample_of(&self.params, &self.state)))
     }
 
@@ -66,10 +69,10 @@ impl Stepper for MapRun {
         // The exact cycles of the time-constant crossing and of the runaway.
         if let Some(threshold) = trajectory::time_constant_threshold(trajectory) {
             let start = trajectory.samples()[0].height_difference;
-            resolve_crossing(&self.map, &self.params, trajectory, |y| (y - start).abs() >= threshold);
+            self.resolve_crossing(trajectory, |y| (y - start).abs() >= threshold);
         }
-        let map = &self.map;
-        resolve_crossing(map, &self.params, trajectory, |y| trajectory::has_run_away(map.load_fraction_a(y)));
+        let map = self.map.clone();
+        self.resolve_crossing(trajectory, |y| trajectory::has_run_away(map.load_fraction_a(y)));
         Ok(Finished::default())
     }
 
@@ -81,40 +84,41 @@ impl Stepper for MapRun {
 /// The sample for a map state: heights as iterated, the stroke from Eqs. 1–5.
 fn sample_of(p: &Params, state: &MapState) -> Sample {
     let scale_mm = p.height_scale_mm();
-    let stroke = dimensional::stroke(p, state.heights.map(|h| h * scale_mm));
+    let stroke = dimensional::stroke(p, state.heights().map(|h| h * scale_mm));
     Sample {
         cycle: state.cycle,
-        height_a: state.heights[0],
-        height_b: state.heights[1],
-        height_difference: state.height_difference,
+        height_a: state.heights()[0],
+        height_b: state.heights()[1],
+        height_difference: state.height_difference(),
         load_fraction_a: stroke.load_n[0] / p.total_load_n,
         slip_fraction: stroke.slip_mm.map(|s| s / p.stroke_mm),
         wear_per_cycle: stroke.wear_mm.map(|w| w / scale_mm),
     }
 }
 
-/// Adds the samples just before and at the first cycle where `reached(dH)` holds, replayed from
-/// the last sample before it (the map is deterministic, so the replay retraces the run exactly).
-fn resolve_crossing(
-    map: &DimensionlessMap,
-    p: &Params,
-    trajectory: &mut Trajectory,
-    reached: impl Fn(f64) -> bool,
-) {
-    let samples = trajectory.samples();
-    let Some(k) = samples.iter().position(|s| reached(s.height_difference)) else {
-        return;
-    };
-    if k == 0 {
-        return;
+impl MapRun {
+    /// Adds the samples just before and at the first cycle where `reached(dH)` holds, replayed
+    /// from the last sampled state before it (the map is deterministic, so the replay retraces
+    /// the run exactly).
+    fn resolve_crossing(&mut self, trajectory: &mut Trajectory, reached: impl Fn(f64) -> bool) {
+        let Some(k) = self.sampled.iter().position(|s| reached(s.height_difference())) else {
+            return;
+        };
+        if k == 0 {
+            return;
+        }
+        let mut state = self.sampled[k - 1];
+        let mut previous = state;
+        while !reached(state.height_difference()) {
+            previous = state;
+            self.map.step(&mut state);
+        }
+        for s in [previous, state] {
+            let at = self.sampled.partition_point(|t| t.cycle < s.cycle);
+            if self.sampled.get(at).is_none_or(|t| t.cycle != s.cycle) {
+                self.sampled.insert(at, s);
+            }
+            trajectory.insert(sample_of(&self.params, &s));
+        }
     }
-    let below = samples[k - 1];
-    let mut state = map.state_at(below.cycle, below.height_difference, [below.height_a, below.height_b]);
-    let mut previous = state;
-    while !reached(state.height_difference) {
-        previous = state;
-        map.step(&mut state);
-    }
-    trajectory.insert(sample_of(p, &previous));
-    trajectory.insert(sample_of(p, &state));
 }

@@ -103,9 +103,9 @@ pub(super) fn trajectory_checks(
     let mut worst: Option<(f64, u64, f64, f64)> = None;
     for s in samples {
         map.run_to(&mut state, s.cycle);
-        let deviation = (s.height_difference - state.height_difference).abs();
+        let deviation = (s.height_difference - state.height_difference()).abs();
         if worst.is_none_or(|(w, ..)| deviation > w) {
-            worst = Some((deviation, s.cycle, state.height_difference, s.height_difference));
+            worst = Some((deviation, s.cycle, state.height_difference(), s.height_difference));
         }
     }
     let mut checks = Vec::new();

@@ -123,9 +123,9 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     );
     loads.legend = chart::SeriesLabelPosition::MiddleLeft;
     for (k, ((mu_b, dmu), states)) in cases.iter().zip(&runs).enumerate() {
-        let load = |s: &MapState| maps[k].load_fraction_a(s.height_difference);
+        let load = |s: &MapState| maps[k].load_fraction_a(s.height_difference());
         for s in states {
-            csv += &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.heights[0], s.heights[1], load(s));
+            csv += &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.heights()[0], s.heights()[1], load(s));
         }
         let color = PALETTE[k];
         let series = |label: String, f: &dyn Fn(&MapState) -> f64, mark| Series {
@@ -134,8 +134,8 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
             color,
             mark,
         };
-        heights.series.push(series(format!("mu_b = {mu_b}: H_a"), &|s| s.heights[0], Mark::Line));
-        heights.series.push(series(String::new(), &|s| s.heights[1], Mark::Dots));
+        heights.series.push(series(format!("mu_b = {mu_b}: H_a"), &|s| s.heights()[0], Mark::Line));
+        heights.series.push(series(String::new(), &|s| s.heights()[1], Mark::Dots));
         loads.series.push(series(format!("mu_b = {mu_b}: FN_a/FT"), &load, Mark::Line));
         loads.series.push(series(String::new(), &|s| 1.0 - load(s), Mark::Dots));
     }
@@ -180,9 +180,9 @@ fn fig4(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     );
     for (k, (rate, states)) in rates.iter().zip(&runs).enumerate() {
         for s in states {
-            csv += &format!("{rate:e},{},{},{}\n", s.cycle, s.heights[0], s.heights[1]);
+            csv += &format!("{rate:e},{},{},{}\n", s.cycle, s.heights()[0], s.heights()[1]);
         }
-        let points = |h: usize| states.iter().map(|s| (s.cycle as f64, s.heights[h])).collect();
+        let points = |h: usize| states.iter().map(|s| (s.cycle as f64, s.heights()[h])).collect();
         let color = PALETTE[k % PALETTE.len()];
         panel.series.push(Series {
             label: format!("K = {rate:e}"),
