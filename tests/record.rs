@@ -302,7 +302,7 @@ fn every_series_is_also_on_the_log_cycle_timeline() {
     let log = &contents.log_series["plots/height_difference/map"];
     let cycles = &contents.series["plots/height_difference/map"];
     assert_eq!(log.len(), cycles.len());
-    // 1000 log10(cycle + 1): cycle 0 at 0, a million cycles at 6000.
+    // 200 log10(cycle + 1): cycle 0 at 0, a million cycles at 1200.
     assert_eq!(log.first().unwrap().0, 0);
-    assert_eq!(log.iter().map(|p| p.0).max(), Some(6000));
+    assert_eq!(log.iter().map(|p| p.0).max(), Some(1200));
 }

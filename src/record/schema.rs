@@ -9,13 +9,20 @@ use serde::{Deserialize, Serialize};
 pub const APPLICATION_ID: &str = "janus";
 /// Sequence timeline of cycles (strokes) for every series.
 pub const CYCLE_TIMELINE: &str = "cycle";
-/// Sequence timeline in thousandths of a decade of cycles, 1000 log10(cycle + 1): every series is
-/// on it too, so a billion-cycle run reads like the paper's Fig. 4 (log cycles) in the viewer.
+/// Sequence timeline of cycles on a log scale, [`LOG_CYCLE_TICKS_PER_DECADE`] log10(cycle + 1):
+/// every series is on it too, so a billion-cycle run reads like the paper's Fig. 4 (log cycles)
+/// in the viewer. Recordings open on it.
 pub const LOG_CYCLE_TIMELINE: &str = "log_cycle";
+
+/// Ticks of [`LOG_CYCLE_TIMELINE`] per decade of cycles. A billion cycles is 1800 ticks: the stock
+/// viewer (0.36) opens a time-series view on the whole run only if its data spans at most 2000
+/// ticks, and on the 2000 ticks around the time cursor otherwise (its `TimeAxis` view-range
+/// default), so on this timeline the first look shows every run up to 1e10 cycles whole.
+pub const LOG_CYCLE_TICKS_PER_DECADE: f64 = 200.0;
 
 /// [`LOG_CYCLE_TIMELINE`]'s value at `cycle`.
 pub fn log_cycle(cycle: u64) -> i64 {
-    (1000.0 * (cycle as f64 + 1.0).log10()).round() as i64
+    (LOG_CYCLE_TICKS_PER_DECADE * (cycle as f64 + 1.0).log10()).round() as i64
 }
 
 /// Sequence timeline of physics steps, for the rig at step resolution.
@@ -117,5 +124,19 @@ pub fn sample_from(cycle: u64, v: [f64; 8]) -> Sample {
         load_fraction_a: v[3],
         slip_fraction: [v[4], v[5]],
         wear_per_cycle: [v[6], v[7]],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stock viewer opens a time-series view on the whole run only while its data spans at
+    /// most 2000 ticks of the timeline (rerun 0.36, `TimeAxis` view-range default).
+    #[test]
+    fn runs_up_to_ten_billion_cycles_fit_the_viewers_whole_run_view_on_the_log_timeline() {
+        assert_eq!(log_cycle(0), 0);
+        assert_eq!(log_cycle(1_000_000_000), 1800);
+        assert!(log_cycle(10_000_000_000) <= 2000);
     }
 }

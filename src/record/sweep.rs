@@ -4,7 +4,7 @@
 //! sent as they finish (from any worker thread) and dropped, so memory stays flat.
 
 use super::schema;
-use super::writer::{send_series, PartialFile, RecordingError};
+use super::writer::{first_look_time_panel, send_series, PartialFile, RecordingError};
 use crate::compare::ScenarioResult;
 use rerun::blueprint::{Blueprint, BlueprintActivation, Grid, TimeSeriesView};
 use rerun::{RecordingStream, RecordingStreamBuilder, TextDocument};
@@ -27,7 +27,10 @@ impl SweepRecorder {
         let views = schema::SERIES
             .iter()
             .map(|q| TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into());
-        if let Err(e) = Blueprint::new(Grid::new(views)).send(&stream, BlueprintActivation::default()) {
+        if let Err(e) = Blueprint::new(Grid::new(views))
+            .with_time_panel(first_look_time_panel())
+            .send(&stream, BlueprintActivation::default())
+        {
             let error = file.error(&e);
             return Err(file.abandon(stream, error));
         }

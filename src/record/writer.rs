@@ -209,6 +209,10 @@ impl Recorder {
             [
                 TimeColumn::new_sequence(schema::CYCLE_TIMELINE, self.frames.iter().map(|(c, _)| *c as i64)),
                 TimeColumn::new_sequence(
+                    schema::LOG_CYCLE_TIMELINE,
+                    self.frames.iter().map(|(c, _)| schema::log_cycle(*c)),
+                ),
+                TimeColumn::new_sequence(
                     schema::STEP_TIMELINE,
                     self.frames.iter().map(|(_, f)| f.step as i64),
                 ),
@@ -322,12 +326,18 @@ fn layout_views() -> Blueprint {
         Spatial3DView::new("rig").with_origin(schema::RIG).into(),
         TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
     ]);
-    // The first look shows the whole run: the cycle timeline, with the time cursor following the
-    // data to its end (playing from cycle 0 showed the plots' first 10 cycles only).
-    let time = TimePanel::new()
-        .with_timeline(schema::CYCLE_TIMELINE)
-        .with_play_state(rerun::blueprint::components::PlayState::Following);
-    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()])).with_time_panel(time)
+    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]))
+        .with_time_panel(first_look_time_panel())
+}
+
+/// The time panel a recording opens with: the log-cycle timeline, on which every time-series view
+/// shows the whole run (see [`schema::LOG_CYCLE_TICKS_PER_DECADE`]; on `cycle` the stock viewer
+/// shows only the 2000 cycles around the time cursor), with the cursor following the data to its
+/// end, so the rig is drawn as the run left it.
+pub(super) fn first_look_time_panel() -> TimePanel {
+    TimePanel::new()
+        .with_timeline(schema::LOG_CYCLE_TIMELINE)
+        .with_play_state(rerun::blueprint::components::PlayState::Following)
 }
 
 /// Every quantity of [`SERIES`] over `samples`, as one column each at `path(quantity)`, on the
