@@ -69,10 +69,9 @@ impl Stepper for MapRun {
         // The exact cycles of the time-constant crossing and of the runaway.
         if let Some(threshold) = trajectory::time_constant_threshold(trajectory) {
             let start = trajectory.samples()[0].height_difference;
-            self.resolve_crossing(trajectory, |y| (y - start).abs() >= threshold);
+            self.resolve_crossing(trajectory, |_, y| (y - start).abs() >= threshold);
         }
-        let map = self.map.clone();
-        self.resolve_crossing(trajectory, |y| trajectory::has_run_away(map.load_fraction_a(y)));
+        self.resolve_crossing(trajectory, |map, y| trajectory::has_run_away(map.load_fraction_a(y)));
         Ok(Finished::default())
     }
 
@@ -97,11 +96,15 @@ fn sample_of(p: &Params, state: &MapState) -> Sample {
 }
 
 impl MapRun {
-    /// Adds the samples just before and at the first cycle where `reached(dH)` holds, replayed
+    /// Adds the samples just before and at the first cycle where `reached(map, dH)` holds, replayed
     /// from the last sampled state before it (the map is deterministic, so the replay retraces
     /// the run exactly).
-    fn resolve_crossing(&mut self, trajectory: &mut Trajectory, reached: impl Fn(f64) -> bool) {
-        let Some(k) = self.sampled.iter().position(|s| reached(s.height_difference())) else {
+    fn resolve_crossing(
+        &mut self,
+        trajectory: &mut Trajectory,
+        reached: impl Fn(&DimensionlessMap, f64) -> bool,
+    ) {
+        let Some(k) = self.sampled.iter().position(|s| reached(&self.map, s.height_difference())) else {
             return;
         };
         if k == 0 {
@@ -109,7 +112,7 @@ impl MapRun {
         }
         let mut state = self.sampled[k - 1];
         let mut previous = state;
-        while !reached(state.height_difference()) {
+        while !reached(&self.map, state.height_difference()) {
             previous = state;
             self.map.step(&mut state);
         }
