@@ -40,21 +40,15 @@ fn with_fma(body: impl FnOnce() -> f64) -> f64 {
     body()
 }
 
-/// p(origin + z) as a quadratic in z.
-#[inline(always)]
-fn about(p: Quadratic, origin: f64) -> Quadratic {
-    Quadratic { c0: p.eval(origin), c1: p.c1 + 2.0 * p.c2 * origin, c2: p.c2 }
-}
-
 /// The map's recurrence with the clamp checks removed, one fixed piece: y as an origin plus an
 /// offset, the origin moved every ORIGIN_PERIOD cycles (`MapState`). The floor for the map.
 #[inline(always)]
 fn bare_loop(increment: Quadratic, wear_a: Quadratic, cycles: u64) -> f64 {
     let (mut origin, mut height_a, mut height_b) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..cycles / ORIGIN_PERIOD {
-        let mut next_offset = about(increment, origin);
+        let mut next_offset = increment.about(origin);
         next_offset.c1 += 1.0;
-        let wear = about(wear_a, origin);
+        let wear = wear_a.about(origin);
         let (mut z, mut worn_a) = (0.0f64, 0.0f64);
         for _ in 0..ORIGIN_PERIOD {
             worn_a += wear.eval(z);

@@ -30,7 +30,7 @@ macro_rules! with_fma {
             fn compiled_for_fma<R>(run: impl FnOnce() -> R) -> R {
                 run()
             }
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            if has_avx2_and_fma() {
                 // SAFETY: the CPU has both features, checked just above.
                 return unsafe {
                     compiled_for_fma(
@@ -42,6 +42,12 @@ macro_rules! with_fma {
         }
         $call
     }};
+}
+
+/// Whether this CPU runs the code compiled for `target_feature = "avx2,fma"`.
+#[cfg(target_arch = "x86_64")]
+fn has_avx2_and_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
 /// c0 + c1 x + c2 x^2.
@@ -72,7 +78,8 @@ impl Quadratic {
     }
 
     /// p(origin + z) as a quadratic in z.
-    fn about(self, origin: f64) -> Quadratic {
+    #[inline(always)]
+    pub fn about(self, origin: f64) -> Quadratic {
         Quadratic { c0: self.eval(origin), c1: self.slope(origin), c2: self.c2 }
     }
 
@@ -446,7 +453,7 @@ impl<'a> Lanes<'a> {
     #[inline(always)]
     fn run(&mut self, cycles: u64) -> [bool; LANES] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if has_avx2_and_fma() {
             // SAFETY: the CPU has both features, checked just above.
             return unsafe { self.run_avx2(cycles) };
         }
