@@ -9,7 +9,8 @@ use janus::scenario::{Scenario, Side};
 use janus::trajectory::SampleSchedule;
 use std::hint::black_box;
 
-const CYCLES: u64 = 1_000_000;
+/// 2^20 cycles: a whole number of origin periods, so that the bare loop ends where the map does.
+const CYCLES: u64 = 1 << 20;
 
 /// Eq. 12 as a person would write it: loads and slips with their clamps, every cycle.
 fn eq12_loop(xs: [f64; 2], traction: [f64; 2], cycles: u64) -> f64 {
@@ -24,17 +25,17 @@ fn eq12_loop(xs: [f64; 2], traction: [f64; 2], cycles: u64) -> f64 {
     ha - hb
 }
 
-/// Runs `body` compiled for FMA where the CPU has it, as the map's own loops are
+/// Runs `body` compiled for AVX2 and FMA where the CPU has them, as the map's own loops are
 /// (`Quadratic::eval` is fused multiply-adds, a library call otherwise). The loops it runs are
 /// `#[inline(always)]`, so they are compiled inside it.
-fn with_fma(body: impl FnOnce() -> f64) -> f64 {
+fn with_fma<R>(body: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        #[target_feature(enable = "fma")]
-        fn fused(body: impl FnOnce() -> f64) -> f64 {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "avx2,fma")]
+        fn fused<R>(body: impl FnOnce() -> R) -> R {
             body()
         }
-        // SAFETY: the CPU has FMA, checked just above.
+        // SAFETY: the CPU has both, checked just above.
         return unsafe { fused(body) };
     }
     body()
@@ -42,8 +43,9 @@ fn with_fma(body: impl FnOnce() -> f64) -> f64 {
 
 /// The map's recurrence with the clamp checks removed, one fixed piece: y as an origin plus an
 /// offset, the origin moved every ORIGIN_PERIOD cycles (`MapState`). The floor for the map.
+/// Returns y and the heights, which must be the map's to the bit on a run that stays in the piece.
 #[inline(always)]
-fn bare_loop(increment: Quadratic, wear_a: Quadratic, cycles: u64) -> f64 {
+fn bare_loop(increment: Quadratic, wear_a: Quadratic, cycles: u64) -> [f64; 3] {
     let (mut origin, mut height_a, mut height_b) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..cycles / ORIGIN_PERIOD {
         let mut next_offset = increment.about(origin);
@@ -56,7 +58,7 @@ fn bare_loop(increment: Quadratic, wear_a: Quadratic, cycles: u64) -> f64 {
         }
         (height_a, height_b, origin) = (height_a + worn_a, height_b + (worn_a - z), origin + z);
     }
-    origin + height_a - height_b
+    [origin, height_a, height_b]
 }
 
 /// The plain form of the step, y + q(y) with fused q, and both heights summed every cycle: one
@@ -72,37 +74,58 @@ fn plain_loop(increment: Quadratic, wear_a: Quadratic, wear_b: Quadratic, cycles
     y + ha - hb
 }
 
-fn map(c: &mut Criterion) {
+/// The map run alone over `cycles` cycles: y and the heights.
+fn janus_map(p: &janus::scenario::Params, cycles: u64) -> [f64; 3] {
+    let map = DimensionlessMap::new(p);
+    let mut state = map.start();
+    map.run_to(&mut state, cycles);
+    let [height_a, height_b] = state.heights();
+    [state.height_difference(), height_a, height_b]
+}
+
+/// The map against its bare loop on a run that never leaves its piece: Table 1's rig at
+/// mu_b = 0.40 (steady wear), both blocks slipping throughout, so the bare loop is the map's
+/// recurrence exactly (checked to the bit before timing).
+fn map_against_bare(c: &mut Criterion) {
+    let mut steady = Scenario::table1();
+    (steady.b.friction, steady.a.friction) = (0.40, 0.35);
+    let p = steady.params();
+    let map = DimensionlessMap::new(&p);
+    let (increment, wear_a) = map.cycle_at(0.0);
+    let wear_b = Quadratic {
+        c0: wear_a.c0 - increment.c0,
+        c1: wear_a.c1 - increment.c1,
+        c2: wear_a.c2 - increment.c2,
+    };
+    assert_eq!(
+        janus_map(&p, CYCLES).map(f64::to_bits),
+        with_fma(|| bare_loop(increment, wear_a, CYCLES)).map(f64::to_bits),
+        "the bare loop must compute the map's run"
+    );
+
+    let mut group = c.benchmark_group("steady_wear_2e20_cycles");
+    group.throughput(Throughput::Elements(CYCLES));
+    group.bench_function("janus_map", |b| b.iter(|| janus_map(black_box(&p), CYCLES)));
+    group.bench_function("hand_bare_same_recurrence", |b| {
+        b.iter(|| with_fma(|| bare_loop(black_box(increment), black_box(wear_a), CYCLES)))
+    });
+    group.bench_function("hand_plain_y_plus_quadratic", |b| {
+        b.iter(|| with_fma(|| plain_loop(black_box(increment), black_box(wear_a), black_box(wear_b), CYCLES)))
+    });
+    group.finish();
+}
+
+/// The map on Table 1 (zero wear: a clamp engages at cycle 2414) against whole models of the
+/// same run written out by hand.
+fn map_against_models(c: &mut Criterion) {
     let p = Scenario::table1().params();
     let xs = [p.wear_potential(Side::A), p.wear_potential(Side::B)];
     let traction = [p.traction_ratio(Side::A), p.traction_ratio(Side::B)];
-    // Table 1, both blocks slipping: f = (1 - y)/2, dH = Xs f (1 - r f).
-    let wear = |x: f64, r: f64, sign: f64| Quadratic {
-        c0: x * (0.5 - r * 0.25),
-        c1: sign * x * (-0.5 + r * 0.5),
-        c2: -x * r * 0.25,
-    };
-    let (wa, wb) = (wear(xs[0], traction[0], 1.0), wear(xs[1], traction[1], -1.0));
-    let increment = Quadratic { c0: wa.c0 - wb.c0, c1: wa.c1 - wb.c1, c2: wa.c2 - wb.c2 };
-
-    let mut group = c.benchmark_group("table1_1e6_cycles");
+    let mut group = c.benchmark_group("table1_2e20_cycles");
     group.throughput(Throughput::Elements(CYCLES));
-    group.bench_function("janus_map", |b| {
-        b.iter(|| {
-            let map = DimensionlessMap::new(black_box(&p));
-            let mut state = map.start();
-            map.run_to(&mut state, CYCLES);
-            state.height_difference()
-        })
-    });
+    group.bench_function("janus_map", |b| b.iter(|| janus_map(black_box(&p), CYCLES)));
     group.bench_function("hand_eq12_with_clamps", |b| {
         b.iter(|| eq12_loop(black_box(xs), black_box(traction), CYCLES))
-    });
-    group.bench_function("hand_bare_same_recurrence", |b| {
-        b.iter(|| with_fma(|| bare_loop(black_box(increment), black_box(wa), CYCLES)))
-    });
-    group.bench_function("hand_plain_y_plus_quadratic", |b| {
-        b.iter(|| with_fma(|| plain_loop(black_box(increment), black_box(wa), black_box(wb), CYCLES)))
     });
     group.bench_function("dimensional_eqs1_5", |b| b.iter(|| dimensional::iterate(black_box(&p), CYCLES)));
     group.finish();
@@ -150,6 +173,6 @@ fn lanes(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = map, lanes
+    targets = map_against_bare, map_against_models, lanes
 }
 criterion_main!(benches);

@@ -111,7 +111,51 @@ impl Piece {
         next_offset.c1 += 1.0;
         LocalCycle { next_offset, wear_a: self.wear_a.about(origin) }
     }
+
+    /// How many cycles z -> `next_offset`(z) from `offset` about `origin` surely start inside
+    /// the piece, so that their checks, `y_lo <= origin + z < y_hi` in floating point, can be
+    /// skipped without changing a bit of the result.
+    ///
+    /// Reasoned on the offset, with the cycle's coefficients as they are (their rounding is
+    /// the iteration's own): every check passes while z, as a real number, lies in
+    /// [y_lo - origin, next_down(y_hi) - origin], since rounding is monotone and the bounds are
+    /// doubles. Let d be z's distance to the nearer end, taken one ulp inward, and M the largest
+    /// |c0 + (c1 - 1) z + c2 z^2| (the change of z per cycle) on [z - d, z + d]: while n M < d,
+    /// n cycles cannot leave that window. One rounded cycle is off by at most a few ulps of
+    /// |c0| + |c1 z| + |c2 z^2|; M is widened by `ROUNDING_BOUND` times that, well over ten times
+    /// the worst case, and d and M by as much again for their own rounding.
+    #[inline(always)]
+    fn cycles_surely_inside(&self, next_offset: &Quadratic, origin: f64, offset: f64) -> u64 {
+        let lowest = (self.y_lo - origin).next_up();
+        let highest = (self.y_hi.next_down() - origin).next_down();
+        let distance = (offset - lowest).min(highest - offset);
+        // A NaN state proves nothing.
+        if distance.is_nan() || distance <= 0.0 {
+            return 0;
+        }
+        let Quadratic { c0, c1, c2 } = *next_offset;
+        let change = Quadratic { c0, c1: c1 - 1.0, c2 };
+        let window = (offset - distance)..=(offset + distance);
+        let mut largest_change = change.eval(*window.start()).abs().max(change.eval(*window.end()).abs());
+        let vertex = -change.c1 / (2.0 * c2);
+        if window.contains(&vertex) {
+            largest_change = largest_change.max(change.eval(vertex).abs());
+        }
+        let z = offset.abs() + distance;
+        let rounding_per_cycle = ROUNDING_BOUND * (c0.abs() + c1.abs() * z + c2.abs() * z * z);
+        let reach = distance * (1.0 - ROUNDING_BOUND);
+        let step = largest_change * (1.0 + ROUNDING_BOUND) + rounding_per_cycle;
+        // `as` saturates: an infinite quotient gives u64::MAX, NaN gives 0.
+        ((reach / step) as u64).saturating_sub(1)
+    }
 }
+
+/// A relative bound on the roundings in [`Piece::cycles_surely_inside`]: about 90 units of
+/// roundoff (2^-53), where the worst case is a handful.
+const ROUNDING_BOUND: f64 = 1e-14;
+
+/// Fewer sure cycles than this are run checked: finding them costs about as much.
+const FEWEST_UNCHECKED_CYCLES: u64 = 16;
 
 /// One cycle about an origin (see [`MapState`]): z -> next_offset(z), and each block's wear.
 #[derive(Debug, Clone, Copy)]
@@ -120,6 +164,15 @@ struct LocalCycle {
     /// 1 weighs on z, which stays below ORIGIN_PERIOD cycles' change, not on y.
     next_offset: Quadratic,
     wear_a: Quadratic,
+}
+
+impl LocalCycle {
+    /// One cycle: block a's wear added, the offset moved.
+    #[inline(always)]
+    fn run(&self, offset: &mut f64, worn_a: &mut f64) {
+        *worn_a += self.wear_a.eval(*offset);
+        *offset = self.next_offset.eval(*offset);
+    }
 }
 
 /// Cycles between origins: the state's y is rounded once per period, not once per cycle.
@@ -245,15 +298,24 @@ impl DimensionlessMap {
         self.pieces[self.locate(height_difference)].increment.slope(height_difference)
     }
 
+    /// The change of y and block a's wear in one cycle, as quadratics in y, on the piece (the
+    /// stretch where no clamp changes) that holds y.
+    pub fn cycle_at(&self, height_difference: f64) -> (Quadratic, Quadratic) {
+        let piece = &self.pieces[self.locate(height_difference)];
+        (piece.increment, piece.wear_a)
+    }
+
     /// Runs up to `cycles` cycles and returns how many ran. It returns early, with the state moved
     /// to its new piece, when a clamp engages or releases (a block starts or stops sticking, or
     /// lifts off): callers record those moments.
     pub fn advance(&self, state: &mut MapState, cycles: u64) -> u64 {
-        with_fma!(self.advance_portable(state, cycles))
+        with_fma!(self.advance_portable::<true>(state, cycles))
     }
 
+    /// [`advance`](Self::advance) as built for the baseline target; with `SKIP_SURE_CHECKS`
+    /// false, every cycle's piece check is made (the tests' reference).
     #[inline(always)]
-    fn advance_portable(&self, state: &mut MapState, cycles: u64) -> u64 {
+    fn advance_portable<const SKIP_SURE_CHECKS: bool>(&self, state: &mut MapState, cycles: u64) -> u64 {
         let piece = self.pieces[state.piece];
         let mut local = piece.about(state.origin);
         let mut done = 0;
@@ -261,9 +323,19 @@ impl DimensionlessMap {
             let run = (cycles - done).min(ORIGIN_PERIOD - state.since_origin);
             let (origin, mut z, mut worn_a) = (state.origin, state.offset, state.worn_a);
             let mut ran = 0;
+            // Cycles sure to stay in the piece run without its check (the same operations).
+            if SKIP_SURE_CHECKS {
+                loop {
+                    let sure = piece.cycles_surely_inside(&local.next_offset, origin, z).min(run - ran);
+                    if sure < FEWEST_UNCHECKED_CYCLES {
+                        break;
+                    }
+                    (0..sure).for_each(|_| local.run(&mut z, &mut worn_a));
+                    ran += sure;
+                }
+            }
             while ran < run && (piece.y_lo..piece.y_hi).contains(&(origin + z)) {
-                worn_a += local.wear_a.eval(z);
-                z = local.next_offset.eval(z);
+                local.run(&mut z, &mut worn_a);
                 ran += 1;
             }
             (state.offset, state.worn_a) = (z, worn_a);
@@ -305,7 +377,8 @@ impl DimensionlessMap {
         cycles: u64,
     ) -> [u64; LANES] {
         // Fast path: blocks of ORIGIN_PERIOD cycles stepped unconditionally, each lane's piece
-        // bounds checked beside its chain. A block is kept only if every active lane stayed in its
+        // bounds checked beside its chain (unless every lane is sure to stay inside, see
+        // `Lanes::run`). A block is kept only if every active lane stayed in its
         // piece throughout (then it is exactly what `advance` would have done); otherwise it is
         // undone, and each lane finishes the cycles alone through `advance`, stopping at its
         // clamp change.
@@ -314,7 +387,7 @@ impl DimensionlessMap {
         let mut remaining = cycles;
         while remaining >= ORIGIN_PERIOD {
             let saved = lanes.state;
-            let inside = lanes.period();
+            let inside = lanes.period(active);
             if (0..LANES).any(|i| active[i] && !inside[i]) {
                 lanes.state = saved;
                 break;
@@ -324,7 +397,7 @@ impl DimensionlessMap {
         }
         for i in (0..LANES).filter(|&i| active[i]) {
             lanes.state.store(i, done[i], &mut states[i]);
-            done[i] += maps[i].advance_portable(&mut states[i], remaining);
+            done[i] += maps[i].advance_portable::<true>(&mut states[i], remaining);
         }
         std::array::from_fn(|i| if active[i] { done[i] } else { 0 })
     }
@@ -419,9 +492,9 @@ impl<'a> Lanes<'a> {
 
     /// [`ORIGIN_PERIOD`] cycles of every lane, unconditionally, each lane moving its origin where
     /// `advance` would (once in the period: its cycles since the origin are the same at the end).
-    /// Returns, per lane, whether it started every cycle inside its piece.
+    /// Returns, per lane, whether it started every cycle inside its piece (for active lanes).
     #[inline(always)]
-    fn period(&mut self) -> [bool; LANES] {
+    fn period(&mut self, active: [bool; LANES]) -> [bool; LANES] {
         let due: [u64; LANES] = std::array::from_fn(|i| ORIGIN_PERIOD - self.state.since_origin[i]);
         let mut ends = [0; LANES + 1];
         ends[..LANES].copy_from_slice(&due);
@@ -432,7 +505,7 @@ impl<'a> Lanes<'a> {
             if end == at {
                 continue;
             }
-            let ran = self.run(end - at);
+            let ran = self.run(end - at, active);
             inside = std::array::from_fn(|i| inside[i] & ran[i]);
             at = end;
             for i in (0..LANES).filter(|&i| due[i] == end) {
@@ -449,27 +522,47 @@ impl<'a> Lanes<'a> {
     }
 
     /// `cycles` cycles of every lane about its origin. Returns, per lane, whether it started
-    /// every one inside its piece.
+    /// every one inside its piece (for active lanes). The checks are left out where every active
+    /// lane is sure to stay inside ([`Piece::cycles_surely_inside`]).
     #[inline(always)]
-    fn run(&mut self, cycles: u64) -> [bool; LANES] {
+    fn run(&mut self, cycles: u64, active: [bool; LANES]) -> [bool; LANES] {
+        let st = &self.state;
+        let sure = (0..LANES).filter(|&i| active[i]).all(|i| {
+            let next_offset =
+                Quadratic { c0: st.next_offset[0][i], c1: st.next_offset[1][i], c2: st.next_offset[2][i] };
+            self.pieces[i].cycles_surely_inside(&next_offset, st.origin[i], st.offset[i]) >= cycles
+        });
         #[cfg(target_arch = "x86_64")]
         if has_avx2_and_fma() {
             // SAFETY: the CPU has both features, checked just above.
-            return unsafe { self.run_avx2(cycles) };
+            return unsafe {
+                if sure {
+                    self.run_avx2::<false>(cycles)
+                } else {
+                    self.run_avx2::<true>(cycles)
+                }
+            };
         }
-        self.run_portable(cycles)
+        if sure {
+            self.run_portable::<false>(cycles)
+        } else {
+            self.run_portable::<true>(cycles)
+        }
     }
 
-    /// The loop of [`DimensionlessMap::advance`], lane by lane.
+    /// The loop of [`DimensionlessMap::advance`], lane by lane, with each cycle's piece check
+    /// if `CHECK` (else every lane counts as inside).
     #[inline(always)]
-    fn run_portable(&mut self, cycles: u64) -> [bool; LANES] {
+    fn run_portable<const CHECK: bool>(&mut self, cycles: u64) -> [bool; LANES] {
         let eval = |c: &[[f64; LANES]; 3], i: usize, z: f64| c[2][i].mul_add(z, c[1][i]).mul_add(z, c[0][i]);
         let st = &mut self.state;
         let mut inside = [true; LANES];
         for _ in 0..cycles {
             for (i, inside) in inside.iter_mut().enumerate() {
                 let z = st.offset[i];
-                *inside &= (self.y_lo[i]..self.y_hi[i]).contains(&(st.origin[i] + z));
+                if CHECK {
+                    *inside &= (self.y_lo[i]..self.y_hi[i]).contains(&(st.origin[i] + z));
+                }
                 st.worn_a[i] += eval(&st.wear_a, i, z);
                 st.offset[i] = eval(&st.next_offset, i, z);
             }
@@ -481,7 +574,7 @@ impl<'a> Lanes<'a> {
     /// to a vector: an add, a comparison and a fused multiply-add round alike in either form.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn run_avx2(&mut self, cycles: u64) -> [bool; LANES] {
+    fn run_avx2<const CHECK: bool>(&mut self, cycles: u64) -> [bool; LANES] {
         use std::arch::x86_64::*;
         // SAFETY: every pointer is to a [f64; 4], which an unaligned 256-bit load or store covers.
         let load = |a: &[f64; LANES]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
@@ -494,10 +587,12 @@ impl<'a> Lanes<'a> {
         let (mut z, mut worn_a) = (load(&st.offset), load(&st.worn_a));
         let mut inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
         for _ in 0..cycles {
-            let y = _mm256_add_pd(origin, z);
-            let in_piece =
-                _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(y, lo), _mm256_cmp_pd::<_CMP_LT_OQ>(y, hi));
-            inside = _mm256_and_pd(inside, in_piece);
+            if CHECK {
+                let y = _mm256_add_pd(origin, z);
+                let in_piece =
+                    _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(y, lo), _mm256_cmp_pd::<_CMP_LT_OQ>(y, hi));
+                inside = _mm256_and_pd(inside, in_piece);
+            }
             worn_a = _mm256_add_pd(worn_a, eval(&wear_a, z));
             z = eval(&next_offset, z);
         }
@@ -550,7 +645,7 @@ mod tests {
             let (mut fast, mut baseline) = (map.start(), map.start());
             for _ in 0..20 {
                 map.advance(&mut fast, 997);
-                map.advance_portable(&mut baseline, 997);
+                map.advance_portable::<true>(&mut baseline, 997);
             }
             assert_eq!(fast, baseline);
         }
@@ -559,7 +654,8 @@ mod tests {
         let pieces = std::array::from_fn(|i| &maps[i].pieces[..]);
         let (mut fast, mut baseline) = (Lanes::of(pieces, &states), Lanes::of(pieces, &states));
         for cycles in [1, 63, 64, 200, 5] {
-            let (inside_fast, inside_baseline) = (fast.run(cycles), baseline.run_portable(cycles));
+            let (inside_fast, inside_baseline) =
+                (fast.run(cycles, [true; LANES]), baseline.run_portable::<true>(cycles));
             assert_eq!(inside_fast, inside_baseline);
             assert_eq!(
                 (fast.state.offset, fast.state.worn_a),
@@ -593,5 +689,70 @@ mod tests {
                 |s: &MapState| (s.cycle, s.origin, s.offset, s.origin_heights, s.worn_a, s.since_origin);
             assert_eq!(states.map(|s| iterated(&s)), alone.map(|s| iterated(&s)));
         }
+    }
+
+    /// Rigs that cross pieces (both terminal states, lift-off, offsets, Xs up to 0.3) and
+    /// ones that do not.
+    fn rigs_over_the_regimes() -> Vec<DimensionlessMap> {
+        let mut maps = Vec::new();
+        for mu_b in [0.15, 0.40, 0.50, 0.52, 0.80, 0.95] {
+            for dmu in [-0.05, 0.0, 0.01, 0.10] {
+                for wear_rate in [1e-9, 1e-6, 1e-5, 1e-4, 6e-3] {
+                    for (kn_b, offset_mm) in [(100.0, 0.0), (150.0, 0.002)] {
+                        let mut s = Scenario::table1();
+                        (s.b.friction, s.a.friction) = (mu_b, mu_b - dmu);
+                        s.rig.wear_rate_mm3_per_n_mm = wear_rate;
+                        (s.b.normal_stiffness_n_per_mm, s.a.height_offset_mm) = (Some(kn_b), offset_mm);
+                        maps.push(DimensionlessMap::new(&s.params()));
+                    }
+                }
+            }
+        }
+        maps
+    }
+
+    /// Skipping the checks of cycles sure to stay in their piece changes no bit: every call
+    /// stops at the same cycle, with the same state, as checking every cycle; over calls of
+    /// many lengths, and with the lanes' unchecked loops as well.
+    #[test]
+    fn skipping_the_checks_of_sure_cycles_changes_no_bit() {
+        let sure_from = |map: &DimensionlessMap, s: &MapState| {
+            let piece = &map.pieces[s.piece];
+            piece.cycles_surely_inside(&piece.about(s.origin).next_offset, s.origin, s.offset)
+        };
+        let maps = rigs_over_the_regimes();
+        let (mut cycles, mut sure_at_calls, mut piece_changes) = (0, 0, 0);
+        for map in &maps {
+            let (mut skipping, mut checking) = (map.start(), map.start());
+            let mut length = 1u64;
+            while skipping.cycle < 300_000 {
+                length = (length * 7919 + 13) % 40_000 + 1;
+                sure_at_calls += sure_from(map, &skipping).min(length);
+                let ran = map.advance(&mut skipping, length);
+                assert_eq!(ran, map.advance_portable::<false>(&mut checking, length));
+                assert_eq!(skipping, checking);
+                cycles += ran;
+                piece_changes += u64::from(ran < length);
+            }
+        }
+        // Both paths were taken: many cycles were sure, and runs crossed pieces.
+        assert!(sure_at_calls > cycles / 4, "{sure_at_calls} of {cycles} cycles sure");
+        assert!(piece_changes > 100, "{piece_changes} piece changes");
+
+        let mut groups_sure = [0, 0];
+        for group in maps.chunks_exact(LANES) {
+            let states: [MapState; LANES] = std::array::from_fn(|i| group[i].start());
+            let pieces = std::array::from_fn(|i| &group[i].pieces[..]);
+            let (mut skipping, mut checking) = (Lanes::of(pieces, &states), Lanes::of(pieces, &states));
+            groups_sure[usize::from((0..LANES).all(|i| sure_from(&group[i], &states[i]) >= 1000))] += 1;
+            for cycles in [1000, 24, 5000, 3] {
+                // Lanes run on unconditionally past their pieces (and may reach NaN): compare bits.
+                let bits = |l: &Lanes| (l.state.offset.map(f64::to_bits), l.state.worn_a.map(f64::to_bits));
+                let inside = skipping.run(cycles, [true; LANES]);
+                assert_eq!(inside, checking.run_portable::<true>(cycles));
+                assert_eq!(bits(&skipping), bits(&checking));
+            }
+        }
+        assert!(groups_sure[0] > 0 && groups_sure[1] > 0, "lane groups unsure and sure: {groups_sure:?}");
     }
 }
