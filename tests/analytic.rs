@@ -7,9 +7,11 @@ use approx::assert_relative_eq;
 use common::{table1, with_wear_potential};
 use janus::analytic::dimensional::{self, load_split_n};
 use janus::analytic::dimensionless::DimensionlessMap;
+use janus::analytic::macro_steps::{MacroStepper, TOLERANCE_HEIGHT_DIFFERENCE};
 use janus::analytic::{constrained, terminal};
 use janus::outcome::{ModelId, Regime};
 use janus::scenario::{Params, Scenario, Side};
+use janus::trajectory::SampleSchedule;
 use proptest::prelude::*;
 
 /// A rig with arbitrary per-block parameters; Xs near `xs` so runs settle in ~1e4 cycles.
@@ -288,4 +290,30 @@ fn the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle() {
         "y = {:e}, off the double-double iteration by {error:e}",
         state.height_difference()
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The map in macro steps (`exact: false`) stays within its |dH| tolerance of the map run
+    /// cycle by cycle, on arbitrary rigs over a million cycles, compared at the map model's
+    /// sample cycles.
+    #[test]
+    fn macro_steps_follow_the_exact_map_on_arbitrary_rigs(s in arbitrary_scenario(5e-4)) {
+        let map = DimensionlessMap::new(&s.params());
+        let cycles = 1_000_000;
+        let mut stepper = MacroStepper::new(cycles);
+        let (mut exact, mut stepped) = (map.start(), map.start());
+        let schedule = SampleSchedule::default();
+        while exact.cycle < cycles {
+            let target = schedule.next_after(exact.cycle).min(cycles);
+            map.run_to(&mut exact, target);
+            while stepped.cycle < target {
+                let left = target - stepped.cycle;
+                stepper.advance(&map, &mut stepped, left);
+            }
+            let error = (stepped.height_difference() - exact.height_difference()).abs();
+            prop_assert!(error <= TOLERANCE_HEIGHT_DIFFERENCE, "cycle {target}: |dH| error {error:e}");
+        }
+    }
 }

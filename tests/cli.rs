@@ -320,3 +320,38 @@ fn view_and_rrd_are_exclusive() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("cannot be used with"), "{}", text(&out.stderr));
 }
+
+/// `exact: false` in a scenario file: the map's report carries its macro steps, and its terminal
+/// state, time constant and runaway cycle are the exact run's (Fig. 4's billion-cycle rig).
+#[test]
+fn exact_false_takes_macro_steps_and_reports_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let exact_ron = std::fs::read_to_string("scenarios/fig4_low_wear.ron").unwrap();
+    let stepped_ron = exact_ron.replace("cycles: 1000000000,", "cycles: 1000000000,\n    exact: false,");
+    assert_ne!(stepped_ron, exact_ron);
+    let stepped = scenario_file(dir.path(), "stepped.ron", &stepped_ron);
+    let model_of = |file: &str, report: &str| {
+        let report = dir.path().join(report);
+        let out =
+            janus(&["validate", file, "--models", "map,closed-form", "--report", report.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        (json["scenarios"][0]["models"]["map"].clone(), text(&out.stdout))
+    };
+    let (exact, _) = model_of("scenarios/fig4_low_wear.ron", "exact.json");
+    let (macro_map, table) = model_of(&stepped, "stepped.json");
+    assert!(exact.get("macro_steps").is_none());
+    for key in ["regime", "time_constant_cycles", "runaway_cycles", "cycles"] {
+        assert_eq!(macro_map[key], exact[key], "{key}");
+    }
+    let height_error = (macro_map["final_height_difference"].as_f64().unwrap()
+        - exact["final_height_difference"].as_f64().unwrap())
+    .abs();
+    assert!(height_error <= 1e-6, "{height_error:e}");
+    let steps = &macro_map["macro_steps"];
+    let work = steps["macro_steps"].as_u64().unwrap() + steps["exact_cycles"].as_u64().unwrap();
+    assert!(work * 1000 <= 1_000_000_000, "{work} steps");
+    assert!(table.contains(&format!("{work} steps for 1000000000 cycles")), "{table}");
+    assert!(table.contains("map.macro_step_error"), "{table}");
+}

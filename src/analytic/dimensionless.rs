@@ -84,7 +84,7 @@ impl Quadratic {
     }
 
     /// d/dx at x.
-    fn slope(&self, x: f64) -> f64 {
+    pub fn slope(&self, x: f64) -> f64 {
         self.c1 + 2.0 * self.c2 * x
     }
 
@@ -95,13 +95,13 @@ impl Quadratic {
 
 /// A stretch of y on which no clamp changes state.
 #[derive(Debug, Clone, Copy)]
-struct Piece {
-    y_lo: f64,
-    y_hi: f64,
+pub(super) struct Piece {
+    pub(super) y_lo: f64,
+    pub(super) y_hi: f64,
     /// Change of y in one cycle, dH_a - dH_b.
-    increment: Quadratic,
+    pub(super) increment: Quadratic,
     /// dH_a in one cycle (dH_b is dH_a less the change of y).
-    wear_a: Quadratic,
+    pub(super) wear_a: Quadratic,
 }
 
 impl Piece {
@@ -220,6 +220,17 @@ impl MapState {
         [self.origin_heights[0] + self.worn_a, self.origin_heights[1] + (self.worn_a - self.offset)]
     }
 
+    /// Moves the state `cycles` on, y by `change` and H_a by `wear_a` (H_b by `wear_a - change`),
+    /// on its piece: a step taken other than cycle by cycle ([`super::macro_steps`]). The new y
+    /// is the new origin.
+    pub(super) fn jump(&mut self, cycles: u64, change: f64, wear_a: f64) {
+        self.move_origin();
+        self.cycle += cycles;
+        self.origin_heights[0] += wear_a;
+        self.origin_heights[1] += wear_a - change;
+        self.origin += change;
+    }
+
     /// Ends a period: y and the heights are rounded into the new origin.
     fn move_origin(&mut self) {
         (self.origin, self.origin_heights) = (self.height_difference(), self.heights());
@@ -272,6 +283,11 @@ impl DimensionlessMap {
             })
             .collect();
         DimensionlessMap { pieces, load_at_zero, load_slope }
+    }
+
+    /// The piece `state` is on.
+    pub(super) fn piece_of(&self, state: &MapState) -> &Piece {
+        &self.pieces[state.piece]
     }
 
     /// Unworn blocks at cycle 0.

@@ -4,8 +4,9 @@
 
 use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
+use crate::analytic::macro_steps::{self, MacroStepper};
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
-use crate::outcome::{ModelFailure, ModelId};
+use crate::outcome::{Check, ModelFailure, ModelId, ToleranceSpec};
 use crate::scenario::{Params, Scenario};
 use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
 
@@ -31,6 +32,7 @@ impl Model for IteratedMap {
             schedule: SampleSchedule::default(),
             last_cycle: scenario.cycles,
             sampled: Vec::new(),
+            macro_steps: (!scenario.exact).then(|| MacroStepper::new(scenario.cycles)),
         })))
     }
 }
@@ -44,6 +46,8 @@ struct MapRun {
     /// The state at every sample so far, to replay a stretch from (a sample's y and heights are
     /// rounded, the state is not).
     sampled: Vec<MapState>,
+    /// With `exact: false`: how the run steps between samples.
+    macro_steps: Option<MacroStepper>,
 }
 
 impl Stepper for MapRun {
@@ -59,7 +63,10 @@ impl Stepper for MapRun {
             }
             let cycles = self.schedule.next_after(self.state.cycle).min(self.last_cycle) - self.state.cycle;
             // Returns early at a clamp change, which is then sampled.
-            self.map.advance(&mut self.state, cycles);
+            match &mut self.macro_steps {
+                Some(stepper) => stepper.advance(&self.map, &mut self.state, cycles),
+                None => self.map.advance(&mut self.state, cycles),
+            };
         }
         self.sampled.push(self.state);
         Ok(Some(sample_of(&self.params, &self.state)))
@@ -72,7 +79,21 @@ impl Stepper for MapRun {
             self.resolve_crossing(trajectory, |_, y| (y - start).abs() >= threshold);
         }
         self.resolve_crossing(trajectory, |map, y| trajectory::has_run_away(map.load_fraction_a(y)));
-        Ok(Finished::default())
+        let Some(stepper) = &self.macro_steps else {
+            return Ok(Finished::default());
+        };
+        // The macro steps' summed error estimates against the tolerance they aim at.
+        let estimate = Check::number(
+            format!("{}.macro_step_error", ModelId::Map),
+            0.0,
+            stepper.statistics.estimated_error,
+            ToleranceSpec::Absolute(macro_steps::TOLERANCE_HEIGHT_DIFFERENCE),
+        );
+        Ok(Finished {
+            macro_steps: Some(stepper.statistics),
+            self_checks: vec![estimate],
+            ..Finished::default()
+        })
     }
 
     fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {

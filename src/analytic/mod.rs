@@ -5,6 +5,7 @@
 //!   parameters, arranged for speed (a piecewise quadratic in the height difference).
 //! - [`terminal`]: which terminal state a run reaches and where (Sect. 2.3, Eqs. 13–19 rederived).
 //! - [`constrained`]: the one-block-wears case, Eqs. 20–24.
+//! - [`macro_steps`]: the map in error-controlled steps of many cycles (`exact: false`).
 //! - [`map_model`] and [`closed_form`]: the two as models the comparator runs.
 
 pub mod closed_form;
@@ -12,5 +13,6 @@ pub mod constrained;
 pub mod dimensional;
 pub mod dimensionless;
 pub mod lanes;
+pub mod macro_steps;
 pub mod map_model;
 pub mod terminal;

@@ -9,7 +9,9 @@ mod stop;
 pub use stop::StopFlag;
 
 use crate::observe::{Observe, RigFrame};
-use crate::outcome::{Check, ModelFailure, ModelId, Outcome, RunStatistics, Termination};
+use crate::outcome::{
+    Check, MacroStepStatistics, ModelFailure, ModelId, Outcome, RunStatistics, Termination,
+};
 use crate::scenario::Scenario;
 use crate::trajectory::{self, ModelRun, Sample, Trajectory};
 use std::time::Instant;
@@ -51,6 +53,7 @@ pub trait Stepper {
 #[derive(Debug, Clone, Default)]
 pub struct Finished {
     pub statistics: Option<RunStatistics>,
+    pub macro_steps: Option<MacroStepStatistics>,
     pub self_checks: Vec<Check>,
 }
 
@@ -107,6 +110,7 @@ pub fn execute(
             let finished = stepper.finish(&mut trajectory)?;
             let mut outcome = trajectory::outcome(&trajectory);
             outcome.statistics = finished.statistics;
+            outcome.macro_steps = finished.macro_steps;
             outcome.termination = termination;
             let final_height_difference = outcome.final_height_difference.unwrap_or(0.0);
             outcome

@@ -112,6 +112,9 @@ pub struct Outcome {
     /// What a simulated run cost and how far cycle jumping may have taken it off course.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub statistics: Option<RunStatistics>,
+    /// For the map with `exact: false`: its steps and their estimated error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub macro_steps: Option<MacroStepStatistics>,
     #[serde(default, skip_serializing_if = "Termination::is_completed")]
     pub termination: Termination,
 }
@@ -130,6 +133,7 @@ impl Outcome {
             growth_rate_per_cycle: None,
             more_cycles_needed: None,
             statistics: None,
+            macro_steps: None,
             termination: Termination::Completed,
         }
     }
@@ -141,6 +145,24 @@ impl Outcome {
         }
         self.growth_rate_per_cycle = growth_rate_per_cycle;
         self.stability = growth_rate_per_cycle.map(Stability::of_growth_rate);
+    }
+}
+
+/// What the map's macro steps (`exact: false`) cost and how far they may have taken the run off
+/// the exact map.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MacroStepStatistics {
+    pub macro_steps: u64,
+    /// Cycles run exactly, one by one, where no macro step fitted.
+    pub exact_cycles: u64,
+    /// Sum of the accepted steps' error estimates, in dH.
+    pub estimated_error: f64,
+}
+
+impl MacroStepStatistics {
+    /// Macro steps plus exact cycles: the work, in steps, against the run's cycles.
+    pub fn steps(&self) -> u64 {
+        self.macro_steps + self.exact_cycles
     }
 }
 

@@ -215,6 +215,7 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
                 ));
                 checks
             },
+            macro_steps: None,
         })
     }
 

@@ -57,6 +57,18 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         if let Some(more) = o.more_cycles_needed {
             writeln!(out, "  {:<12} not settled: about {more} more cycles needed", "")?;
         }
+        if let Some(m) = &o.macro_steps {
+            writeln!(
+                out,
+                "  {:<12} {} steps for {} cycles ({} macro steps, {} exact cycles), estimated error {:.1e} in dH",
+                "",
+                m.steps(),
+                o.cycles.unwrap_or(0),
+                m.macro_steps,
+                m.exact_cycles,
+                m.estimated_error,
+            )?;
+        }
         if let Some(st) = &o.statistics {
             writeln!(
                 out,

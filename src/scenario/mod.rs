@@ -31,12 +31,24 @@ pub struct Scenario {
     pub b: Block,
     /// Number of slider strokes to simulate (one stroke = one cycle).
     pub cycles: u64,
+    /// `false`: the map takes error-controlled steps of many cycles, within 1e-6 in dH of
+    /// running every cycle (`analytic::macro_steps`). Every cycle by default.
+    #[serde(default = "every_cycle", skip_serializing_if = "is_every_cycle")]
+    pub exact: bool,
     /// Overrides of the comparator's default tolerances.
     #[serde(default)]
     pub tolerances: Tolerances,
     /// Overrides of the rapier rig's defaults (`rapier_model::RapierSettings`).
     #[serde(default)]
     pub rapier: RapierOverrides,
+}
+
+fn every_cycle() -> bool {
+    true
+}
+
+fn is_every_cycle(exact: &bool) -> bool {
+    *exact
 }
 
 /// The shared rig (paper Fig. 1, Table 1). Units: N, mm.

@@ -49,6 +49,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         a: block(mu_a),
         b: block(mu_b),
         cycles,
+        exact: true,
         tolerances: Tolerances::default(),
         rapier: Default::default(),
     }
