@@ -167,11 +167,13 @@ struct LocalCycle {
 }
 
 impl LocalCycle {
-    /// One cycle: block a's wear added, the offset moved.
+    /// One cycle: the offset moved, block a's wear added. The offset's chain goes first, so that
+    /// its fused multiply-adds come first in program order (measured about 5 % faster, same bits).
     #[inline(always)]
     fn run(&self, offset: &mut f64, worn_a: &mut f64) {
-        *worn_a += self.wear_a.eval(*offset);
-        *offset = self.next_offset.eval(*offset);
+        let z = *offset;
+        *offset = self.next_offset.eval(z);
+        *worn_a += self.wear_a.eval(z);
     }
 }
 
@@ -341,7 +343,7 @@ impl DimensionlessMap {
             let mut ran = 0;
             // Cycles sure to stay in the piece run without its check (the same operations).
             if SKIP_SURE_CHECKS {
-                loop {
+                while ran + FEWEST_UNCHECKED_CYCLES <= run {
                     let sure = piece.cycles_surely_inside(&local.next_offset, origin, z).min(run - ran);
                     if sure < FEWEST_UNCHECKED_CYCLES {
                         break;
