@@ -196,12 +196,17 @@ impl Recorder {
     }
 
     /// The rig frames of `model` under `rig/<model>/`; each rig model after the first is drawn
-    /// 150 mm further along z, so that both precisions' rigs stand side by side.
+    /// 100 mm further along z, so that both precisions' rigs stand side by side.
+    ///
+    /// Along x, each block is drawn from its lateral spring's anchor and the slider from where
+    /// its stroke began. The rig re-anchors the springs every stroke and the slider moves on by a
+    /// stroke each time, so their absolute x drift apart by metres over a run. Drawn there, the
+    /// viewer would frame the whole drift and show the rig as a speck.
     fn send_rig(&mut self, model: ModelId) -> rerun::RecordingStreamResult<()> {
         if self.frames.is_empty() {
             return Ok(());
         }
-        let z_offset_mm = 150.0 * self.rigs_drawn as f64;
+        let z_offset_mm = 100.0 * self.rigs_drawn as f64;
         self.rigs_drawn += 1;
         let root = format!("{}/{model}", schema::RIG);
         let rows = self.frames.len();
@@ -218,19 +223,41 @@ impl Recorder {
                 ),
             ]
         };
-        let f32s = |v: [f64; 3]| [v[0] as f32, v[1] as f32, (v[2] + z_offset_mm) as f32];
+        let mm = |v: [f64; 3]| [v[0] as f32, v[1] as f32, (v[2] + z_offset_mm) as f32];
+        // A watched stroke's frames are consecutive and share its cycle.
+        let stroke_starts: Vec<f64> = self
+            .frames
+            .iter()
+            .scan(None, |start: &mut Option<(u64, f64)>, (cycle, f)| {
+                if start.is_none_or(|(c, _)| c != *cycle) {
+                    *start = Some((*cycle, f.slider_x_mm));
+                }
+                *start
+            })
+            .map(|(_, x)| x)
+            .collect();
         let (mut centers, mut halves, mut strips) = (Vec::new(), Vec::new(), Vec::new());
+        let mut platens = Vec::new();
         for (_, f) in &self.frames {
             for b in &f.blocks {
                 let [x, y, z] = b.top_mm;
-                centers.push(f32s([x, y - 0.5 * b.height_mm, z]));
-                halves.push(f32s([b.half_side_mm, 0.5 * b.height_mm, b.half_side_mm]));
+                let x = x - b.anchor_x_mm;
+                centers.push(mm([x, y - 0.5 * b.height_mm, z]));
+                halves.push([b.half_side_mm, 0.5 * b.height_mm, b.half_side_mm].map(|v| v as f32));
                 // Normal spring: block top to platen; lateral spring: anchor to block side.
-                strips.push(vec![f32s([x, y, z]), f32s([x, f.platen_y_mm, z])]);
+                strips.push(vec![mm([x, y, z]), mm([x, f.platen_y_mm, z])]);
                 let mid = y - 0.5 * b.height_mm;
-                strips.push(vec![f32s([b.anchor_x_mm - 40.0, mid, z]), f32s([x - b.half_side_mm, mid, z])]);
+                strips.push(vec![mm([-40.0, mid, z]), mm([x - b.half_side_mm, mid, z])]);
             }
+            let over_blocks = 0.5 * f.blocks.iter().map(|b| b.top_mm[0] - b.anchor_x_mm).sum::<f64>();
+            platens.push(mm([over_blocks, f.platen_y_mm + 2.0, 0.0]));
         }
+        let sliders: Vec<[f32; 3]> = self
+            .frames
+            .iter()
+            .zip(&stroke_starts)
+            .map(|((_, f), start)| mm([f.slider_x_mm - start, -2.5, 0.0]))
+            .collect();
         let (a, b) = (color(RGB_A), color(RGB_B));
         let colors: Vec<Color> = (0..rows).flat_map(|_| [a, b]).collect();
         let strip_colors: Vec<Color> = (0..rows).flat_map(|_| [a, a, b, b]).collect();
@@ -247,8 +274,7 @@ impl Recorder {
             LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
         )?;
         // The platen and a stretch of the slider: one grey box each.
-        let grey_boxes = |name: &str, half_size: [f32; 3], center: &dyn Fn(&RigFrame) -> [f64; 3]| {
-            let centers: Vec<[f32; 3]> = self.frames.iter().map(|(_, f)| f32s(center(f))).collect();
+        let grey_boxes = |name: &str, half_size: [f32; 3], centers: Vec<[f32; 3]>| {
             self.stream.send_columns(
                 format!("{root}/{name}"),
                 index(),
@@ -257,12 +283,8 @@ impl Recorder {
                     .columns_of_unit_batches()?,
             )
         };
-        // The platen only moves vertically and has no x of its own that matters: draw it over the
-        // blocks, which the re-anchored lateral springs let drift along x from stroke to stroke.
-        grey_boxes("platen", [20.0, 2.0, 30.0], &|f| {
-            [0.5 * (f.blocks[0].top_mm[0] + f.blocks[1].top_mm[0]), f.platen_y_mm + 2.0, 0.0]
-        })?;
-        grey_boxes("slider", [150.0, 2.5, 40.0], &|f| [f.slider_x_mm, -2.5, 0.0])
+        grey_boxes("platen", [20.0, 2.0, 30.0], platens)?;
+        grey_boxes("slider", [60.0, 2.5, 40.0], sliders)
     }
 }
 
