@@ -120,6 +120,11 @@ fn step_factor(error: f64, budget: f64) -> f64 {
     }
 }
 
+/// p, p' and p'' at x.
+fn derivatives(p: &Quadratic, x: f64) -> [f64; 3] {
+    [p.eval(x), p.slope(x), 2.0 * p.c2]
+}
+
 /// g and h of the module docs on one piece.
 struct ModifiedField {
     increment: Quadratic,
@@ -133,8 +138,8 @@ impl ModifiedField {
 
     /// (dy/dn, dH_a/dn) at y.
     fn rate(&self, y: f64) -> [f64; 2] {
-        let (q, dq, ddq) = (self.increment.eval(y), self.increment.slope(y), 2.0 * self.increment.c2);
-        let (w, dw, ddw) = (self.wear_a.eval(y), self.wear_a.slope(y), 2.0 * self.wear_a.c2);
+        let [q, dq, ddq] = derivatives(&self.increment, y);
+        let [w, dw, ddw] = derivatives(&self.wear_a, y);
         let g = q - 0.5 * q * dq + q * dq * dq / 3.0 + q * q * ddq / 12.0;
         let h = w - 0.5 * dw * q + dw * dq * q / 3.0 + ddw * q * q / 12.0;
         [g, h]
@@ -144,7 +149,7 @@ impl ModifiedField {
     /// q''' = 0 on a quadratic), each with coefficient 1: the error per cycle of following g
     /// instead of the map.
     fn left_out_per_cycle(&self, y: f64) -> f64 {
-        let (q, dq, ddq) = (self.increment.eval(y), self.increment.slope(y), 2.0 * self.increment.c2);
+        let [q, dq, ddq] = derivatives(&self.increment, y);
         q.abs() * (dq.powi(3).abs() + (q * dq * ddq).abs())
     }
 
