@@ -92,11 +92,7 @@ fn map_against_bare(c: &mut Criterion) {
     let p = steady.params();
     let map = DimensionlessMap::new(&p);
     let (increment, wear_a) = map.cycle_at(0.0);
-    let wear_b = Quadratic {
-        c0: wear_a.c0 - increment.c0,
-        c1: wear_a.c1 - increment.c1,
-        c2: wear_a.c2 - increment.c2,
-    };
+    let wear_b = wear_a.minus(increment);
     assert_eq!(
         janus_map(&p, CYCLES).map(f64::to_bits),
         with_fma(|| bare_loop(increment, wear_a, CYCLES)).map(f64::to_bits),

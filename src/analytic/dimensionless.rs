@@ -88,7 +88,8 @@ impl Quadratic {
         self.c1 + 2.0 * self.c2 * x
     }
 
-    fn minus(self, o: Quadratic) -> Quadratic {
+    /// self - o.
+    pub fn minus(self, o: Quadratic) -> Quadratic {
         Quadratic { c0: self.c0 - o.c0, c1: self.c1 - o.c1, c2: self.c2 - o.c2 }
     }
 }

@@ -239,9 +239,11 @@ impl Recorder {
         let (mut centers, mut halves, mut strips) = (Vec::new(), Vec::new(), Vec::new());
         let mut platens = Vec::new();
         for (_, f) in &self.frames {
+            let mut blocks_x_sum = 0.0;
             for b in &f.blocks {
                 let [x, y, z] = b.top_mm;
                 let x = x - b.anchor_x_mm;
+                blocks_x_sum += x;
                 centers.push(mm([x, y - 0.5 * b.height_mm, z]));
                 halves.push([b.half_side_mm, 0.5 * b.height_mm, b.half_side_mm].map(|v| v as f32));
                 // Normal spring: block top to platen; lateral spring: anchor to block side.
@@ -249,8 +251,7 @@ impl Recorder {
                 let mid = y - 0.5 * b.height_mm;
                 strips.push(vec![mm([-40.0, mid, z]), mm([x - b.half_side_mm, mid, z])]);
             }
-            let over_blocks = 0.5 * f.blocks.iter().map(|b| b.top_mm[0] - b.anchor_x_mm).sum::<f64>();
-            platens.push(mm([over_blocks, f.platen_y_mm + 2.0, 0.0]));
+            platens.push(mm([0.5 * blocks_x_sum, f.platen_y_mm + 2.0, 0.0]));
         }
         let sliders: Vec<[f32; 3]> = self
             .frames
