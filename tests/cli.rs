@@ -42,7 +42,7 @@ fn a_run_that_has_not_settled_fails_the_gate() {
     let stdout = text(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
     assert!(stdout.contains("undecided"), "{stdout}");
-    assert!(stdout.contains("DISAGREE"), "{stdout}");
+    assert!(stdout.contains("UNSETTLED") && stdout.contains("would need"), "{stdout}");
 }
 
 #[test]

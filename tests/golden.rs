@@ -65,6 +65,7 @@ fn result() -> ScenarioResult {
         ],
         failure: None,
         verdict: Verdict::Agree,
+        unsettled: None,
         notes: vec!["a note".into()],
     }
 }

@@ -194,3 +194,29 @@ fn a_recorded_sweep_holds_every_members_trajectory_ending_at_its_reported_value(
     }
     assert_eq!(members, 12);
 }
+
+#[test]
+fn members_whose_map_has_not_settled_are_unsettled_apart_from_disagreements_and_fail_the_gate() {
+    // On the criterion (mu_b = 1/2) the approach is algebraic and 1e5 cycles settle nothing.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("near.ron");
+    let text_of_small = std::fs::read_to_string("tests/fixtures/small_sweep.ron").unwrap();
+    let near = text_of_small
+        .replace("Range(from: 0.30, to: 0.75, steps: 4)", "List([0.30, 0.50])")
+        .replace("List([0.02, 0.05, 0.10])", "List([0.01])")
+        .replace("wear_rate: 1.0e-4", "wear_rate: 1.0e-5");
+    std::fs::write(&file, near).unwrap();
+    let csv = dir.path().join("near.csv");
+    let out = janus(&["sweep", file.to_str().unwrap(), "--csv", csv.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "an unsettled member fails the gate: {}", text(&out.stdout));
+    assert!(text(&out.stdout).contains("verdict:        agree 1, unsettled 1"), "{}", text(&out.stdout));
+    let csv = text(&read(&csv));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.last(), Some(&"cycles_needed"));
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let verdict = header.iter().position(|c| *c == "verdict").unwrap();
+    assert_eq!((rows[0][verdict], rows[1][verdict]), ("agree", "unsettled"));
+    assert_eq!(rows[0].last(), Some(&""), "a settled member needs no more cycles");
+    let needed: u64 = rows[1].last().unwrap().parse().expect("an estimate for the unsettled member");
+    assert!(needed > 100_000, "it needs more than it ran: {needed}");
+}

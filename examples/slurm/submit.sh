@@ -7,9 +7,13 @@
 #
 # The janus binary is $JANUS if set, else `janus` on PATH, else target/debug/janus of this
 # checkout (build it first: `cargo build`). OUTDIR must be on a file system every node sees.
-# A shard that disagrees exits 1 and a shard cut short leaves members out: the merge job runs
-# after every shard ends however it ended (afterany) and refuses an incomplete set (exit 2,
-# see OUTDIR/merge.log); re-run the missing shards by hand with --shard K/N.
+# A shard that disagrees exits 1. A shard cut short (its time limit, pre-emption: Slurm sends
+# SIGTERM) writes the members it finished, and its journal (shard-K.json.journal) holds them even
+# after a SIGKILL. The merge job runs after every shard ends however it ended (afterany) and
+# refuses an incomplete set, naming the missing members (exit 2, see OUTDIR/merge.log). Running
+# this same command again resumes: each shard with a report or journal in OUTDIR runs only the
+# members it has not finished (`janus sweep --resume`); a finished shard rewrites its report as
+# it was. Extra sbatch options go in the environment, e.g. SBATCH_TIMELIMIT=02:00:00.
 set -euo pipefail
 
 if [ $# -ne 3 ]; then
@@ -36,10 +40,19 @@ fi
 mkdir -p "$outdir"
 outdir=$(realpath "$outdir")
 
-# One shard per array task; each runs its members on the cores Slurm gives it.
+# One shard per array task; each runs its members on the cores Slurm gives it, resuming what an
+# earlier submission of the same sweep left in OUTDIR.
+cat >"$outdir/shard.sh" <<EOF
+#!/usr/bin/env bash
+report="$outdir/shard-\$SLURM_ARRAY_TASK_ID.json"
+output=(--report "\$report")
+if [ -e "\$report" ] || [ -e "\$report.journal" ]; then
+    output=(--resume "\$report")
+fi
+exec "$janus" sweep "$sweep" --shard "\$SLURM_ARRAY_TASK_ID/$shards" --jobs "\${SLURM_CPUS_ON_NODE:-1}" "\${output[@]}"
+EOF
 array=$(sbatch --parsable --job-name=janus-sweep --array="1-$shards" \
-    --output="$outdir/shard-%a.log" \
-    --wrap="\"$janus\" sweep \"$sweep\" --shard \"\$SLURM_ARRAY_TASK_ID/$shards\" --jobs \"\${SLURM_CPUS_ON_NODE:-1}\" --report \"$outdir/shard-\$SLURM_ARRAY_TASK_ID.json\"")
+    --output="$outdir/shard-%a.log" --open-mode=append "$outdir/shard.sh")
 array=${array%%;*}
 
 shard_reports=""

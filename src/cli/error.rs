@@ -1,6 +1,7 @@
 use super::exit;
 use crate::record::ReplayError;
 use crate::scenario::ScenarioError;
+use crate::study::journal::ResumeError;
 use crate::study::merge::MergeError;
 use crate::study::SweepError;
 
@@ -17,6 +18,8 @@ pub enum CliError {
     Sweep(#[from] SweepError),
     #[error("{0}\nnothing was written.")]
     Merge(#[from] MergeError),
+    #[error("{0}\nnothing was run.")]
+    Resume(#[from] ResumeError),
     #[error("{0}")]
     Usage(String),
 }

@@ -12,5 +12,6 @@ pub const SIMULATION_FAILED: u8 = 3;
 /// The models ran but a report or recording could not be written (the table was printed; no
 /// partial file was left).
 pub const WRITE_FAILED: u8 = 4;
-/// Stopped by Ctrl-C (128 + SIGINT, as shells report it); reports and recordings are complete.
+/// Stopped by Ctrl-C, SIGTERM or SIGHUP (128 + SIGINT, as shells report Ctrl-C): runs stop at
+/// their next sample; reports and recordings are complete, a sweep's journal is kept for `--resume`.
 pub const INTERRUPTED: u8 = 130;

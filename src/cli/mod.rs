@@ -35,7 +35,7 @@ pub enum Command {
     ///
     /// Exit status: 0 all scenarios agree, 1 some disagree, 2 bad input or usage (nothing run or
     /// written), 3 a simulation failed, 4 a report or recording could not be written, 130 stopped
-    /// by Ctrl-C (recordings and the report are still written whole).
+    /// by Ctrl-C, SIGTERM or SIGHUP (recordings and the report are still written whole).
     Validate {
         /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
         scenarios: Vec<PathBuf>,
@@ -68,9 +68,15 @@ pub enum Command {
         /// Run only the members with index = K-1 (mod N); merge the shard reports with `janus merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<Shard>,
-        /// Write the members' results as JSON (one member per line; replaced atomically).
+        /// Write the members' results as JSON (one member per line; replaced atomically). Members
+        /// are journalled to FILE.json.journal as they finish, so a run cut short loses only the
+        /// members in flight.
         #[arg(long, value_name = "FILE.json")]
         report: Option<PathBuf>,
+        /// Resume the cut-off run whose report (and journal) is FILE.json: run only the members it
+        /// did not finish and write the report the uninterrupted run would have written.
+        #[arg(long, value_name = "FILE.json", conflicts_with = "report")]
+        resume: Option<PathBuf>,
         /// Write one CSV row per member (replaced atomically).
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
@@ -132,18 +138,23 @@ pub fn main() -> ExitCode {
         Command::Validate { scenarios, models, report, rrd, view } => {
             validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref(), view)
         }
-        Command::Sweep { sweep: file, models, jobs, shard, report, csv, rrd } => sweep::run_sweep(
+        Command::Sweep { sweep: file, models, jobs, shard, report, resume, csv, rrd } => sweep::run_sweep(
             &file,
             &models,
             jobs,
             shard.unwrap_or(Shard::WHOLE),
-            sweep::Outputs { report: report.as_deref(), csv: csv.as_deref() },
+            sweep::Outputs {
+                report: resume.as_deref().or(report.as_deref()),
+                csv: csv.as_deref(),
+                resume: resume.is_some(),
+            },
             rrd.as_deref(),
-            &stop_on_ctrl_c(),
+            &stop_on_signal(),
         ),
-        Command::Merge { reports, report, csv } => {
-            sweep::run_merge(&reports, sweep::Outputs { report: Some(&report), csv: csv.as_deref() })
-        }
+        Command::Merge { reports, report, csv } => sweep::run_merge(
+            &reports,
+            sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
+        ),
         Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
         Command::Sensitivity { scenarios, report } => validate::sensitivity(&scenarios, report.as_deref()),
         Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
@@ -189,8 +200,12 @@ fn conclude(
         results.iter().filter(|r| r.verdict == verdict).map(|r| r.scenario.scenario.name.as_str()).collect()
     };
     let n = results.len();
-    let (interrupted, failed, disagreeing) =
-        (named(Verdict::Interrupted), named(Verdict::SimulationFailed), named(Verdict::Disagree));
+    let (interrupted, failed, disagreeing, unsettled) = (
+        named(Verdict::Interrupted),
+        named(Verdict::SimulationFailed),
+        named(Verdict::Disagree),
+        named(Verdict::Unsettled),
+    );
     let summary = if !write_errors.is_empty() {
         format!("{} file(s) could not be written (see the errors above)", write_errors.len())
     } else if !interrupted.is_empty() || !not_run.is_empty() {
@@ -204,8 +219,23 @@ fn conclude(
         format!("interrupted{during}; {n} scenario(s) reported{skipped}")
     } else if !failed.is_empty() {
         format!("{} of {n} scenario(s) failed to simulate: {}", failed.len(), failed.join(", "))
-    } else if !disagreeing.is_empty() {
-        format!("{} of {n} scenario(s) disagree: {}", disagreeing.len(), disagreeing.join(", "))
+    } else if !disagreeing.is_empty() || !unsettled.is_empty() {
+        let mut parts = Vec::new();
+        if !disagreeing.is_empty() {
+            parts.push(format!(
+                "{} of {n} scenario(s) disagree: {}",
+                disagreeing.len(),
+                disagreeing.join(", ")
+            ));
+        }
+        if !unsettled.is_empty() {
+            parts.push(format!(
+                "{} of {n} scenario(s) unsettled (the map had not settled): {}",
+                unsettled.len(),
+                unsettled.join(", ")
+            ));
+        }
+        parts.join("; ")
     } else {
         format!("all {n} scenario(s) agree")
     };
@@ -224,7 +254,7 @@ fn exit_status(write_failed: bool, interrupted: bool, verdicts: &[Verdict]) -> u
         exit::INTERRUPTED
     } else if any(Verdict::SimulationFailed) {
         exit::SIMULATION_FAILED
-    } else if any(Verdict::Disagree) || verdicts.is_empty() {
+    } else if any(Verdict::Disagree) || any(Verdict::Unsettled) || verdicts.is_empty() {
         exit::DISAGREE
     } else {
         exit::AGREE
@@ -245,9 +275,10 @@ fn writable_dir(path: &Path) -> Result<(), CliError> {
     }
 }
 
-/// A stop flag the first Ctrl-C sets: runs stop at their next sample, so recordings and reports
-/// are finished rather than cut off.
-fn stop_on_ctrl_c() -> StopFlag {
+/// A stop flag the first Ctrl-C, SIGTERM or SIGHUP sets (Slurm sends SIGTERM at a job's time
+/// limit and on pre-emption): runs stop at their next sample, so recordings and reports are
+/// finished rather than cut off.
+fn stop_on_signal() -> StopFlag {
     let stop = StopFlag::new();
     let handle = stop.clone();
     // Fails only if a handler is already installed (a second call in one process); the first

@@ -1,10 +1,13 @@
 use super::error::CliError;
 use super::output::Stdout;
 use super::{exit_status, models, writable_dir};
+use crate::compare::Verdict;
 use crate::execute::StopFlag;
 use crate::outcome::ModelId;
 use crate::record::SweepRecorder;
 use crate::report::write_atomically;
+use crate::study::definition::Member;
+use crate::study::journal::{self, Journal, Previous};
 use crate::study::merge::{self, ShardReport};
 use crate::study::report::{self, Header, MemberRecord};
 use crate::study::{self, run, Shard};
@@ -15,9 +18,13 @@ use std::path::{Path, PathBuf};
 pub(super) struct Outputs<'a> {
     pub report: Option<&'a Path>,
     pub csv: Option<&'a Path>,
+    /// The report is that of an earlier, cut-off run of the same sweep: keep its finished members.
+    pub resume: bool,
 }
 
-/// `janus sweep`: every member is built and validated before anything runs.
+/// `janus sweep`: every member is built and validated before anything runs. With a report, each
+/// finished member is journalled as it finishes (`study::journal`); `resume` names the report of an
+/// earlier, cut-off run of the same sweep, whose finished members are kept and not run again.
 pub(super) fn run_sweep(
     path: &Path,
     model_ids: &[ModelId],
@@ -32,22 +39,60 @@ pub(super) fn run_sweep(
     for p in outputs.report.into_iter().chain(outputs.csv).chain(rrd) {
         writable_dir(p)?;
     }
+    let model_names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
+    let definition = ron::ser::to_string(&sweep.file).expect("a sweep serialises");
+    let header = Header {
+        sweep: sweep.file.name.clone(),
+        fingerprint: report::fingerprint(&format!("{definition}\n{}", model_names.join(","))),
+        member_count: sweep.members.len(),
+        models: model_names,
+    };
+    let previous = match (outputs.report, outputs.resume) {
+        (Some(report), true) => journal::read_previous(report, &header, shard)?,
+        (Some(report), false) => {
+            journal::refuse_unfinished(report)?;
+            Previous::default()
+        }
+        (None, _) => Previous::default(),
+    };
+    let journal = outputs
+        .report
+        .map(|report| {
+            Journal::start(report, &header, shard, &previous).map_err(|e| {
+                CliError::Usage(format!(
+                    "{}: cannot write the journal: {e} (free space or fix permissions); nothing was run.",
+                    journal::path_of(report).display()
+                ))
+            })
+        })
+        .transpose()?;
     let recorder = rrd
         .map(|p| SweepRecorder::create(p, &sweep.file.name))
         .transpose()
         .map_err(|e| CliError::Usage(format!("{e}\nnothing was run.")))?;
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let taken = sweep.members.iter().filter(|m| shard.takes(m.index)).count();
-    let bar = ProgressBar::with_draw_target(Some(taken as u64), ProgressDrawTarget::stderr());
+    let taken: Vec<&Member> = sweep.members.iter().filter(|m| shard.takes(m.index)).collect();
+    let to_run: Vec<&Member> =
+        taken.iter().copied().filter(|m| !previous.lines.contains_key(&m.index)).collect();
+    let bar = ProgressBar::with_draw_target(Some(taken.len() as u64), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} members ({elapsed}, ETA {eta})")
             .expect("the template is valid")
             .progress_chars("=> "),
     );
     bar.set_prefix(sweep.file.name.clone());
-    let results = run::run(&sweep, shard, &models, jobs, stop, |member| {
+    bar.set_position((taken.len() - to_run.len()) as u64);
+    bar.reset_eta();
+    let journal_failed = std::sync::atomic::AtomicBool::new(false);
+    let results = run::run(&sweep, &to_run, &models, jobs, stop, |member| {
         if let Some(recorder) = &recorder {
             recorder.member(member.member.index, &member.member.parameters, &member.result);
+        }
+        if let Some(journal) = &journal {
+            let finished = member.result.verdict != Verdict::Interrupted;
+            if finished && journal.record(&report::member_line(member)).is_err() {
+                journal_failed.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
         }
         bar.inc(1);
     });
@@ -60,30 +105,33 @@ pub(super) fn run_sweep(
         _ => true,
     };
 
-    let model_names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
-    let definition = ron::ser::to_string(&sweep.file).expect("a sweep serialises");
-    let header = Header {
-        sweep: sweep.file.name.clone(),
-        fingerprint: report::fingerprint(&format!("{definition}\n{}", model_names.join(","))),
-        member_count: sweep.members.len(),
-        models: model_names,
-    };
-    let lines: Vec<String> = results.iter().map(report::member_line).collect();
-    let interrupted = stop.requested() || results.len() < taken;
-    let shard_report = ShardReport {
-        origin: path.display().to_string(),
-        header,
-        members: results.iter().map(|r| r.member.index).zip(lines).collect(),
-    };
-    let verdicts = results.iter().map(|r| r.result.verdict).collect::<Vec<_>>();
+    let mut lines = previous.lines;
+    lines.extend(results.iter().map(|r| (r.member.index, report::member_line(r))));
+    let shard_report =
+        ShardReport { origin: path.display().to_string(), header, members: lines.into_iter().collect() };
     // The CSV and the summary are read back from the lines, as `merge` reads them.
     let records: Vec<MemberRecord> = shard_report
         .members
         .iter()
         .map(|(_, l)| MemberRecord::parse(l).expect("a member line parses back"))
         .collect();
+    let verdicts = records.iter().map(|r| r.verdict).collect::<Vec<_>>();
+    let finished = verdicts.iter().filter(|&&v| v != Verdict::Interrupted).count();
+    let interrupted = stop.requested() || finished < taken.len();
     let written = write_outputs(&shard_report, &records, shard, &sweep.parameter_paths, &outputs);
-    Ok(exit_status(!(written && recorded), interrupted, &verdicts))
+    let journalled = match journal {
+        Some(journal) if written && !interrupted => journal.remove().is_ok(),
+        Some(journal) => {
+            if journal_failed.into_inner() {
+                eprintln!(
+                    "janus: the journal could not record every member: a resumed run may run some again"
+                );
+            }
+            journal.keep().is_ok()
+        }
+        None => true,
+    };
+    Ok(exit_status(!(written && recorded && journalled), interrupted, &verdicts))
 }
 
 /// `janus merge`: every shard report is read and checked before anything is written.

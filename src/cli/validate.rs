@@ -1,6 +1,6 @@
 use super::error::CliError;
 use super::output::Stdout;
-use super::{conclude, models, stop_on_ctrl_c, table_text, writable_dir};
+use super::{conclude, models, stop_on_signal, table_text, writable_dir};
 use crate::compare::{self, tolerance, ScenarioResult};
 use crate::execute;
 use crate::observe::{Observe, Observers, Progress};
@@ -22,7 +22,7 @@ pub(super) fn run(
     for path in report_path.into_iter().chain(rrd_path) {
         writable_dir(path)?;
     }
-    let stop = stop_on_ctrl_c();
+    let stop = stop_on_signal();
     let mut out = Stdout::default();
     let mut write_errors = Vec::new();
     let mut results: Vec<ScenarioResult> = Vec::with_capacity(scenarios.len());

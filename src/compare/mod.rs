@@ -6,10 +6,14 @@
 mod against_map;
 pub mod tolerance;
 
+use crate::analytic::dimensionless::DimensionlessMap;
+use crate::analytic::terminal;
 use crate::execute::Runs;
-use crate::outcome::{Check, ModelFailure, ModelId};
+use crate::outcome::{Check, ModelFailure, ModelId, Outcome, Regime};
+use crate::scenario::Params;
 use crate::scenario::{LoadedScenario, Side};
 use crate::trajectory::ModelRun;
+use crate::trajectory::SETTLE_HEIGHT_DIFFERENCE;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -21,6 +25,33 @@ pub enum Verdict {
     SimulationFailed,
     /// The user stopped the run.
     Interrupted,
+    /// The reference (the map) had not settled when the run ended, so there was nothing yet to
+    /// agree or disagree with; [`ScenarioResult::unsettled`] estimates the cycles it would need.
+    /// Not a pass: the exit status is 1, as for a disagreement.
+    Unsettled,
+}
+
+/// How long the map would have needed to settle, for a [`Verdict::Unsettled`] result.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Unsettled {
+    /// The cycles the map ran.
+    pub cycles_run: u64,
+    /// The cycles it would need in all, estimated; `None` when no estimate can be made.
+    pub cycles_needed: Option<u64>,
+    /// How `cycles_needed` was estimated.
+    pub estimate: SettleEstimate,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SettleEstimate {
+    /// From the decay of the map's own wear imbalance over the last tenth of its run.
+    ObservedDecay,
+    /// From the map's linearised rate at the terminal state the closed forms name (a lower bound:
+    /// the time still needed to leave the start is not counted).
+    LinearisedAtTerminalState,
+    /// Neither applies (the approach is not yet decaying and the terminal state does not attract).
+    None,
 }
 
 /// Everything known about one scenario after the comparison.
@@ -31,6 +62,8 @@ pub struct ScenarioResult {
     pub checks: Vec<Check>,
     pub failure: Option<ModelFailure>,
     pub verdict: Verdict,
+    /// For [`Verdict::Unsettled`]: the cycles the map ran and would need.
+    pub unsettled: Option<Unsettled>,
     /// What a reader needs to know to read the checks (for example a comparison outside the
     /// assumptions of one of the models).
     pub notes: Vec<String>,
@@ -64,13 +97,51 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
             tolerance::for_model(ModelId::ClosedForm, tolerances),
         ));
     }
+    let unsettled = runs
+        .iter()
+        .find(|r| r.model == ModelId::Map && r.outcome.regime == Regime::Undecided)
+        .map(|map| settle_estimate(&scenario.scenario.params(), &map.outcome));
     let verdict = match &failure {
         _ if stopped => Verdict::Interrupted,
         Some(_) => Verdict::SimulationFailed,
+        None if unsettled.is_some() => Verdict::Unsettled,
         None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
         None => Verdict::Disagree,
     };
-    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, notes }
+    let unsettled = unsettled.filter(|_| verdict == Verdict::Unsettled);
+    ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, unsettled, notes }
+}
+
+/// The cycles an undecided map run would need: the observed decay of its imbalance if it has one,
+/// else the linearised rate g at the terminal state the closed forms name (taken one settling
+/// threshold from it): the distance still to go, |dH - dH_terminal|, shrinks by (1 + g) per cycle, so it falls to the settling threshold
+/// after ln(distance / threshold) / -ln(1 + g) cycles.
+fn settle_estimate(params: &Params, map: &Outcome) -> Unsettled {
+    let cycles_run = map.cycles.unwrap_or(0);
+    if let Some(more) = map.more_cycles_needed {
+        return Unsettled {
+            cycles_run,
+            cycles_needed: Some(cycles_run + more),
+            estimate: SettleEstimate::ObservedDecay,
+        };
+    }
+    let terminal = terminal::terminal_state(params).height_difference;
+    let now = map.final_height_difference.unwrap_or(f64::NAN);
+    let distance = (now - terminal).abs();
+    // Linearised where the run would count as settled, on the side it comes from: at a zero-wear
+    // state itself the clamped map is flat.
+    let near = terminal + (now - terminal).signum() * SETTLE_HEIGHT_DIFFERENCE;
+    let growth = DimensionlessMap::new(params).growth_rate_per_cycle(near);
+    if !(growth < 0.0 && growth > -1.0 && distance.is_finite()) {
+        return Unsettled { cycles_run, cycles_needed: None, estimate: SettleEstimate::None };
+    }
+    let more =
+        (distance.max(SETTLE_HEIGHT_DIFFERENCE) / SETTLE_HEIGHT_DIFFERENCE).ln() / -(1.0 + growth).ln();
+    Unsettled {
+        cycles_run,
+        cycles_needed: Some(cycles_run.saturating_add(more.ceil() as u64)),
+        estimate: SettleEstimate::LinearisedAtTerminalState,
+    }
 }
 
 /// The closed forms are continuous in n (Eq. 20 onwards) while the map steps whole cycles; they

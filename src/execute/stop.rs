@@ -2,7 +2,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// Asks runs to stop at their next sample. Cloned handles share one flag: the command line sets
-/// it from its Ctrl-C handler, the executor reads it between samples.
+/// it from its signal handler (Ctrl-C, SIGTERM, SIGHUP), the executor reads it between samples.
 #[derive(Debug, Clone, Default)]
 pub struct StopFlag(Arc<AtomicBool>);
 

@@ -10,7 +10,7 @@ use crate::analytic::lanes;
 use crate::execute::{execute, Model, StopFlag};
 use crate::observe::Unobserved;
 use crate::scenario::Scenario;
-use crate::study::{self, report, run, Shard};
+use crate::study::{self, report, run};
 use crate::trajectory::Sample;
 use chart::{Axis, Cell, Mark, Panel, Series, PALETTE};
 use plotters::style::RGBColor;
@@ -331,7 +331,8 @@ fn sweep(
     models: &[Box<dyn Model>],
 ) -> Result<(Vec<report::MemberRecord>, String), String> {
     let sweep = study::Sweep::from_ron(text, origin).map_err(|e| e.to_string())?;
-    let results = run::run(&sweep, Shard::WHOLE, models, threads, &StopFlag::new(), |_| {});
+    let members: Vec<&study::definition::Member> = sweep.members.iter().collect();
+    let results = run::run(&sweep, &members, models, threads, &StopFlag::new(), |_| {});
     let records: Vec<report::MemberRecord> = results
         .iter()
         .map(|r| report::MemberRecord::parse(&report::member_line(r)).expect("a member line parses back"))

@@ -71,7 +71,7 @@ impl fmt::Display for Stability {
 pub enum Termination {
     #[default]
     Completed,
-    /// Stopped by the user (Ctrl-C) before its last cycle.
+    /// Stopped by a signal (Ctrl-C, SIGTERM, SIGHUP) before its last cycle.
     Interrupted,
 }
 

@@ -1,8 +1,9 @@
 //! The JSON report: `{"scenarios": [{"name", "file", "verdict", "models": {...}, "checks": [...],
-//! "notes": [...], "failure": {...}}]}`, models keyed by their name (`map`, `closed-form`, ...).
+//! "notes": [...], "failure": {...}}]}`, with `"unsettled": {"cycles_run", "cycles_needed",
+//! "estimate"}` after the verdict of an unsettled scenario, models keyed by their name (`map`, `closed-form`, ...).
 
 use super::Export;
-use crate::compare::{ScenarioResult, Verdict};
+use crate::compare::{ScenarioResult, Unsettled, Verdict};
 use crate::outcome::{Check, ModelFailure, Outcome};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -20,6 +21,8 @@ struct ScenarioReport<'a> {
     name: &'a str,
     file: &'a str,
     verdict: Verdict,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unsettled: Option<Unsettled>,
     models: BTreeMap<&'static str, &'a Outcome>,
     checks: &'a [Check],
     #[serde(skip_serializing_if = "<[String]>::is_empty")]
@@ -37,6 +40,7 @@ impl Export for Json {
                     name: &r.scenario.scenario.name,
                     file: &r.scenario.origin,
                     verdict: r.verdict,
+                    unsettled: r.unsettled,
                     models: r.runs.iter().map(|run| (run.model.name(), &run.outcome)).collect(),
                     checks: &r.checks,
                     notes: &r.notes,

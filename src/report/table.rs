@@ -1,7 +1,7 @@
 //! The human-readable table printed by `janus validate`.
 
 use super::Export;
-use crate::compare::{ScenarioResult, Verdict};
+use crate::compare::{ScenarioResult, SettleEstimate, Verdict};
 use crate::outcome::{Outcome, Termination};
 use std::io::{self, Write};
 
@@ -45,7 +45,12 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             o.cycles.map_or("n->inf".into(), |c| c.to_string()),
         )?;
         if o.termination == Termination::Interrupted {
-            writeln!(out, "  {:<12} stopped by Ctrl-C at cycle {}", "", o.cycles.unwrap_or(0))?;
+            writeln!(
+                out,
+                "  {:<12} stopped by a signal (Ctrl-C, SIGTERM, SIGHUP) at cycle {}",
+                "",
+                o.cycles.unwrap_or(0)
+            )?;
         }
         if let (Some(stability), Some(growth)) = (o.stability, o.growth_rate_per_cycle) {
             writeln!(
@@ -126,6 +131,20 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         Verdict::Disagree => "DISAGREE",
         Verdict::SimulationFailed => "SIMULATION FAILED",
         Verdict::Interrupted => "INTERRUPTED",
+        Verdict::Unsettled => "UNSETTLED",
     };
+    if let Some(u) = r.unsettled {
+        let needed = match (u.cycles_needed, u.estimate) {
+            (Some(n), SettleEstimate::ObservedDecay) => format!("about {n} cycles (from its observed decay)"),
+            (Some(n), _) => format!("at least {n} cycles (linearised at the closed forms' terminal state)"),
+            (None, _) => "more cycles than can be estimated yet".to_string(),
+        };
+        writeln!(
+            out,
+            "  unsettled: the map had not settled after {} cycles and would need {needed}; the checks \
+             compare against a reference that had not finished (run longer, or cycles: Settle(max: N))",
+            u.cycles_run
+        )?;
+    }
     writeln!(out, "  verdict: {verdict} ({passed} of {} checks pass)\n", r.checks.len())
 }

@@ -2,6 +2,8 @@
 //! unsharded run. Member lines are moved verbatim (never re-serialised), so the bytes match.
 
 use super::report::{Header, MemberRecord};
+use super::run::Shard;
+use crate::compare::Verdict;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -26,8 +28,27 @@ pub enum MergeError {
     Different { first: String, other: String, what: &'static str, a: String, b: String },
     #[error("member {index} appears in both {first} and {second}; each member must come from one shard")]
     Duplicate { index: usize, first: String, second: String },
-    #[error("{count} of {total} members are missing (first: {first}); run the missing shards (--shard K/N) and merge again")]
-    Missing { count: usize, total: usize, first: usize },
+    #[error("{} of {total} members are missing or were interrupted: {}; resume their shards (`janus sweep SWEEP.ron --shard K/N --resume SHARD.json`, or run examples/slurm/submit.sh again) and merge again", .missing.len(), name_members(.missing))]
+    Missing { missing: Vec<usize>, total: usize },
+}
+
+/// The members named in a message: all of a few, the first and a count of many.
+fn name_members(indices: &[usize]) -> String {
+    const SHOWN: usize = 20;
+    let shown: Vec<String> = indices.iter().take(SHOWN).map(usize::to_string).collect();
+    match indices.len().saturating_sub(SHOWN) {
+        0 => format!("members {}", shown.join(", ")),
+        more => format!("members {} and {more} more", shown.join(", ")),
+    }
+}
+
+/// The shard a report was written for (`"shard": "K/N"`; the whole sweep if absent or unreadable).
+pub fn shard_of(text: &str) -> Shard {
+    #[derive(Deserialize)]
+    struct Only {
+        shard: Option<String>,
+    }
+    serde_json::from_str::<Only>(text).ok().and_then(|o| o.shard?.parse().ok()).unwrap_or(Shard::WHOLE)
 }
 
 #[derive(Deserialize)]
@@ -94,9 +115,11 @@ pub fn merge(reports: &[ShardReport]) -> Result<(Header, Vec<String>), MergeErro
         }
     }
     let total = first.header.member_count;
-    let missing: Vec<usize> = (0..total).filter(|i| !by_index.contains_key(i)).collect();
-    if let Some(&first_missing) = missing.first() {
-        return Err(MergeError::Missing { count: missing.len(), total, first: first_missing });
+    let finished = |line: &str| MemberRecord::parse(line).is_ok_and(|r| r.verdict != Verdict::Interrupted);
+    let missing: Vec<usize> =
+        (0..total).filter(|i| by_index.get(i).is_none_or(|(_, line)| !finished(line))).collect();
+    if !missing.is_empty() {
+        return Err(MergeError::Missing { missing, total });
     }
     Ok((first.header.clone(), by_index.into_values().map(|(_, line)| line.clone()).collect()))
 }

@@ -19,7 +19,7 @@
 //! A shard's report adds `"shard": "K/N"` and lists only its members.
 
 use super::run::{MemberResult, Shard};
-use crate::compare::Verdict;
+use crate::compare::{Unsettled, Verdict};
 use crate::outcome::{Check, ModelFailure, ModelId, Outcome};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize, Serializer};
@@ -43,6 +43,8 @@ pub struct MemberLine<'a> {
     #[serde(serialize_with = "in_order")]
     pub parameters: &'a [(String, f64)],
     pub verdict: Verdict,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unsettled: Option<Unsettled>,
     pub models: BTreeMap<&'static str, &'a Outcome>,
     pub checks: &'a [Check],
     #[serde(skip_serializing_if = "<[String]>::is_empty")]
@@ -67,6 +69,7 @@ pub fn member_line(m: &MemberResult) -> String {
         index: m.member.index,
         parameters: &m.member.parameters,
         verdict: r.verdict,
+        unsettled: r.unsettled,
         models: r.runs.iter().map(|run| (run.model.name(), &run.outcome)).collect(),
         checks: &r.checks,
         notes: &r.notes,
@@ -104,6 +107,8 @@ pub struct MemberRecord {
     pub index: usize,
     pub parameters: serde_json::Map<String, serde_json::Value>,
     pub verdict: Verdict,
+    #[serde(default)]
+    pub unsettled: Option<Unsettled>,
     pub models: BTreeMap<String, Outcome>,
     pub checks: Vec<Check>,
 }
@@ -116,7 +121,8 @@ impl MemberRecord {
 
 /// One row per member: `index`, the parameter paths, `verdict`, then for each model
 /// `<model>.regime`, `.final_load_fraction_a`, `.final_height_difference`,
-/// `.time_constant_cycles`, `.runaway_cycles` (empty where a model has no value).
+/// `.time_constant_cycles`, `.runaway_cycles` (empty where a model has no value), and last
+/// `cycles_needed`: for an unsettled member, the cycles the map would need (estimated).
 pub fn write_csv(
     paths: &[String],
     models: &[String],
@@ -130,6 +136,7 @@ pub fn write_csv(
     for m in models {
         header.extend(CSV_OUTCOME_COLUMNS.iter().map(|c| format!("{m}.{c}")));
     }
+    header.push("cycles_needed".into());
     csv.write_record(&header)?;
     let number = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     for row in rows {
@@ -148,6 +155,7 @@ pub fn write_csv(
                 None => record.extend(std::iter::repeat_n(String::new(), CSV_OUTCOME_COLUMNS.len())),
             }
         }
+        record.push(row.unsettled.and_then(|u| u.cycles_needed).map_or(String::new(), |n| n.to_string()));
         csv.write_record(&record)?;
     }
     csv.flush()

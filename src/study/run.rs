@@ -27,6 +27,12 @@ impl Shard {
     }
 }
 
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.number, self.count)
+    }
+}
+
 impl std::str::FromStr for Shard {
     type Err = String;
     fn from_str(s: &str) -> Result<Shard, String> {
@@ -47,19 +53,18 @@ pub struct MemberResult {
     pub result: ScenarioResult,
 }
 
-/// Runs the members of `shard` and returns their results in member order; members the stop
+/// Runs `members` (of `sweep`) and returns their results in member order; members the stop
 /// flag kept from starting are left out (the caller reports the run as interrupted).
 /// `on_member_done` sees each member as it finishes, trajectories included (the progress bar, the
-/// recorder); only the outcomes are kept after it.
+/// recorder, the journal); only the outcomes are kept after it.
 pub fn run(
     sweep: &Sweep,
-    shard: Shard,
+    members: &[&Member],
     models: &[Box<dyn Model>],
     jobs: usize,
     stop: &StopFlag,
     on_member_done: impl Fn(&MemberResult) + Sync,
 ) -> Vec<MemberResult> {
-    let members: Vec<&Member> = sweep.members.iter().filter(|m| shard.takes(m.index)).collect();
     let next = AtomicUsize::new(0);
     let done: Mutex<Vec<Option<MemberResult>>> = Mutex::new(vec![None; members.len()]);
     std::thread::scope(|scope| {
