@@ -285,6 +285,9 @@ fn the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle() {
         }
     }
     let error = (state.height_difference() - (reference.0 + reference.1)).abs();
+    // The map's stated dH error bound, which decides what change it resolves, must hold with room.
+    let bound = janus::analytic::map_model::rounding_bound(state.cycle);
+    assert!(error <= 1e-3 * bound, "error {error:e} against the stated bound {bound:e}");
     assert!(
         error <= 1e-15,
         "y = {:e}, off the double-double iteration by {error:e}",

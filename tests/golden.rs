@@ -55,6 +55,7 @@ fn result() -> ScenarioResult {
                 loosened: false,
                 reason: None,
                 recorded: false,
+                unresolved: None,
             },
             Check::number(
                 "closed-form.final_load_fraction_a".into(),

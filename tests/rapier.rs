@@ -50,21 +50,36 @@ fn the_unjumped_rig_reproduces_the_map() {
     // One stroke per cycle is the map's own recursion (Eq. 4) with measured loads and slips.
     // The rig's loads carry ~1e-5 relative error (contact compliance in series with kN: the 1 mm
     // split reads 450.003 N), about 1e-4 of the initial wear imbalance; the unstable growth keeps
-    // that relative size, so dH must agree to 1e-3 relative (ten times that).
+    // that relative size, so dH must agree to 1e-3 relative (ten times that). This is where the
+    // rig's stated dH error, RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR, comes from, in both
+    // precisions.
     let mut s = fixture("fast_wear.ron");
     s.cycles = 200;
     s.rapier.jump_error_budget = Some(0.0);
-    let rig = run(ModelId::Rapier, &s).trajectory.unwrap();
     let map = run(ModelId::Map, &s).trajectory.unwrap();
-    for m in map.samples() {
-        let r = rig.samples().iter().find(|r| r.cycle == m.cycle).unwrap();
-        assert!(
-            (r.height_difference - m.height_difference).abs() <= 1e-3 * m.height_difference.abs(),
-            "cycle {}: rig {} vs map {}",
-            m.cycle,
-            r.height_difference,
-            m.height_difference
-        );
+    let bound = janus::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+    let (f64_rig, f32_rig) = std::thread::scope(|threads| {
+        let f32_rig = threads.spawn(|| run(ModelId::RapierF32, &s));
+        (run(ModelId::Rapier, &s), f32_rig.join().unwrap())
+    });
+    for rig in [f64_rig, f32_rig] {
+        let trajectory = rig.trajectory.unwrap();
+        let mut worst: f64 = 0.0;
+        for m in map.samples() {
+            let r = trajectory.samples().iter().find(|r| r.cycle == m.cycle).unwrap();
+            let relative =
+                (r.height_difference - m.height_difference).abs() / m.height_difference.abs().max(1e-12);
+            worst = worst.max(relative);
+            assert!(
+                relative <= bound,
+                "{}: cycle {}: rig {} vs map {}",
+                rig.model,
+                m.cycle,
+                r.height_difference,
+                m.height_difference
+            );
+        }
+        eprintln!("{}: worst relative dH error {worst:.2e} (stated bound {bound:e})", rig.model);
     }
 }
 

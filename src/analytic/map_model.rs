@@ -15,6 +15,14 @@ use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
 /// cycle (steady_wear.ron after 2e5 cycles). 1e-10 leaves a factor of 100 above that floor.
 const MAP_RATE_RESOLUTION: f64 = 1e-10;
 
+/// The map's dH error bound after `cycles` exact cycles: one rounding of at most an ulp of 1 per
+/// cycle (|dH| stays below 2), all of the same sign. A worst case: measured against the same
+/// recurrence in double-double, the error is 7e-17 after 1e6 cycles against this bound's 2.2e-10
+/// (tests/analytic.rs, `the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle`).
+pub fn rounding_bound(cycles: u64) -> f64 {
+    cycles as f64 * f64::EPSILON
+}
+
 pub struct IteratedMap;
 
 impl Model for IteratedMap {
@@ -53,6 +61,12 @@ struct MapRun {
 impl Stepper for MapRun {
     fn relative_rate_resolution(&self) -> f64 {
         MAP_RATE_RESOLUTION
+    }
+
+    /// Rounding, plus the macro steps' summed error estimates where they ran.
+    fn height_difference_resolution(&self, _trajectory: &Trajectory) -> f64 {
+        let macro_step_error = self.macro_steps.as_ref().map_or(0.0, |m| m.statistics.estimated_error);
+        rounding_bound(self.state.cycle) + macro_step_error
     }
 
     fn next_sample(&mut self, _rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {

@@ -1,11 +1,12 @@
 use super::tolerance::PairTolerance;
 use crate::analytic::dimensionless::DimensionlessMap;
-use crate::outcome::{Check, CheckValue, Regime, ToleranceSpec};
+use crate::outcome::{Check, CheckValue, Regime, ToleranceSpec, Unresolved};
 use crate::scenario::Params;
-use crate::trajectory::ModelRun;
+use crate::trajectory::{self, ModelRun};
 
-/// The checks of `run` against `reference` (the map). A quantity the checked model does not
-/// provide (a closed form without a time constant) is not checked; one the reference lacks fails.
+/// The checks of `run` against `reference` (the map). A quantity the reference has is always
+/// checked: where the model has none, the check says why ([`Unresolved`]) and passes only for a
+/// stated limit of the model; one the reference lacks and the model has fails.
 /// `why_loosened(field)`: the scenario's reason if it loosened that tolerance field.
 pub(super) type WhyLoosened<'a> = &'a dyn Fn(&str) -> Option<String>;
 
@@ -25,6 +26,7 @@ pub(super) fn checks(
 ) -> Vec<Check> {
     let (r, o) = (&reference.outcome, &run.outcome);
     let prefix = run.model.name();
+    let height_difference = height_difference_tolerance(reference, run, t, t.height_difference);
     let mut checks = vec![Check {
         name: format!("{prefix}.regime"),
         pass: r.regime == o.regime && r.regime != Regime::Undecided,
@@ -35,6 +37,7 @@ pub(super) fn checks(
         loosened: false,
         reason: None,
         recorded: false,
+        unresolved: None,
     }];
     let numeric = [
         (
@@ -49,7 +52,7 @@ pub(super) fn checks(
             "height_difference",
             r.final_height_difference,
             o.final_height_difference,
-            ToleranceSpec::Absolute(t.height_difference),
+            ToleranceSpec::Absolute(height_difference),
         ),
         (
             "time_constant_cycles",
@@ -60,24 +63,77 @@ pub(super) fn checks(
         ),
     ];
     for (quantity, field, expected, actual, tolerance) in numeric {
-        let Some(actual) = actual else { continue };
+        if expected.is_none() && actual.is_none() {
+            continue; // neither has one: nothing to compare
+        }
+        let unresolved = actual.is_none().then(|| unresolved(run, quantity));
         checks.push(marked(
             Check {
                 name: format!("{prefix}.{quantity}"),
-                pass: expected.is_some_and(|e| tolerance.holds(e, actual)),
+                pass: match (expected, actual) {
+                    (Some(e), Some(a)) => tolerance.holds(e, a),
+                    _ => unresolved.as_ref().is_some_and(|u| u.stated_limit),
+                },
                 expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
-                actual: CheckValue::Number(actual),
+                actual: actual.map_or(CheckValue::Missing, CheckValue::Number),
                 tolerance,
                 at_cycle: None,
                 loosened: false,
                 reason: None,
                 recorded: false,
+                unresolved,
             },
             field,
             why_loosened,
         ));
     }
     checks
+}
+
+/// A dH tolerance judged against the size of the signal (`PairTolerance::height_difference_for`)
+/// for a model with a trajectory; the absolute one for a model without.
+fn height_difference_tolerance(reference: &ModelRun, run: &ModelRun, t: PairTolerance, absolute: f64) -> f64 {
+    let (Some(map), Some(own)) = (&reference.trajectory, &run.trajectory) else { return absolute };
+    let start = map.first().map_or(0.0, |s| s.height_difference);
+    let signal = map.samples().iter().map(|s| (s.height_difference - start).abs()).fold(0.0, f64::max);
+    t.height_difference_for(absolute, signal, own.height_difference_resolution)
+}
+
+/// Why `run` has no value of `quantity` where the map has one. Its stated limits: a closed form
+/// that does not exist for the scenario, and a change of dH within the model's measured error.
+fn unresolved(run: &ModelRun, quantity: &str) -> Unresolved {
+    match (&run.trajectory, quantity) {
+        (None, "time_constant_cycles") => Unresolved {
+            reason: "no closed form: Eq. 24 gives the time constant only with one block constrained \
+                     (Sect. 2.4)"
+                .into(),
+            stated_limit: true,
+        },
+        (Some(t), "time_constant_cycles") => {
+            let change = trajectory::height_difference_change(t).unwrap_or(0.0);
+            let resolved = trajectory::resolved_change(t);
+            if change <= resolved {
+                Unresolved {
+                    reason: format!(
+                        "dH changed by {change:.3e}, within {}x the model's dH error bound {:.3e} \
+                         over the run",
+                        trajectory::RESOLVED_CHANGE_FACTOR,
+                        t.height_difference_resolution
+                    ),
+                    stated_limit: true,
+                }
+            } else {
+                Unresolved {
+                    reason: format!(
+                        "dH changed by {change:.3e}, above its resolution {resolved:.3e}, yet no \
+                         63.2 % crossing was found"
+                    ),
+                    stated_limit: false,
+                }
+            }
+        }
+        _ => Unresolved { reason: format!("the model reports no {quantity}"), stated_limit: false },
+    }
 }
 
 /// The checks along a model's trajectory against the map's at the same cycles:
@@ -110,7 +166,12 @@ pub(super) fn trajectory_checks(
     }
     let mut checks = Vec::new();
     if let Some((_, cycle, expected, actual)) = worst {
-        let tolerance = ToleranceSpec::Absolute(t.trajectory_height_difference);
+        let tolerance = ToleranceSpec::Absolute(height_difference_tolerance(
+            reference,
+            run,
+            t,
+            t.trajectory_height_difference,
+        ));
         let check = Check {
             at_cycle: Some(cycle),
             ..Check::number(format!("{prefix}.trajectory_height_difference"), expected, actual, tolerance)
@@ -151,6 +212,7 @@ pub(super) fn trajectory_checks(
                 loosened: false,
                 reason: None,
                 recorded: false,
+                unresolved: None,
             },
             "runaway_cycles",
             why_loosened,

@@ -19,6 +19,32 @@ pub struct PairTolerance {
     pub first_stroke_wear: f64,
     /// Relative, on the first cycle with max(FN_a, FN_b)/FT >= 0.9.
     pub runaway_cycles: f64,
+    /// For a model with a trajectory, the dH checks (final and along the way) allow at most this
+    /// fraction of the signal, the map's largest |dH(n) - dH(0)|, though never less than the run's
+    /// own dH error bound: an absolute tolerance alone would let a run whose dH moves by 0.045
+    /// be 20 % off.
+    pub height_difference_signal_fraction: f64,
+}
+
+impl PairTolerance {
+    /// Every tolerance as (field name, value), in the order of `ToleranceOverrides::values`.
+    pub fn values(&self) -> [(&'static str, f64); 7] {
+        [
+            ("load_fraction", self.load_fraction),
+            ("height_difference", self.height_difference),
+            ("time_constant", self.time_constant),
+            ("trajectory_height_difference", self.trajectory_height_difference),
+            ("first_stroke_wear", self.first_stroke_wear),
+            ("runaway_cycles", self.runaway_cycles),
+            ("height_difference_signal_fraction", self.height_difference_signal_fraction),
+        ]
+    }
+
+    /// The absolute dH tolerance for a run of a model with a trajectory: the smaller of the
+    /// absolute tolerance and the signal fraction, but at least the run's dH error bound.
+    pub fn height_difference_for(&self, absolute: f64, signal: f64, run_error_bound: f64) -> f64 {
+        absolute.min(self.height_difference_signal_fraction * signal).max(run_error_bound)
+    }
 }
 
 /// Closed forms vs the map.
@@ -30,8 +56,9 @@ pub struct PairTolerance {
 /// - time constant, 0.5 % relative: Eq. 24 is the continuous solution; the map counts whole
 ///   cycles (1/Ns, below 1e-3 for Ns > 1000) and steps the ODE with explicit Euler, which shifts
 ///   the crossing by O(lambda Ns) cycles, i.e. O(lambda) = O(Xs/2) relative.
-/// - The closed forms have no trajectory, so the trajectory, first-stroke and runaway tolerances
-///   are never used for them.
+/// - The closed forms have no trajectory, so the trajectory, first-stroke, runaway and signal
+///   tolerances are never used for them (their dH differs from the map's only by the settling
+///   remainder, below 1e-4 whatever the signal).
 pub const CLOSED_FORM: PairTolerance = PairTolerance {
     load_fraction: 1e-3,
     height_difference: 1e-3,
@@ -39,6 +66,7 @@ pub const CLOSED_FORM: PairTolerance = PairTolerance {
     trajectory_height_difference: 1e-3,
     first_stroke_wear: 5e-3,
     runaway_cycles: 5e-3,
+    height_difference_signal_fraction: 1.0,
 };
 
 /// The rapier rig vs the map.
@@ -53,6 +81,11 @@ pub const CLOSED_FORM: PairTolerance = PairTolerance {
 /// - first-stroke wear 0.5 % relative per block: Archard wear is FN S K / A, with FN to 0.1 % and
 ///   S to 0.2 % (the self-check tolerances), so 0.3 % in the worst case, 0.5 % with margin.
 /// - runaway 2 % relative: the runaway cycle is a crossing time like the time constant.
+/// - dH within 5 % of the signal (the map's largest dH change), at least the run's dH error bound
+///   (its jump estimate plus 1e-3 of the signal, `rapier_model`): near the criterion dH = 1 - 2 f
+///   amplifies load-split errors, and 5 % is what the 5e-3 load-fraction tolerance allows there
+///   (f = 0.477: 5e-3 in f is 1e-2 in dH, 22 % of dH = 0.045) cut to a quarter. Measured on a
+///   near-critical steady run (mu 0.44/0.45, 3e5 cycles): 0.03 % final, 0.25 % along the way (f32).
 pub const RAPIER: PairTolerance = PairTolerance {
     load_fraction: 5e-3,
     height_difference: 1e-2,
@@ -60,12 +93,24 @@ pub const RAPIER: PairTolerance = PairTolerance {
     trajectory_height_difference: 1e-2,
     first_stroke_wear: 5e-3,
     runaway_cycles: 2e-2,
+    height_difference_signal_fraction: 5e-2,
 };
 
 /// The rapier rig in f32 vs the map: the same rig and the same reasons as [`RAPIER`]. Measured on
 /// every shipped scenario, f32 uses at most 5 % of any of these (docs/rapier-settings.md), so it
 /// needs no looser tolerance of its own.
 pub const RAPIER_F32: PairTolerance = RAPIER;
+
+/// The default tolerances of `model` against the map (the reasons are on each constant); `None`
+/// for the map itself.
+pub fn default_for(model: ModelId) -> Option<PairTolerance> {
+    match model {
+        ModelId::Map => None,
+        ModelId::ClosedForm => Some(CLOSED_FORM),
+        ModelId::Rapier => Some(RAPIER),
+        ModelId::RapierF32 => Some(RAPIER_F32),
+    }
+}
 
 /// The tolerance for comparing `model` with the map, with the scenario's overrides applied.
 pub fn for_model(model: ModelId, overrides: &Tolerances) -> Option<PairTolerance> {
@@ -77,28 +122,13 @@ fn defaults_and_overrides(
     model: ModelId,
     overrides: &Tolerances,
 ) -> Option<(PairTolerance, &ToleranceOverrides)> {
-    match model {
-        ModelId::Map => None,
-        ModelId::ClosedForm => Some((CLOSED_FORM, &overrides.closed_form)),
-        ModelId::Rapier => Some((RAPIER, &overrides.rapier)),
-        ModelId::RapierF32 => Some((RAPIER_F32, &overrides.rapier_f32)),
-    }
+    Some((default_for(model)?, overrides.block(model)?))
 }
 
 /// Each overridable tolerance: its field name, its default, and the scenario's value if set.
-fn fields(default: PairTolerance, o: &ToleranceOverrides) -> [(&'static str, f64, Option<f64>); 6] {
-    [
-        ("load_fraction", default.load_fraction, o.load_fraction),
-        ("height_difference", default.height_difference, o.height_difference),
-        ("time_constant", default.time_constant, o.time_constant),
-        (
-            "trajectory_height_difference",
-            default.trajectory_height_difference,
-            o.trajectory_height_difference,
-        ),
-        ("first_stroke_wear", default.first_stroke_wear, o.first_stroke_wear),
-        ("runaway_cycles", default.runaway_cycles, o.runaway_cycles),
-    ]
+fn fields(default: PairTolerance, o: &ToleranceOverrides) -> [(&'static str, f64, Option<f64>); 7] {
+    let (defaults, values) = (default.values(), o.values());
+    std::array::from_fn(|i| (values[i].0, defaults[i].1, values[i].1))
 }
 
 /// Why `model`'s check of `quantity` runs with a looser tolerance than its default, if it does:
@@ -120,13 +150,14 @@ pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError
     let mut problems = unexplained_loosening(&scenario.tolerances);
     let budget = scenario.rapier.jump_error_budget.unwrap_or(rapier_defaults::JUMP_ERROR_BUDGET);
     // Both precisions run with the same `rapier` settings, so the tighter tolerance rules.
-    let (block, allowed) = [
-        ("rapier", 0.5 * apply(RAPIER, &scenario.tolerances.rapier).height_difference),
-        ("rapier_f32", 0.5 * apply(RAPIER_F32, &scenario.tolerances.rapier_f32).height_difference),
-    ]
-    .into_iter()
-    .min_by(|a, b| a.1.total_cmp(&b.1))
-    .expect("two rig models");
+    let (block, allowed) = [ModelId::Rapier, ModelId::RapierF32]
+        .map(|model| {
+            let block = model.info().tolerance_block.expect("a rig model has a tolerance block");
+            (block, 0.5 * for_model(model, &scenario.tolerances).expect("a rig model").height_difference)
+        })
+        .into_iter()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("two rig models");
     if budget > allowed {
         problems.push(Problem {
             field: "rapier.jump_error_budget".into(),
@@ -147,11 +178,7 @@ pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError
 /// Each loosened tolerance without a reason.
 fn unexplained_loosening(overrides: &Tolerances) -> Vec<Problem> {
     let mut out = Vec::new();
-    for (block, model) in [
-        ("closed_form", ModelId::ClosedForm),
-        ("rapier", ModelId::Rapier),
-        ("rapier_f32", ModelId::RapierF32),
-    ] {
+    for (model, block) in ModelId::with_tolerance_blocks() {
         let Some((default, o)) = defaults_and_overrides(model, overrides) else { continue };
         if o.reason.as_deref().is_some_and(|r| !r.trim().is_empty()) {
             continue;
@@ -182,5 +209,19 @@ fn apply(default: PairTolerance, o: &ToleranceOverrides) -> PairTolerance {
             .unwrap_or(default.trajectory_height_difference),
         first_stroke_wear: o.first_stroke_wear.unwrap_or(default.first_stroke_wear),
         runaway_cycles: o.runaway_cycles.unwrap_or(default.runaway_cycles),
+        height_difference_signal_fraction: o
+            .height_difference_signal_fraction
+            .unwrap_or(default.height_difference_signal_fraction),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_default_and_override_field_pairs_up_by_name() {
+        let names = |t: &PairTolerance| t.values().map(|(name, _)| name);
+        assert_eq!(names(&RAPIER), ToleranceOverrides::default().values().map(|(name, _)| name));
     }
 }

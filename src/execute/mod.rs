@@ -37,6 +37,9 @@ pub trait Stepper {
     /// The smallest wear imbalance the model resolves, relative to the run's largest wear per
     /// cycle (see `trajectory::outcome`).
     fn relative_rate_resolution(&self) -> f64;
+    /// The model's error bound on dH over the run (absolute, dimensionless): a change of dH
+    /// within it is not resolved. Asked once, after the last sample, with the samples so far.
+    fn height_difference_resolution(&self, trajectory: &Trajectory) -> f64;
     /// The next sample: the state at cycle 0 on the first call, then at each later cycle the
     /// model chooses to sample, the last at the scenario's final cycle; `None` after that.
     fn next_sample(&mut self, rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure>;
@@ -107,6 +110,7 @@ pub fn execute(
                     break;
                 }
             }
+            trajectory.height_difference_resolution = stepper.height_difference_resolution(&trajectory);
             let finished = stepper.finish(&mut trajectory)?;
             let mut outcome = trajectory::outcome(&trajectory);
             outcome.statistics = finished.statistics;

@@ -26,6 +26,19 @@ pub struct Check {
     /// engine self-checks, which only the engine can measure again).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub recorded: bool,
+    /// The reference has a value and the checked model none: why. Such a check passes only when
+    /// the reason is a stated limit of the model (a measured resolution, a closed form that does
+    /// not exist), never by silence.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unresolved: Option<Unresolved>,
+}
+
+/// Why a checked model has no value where the reference has one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Unresolved {
+    pub reason: String,
+    /// The reason is a stated, measured limit of the model (the check then passes).
+    pub stated_limit: bool,
 }
 
 /// A value a check compares.
@@ -89,6 +102,7 @@ impl Check {
             loosened: false,
             reason: None,
             recorded: false,
+            unresolved: None,
         }
     }
 }

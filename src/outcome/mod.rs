@@ -5,7 +5,7 @@
 mod check;
 mod model_id;
 
-pub use check::{Check, CheckValue, ToleranceSpec};
+pub use check::{Check, CheckValue, ToleranceSpec, Unresolved};
 pub use model_id::ModelId;
 
 use serde::{Deserialize, Serialize};

@@ -19,16 +19,58 @@ pub enum ModelId {
     RapierF32,
 }
 
+/// What janus knows of a model, in one place: every other list of models derives from
+/// [`ModelId::ALL`] and this (the command line's values, the tolerance blocks a scenario may set,
+/// the range rules on them, the default tolerances with their reasons (`compare::tolerance::
+/// default_for`), the registry that builds each model (`cli::models`); each is one match on
+/// [`ModelId`], and `tests/registry.rs` runs every rule on every model's block).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// The one spelling: command line, tables, JSON keys, check-name prefixes.
+    pub name: &'static str,
+    /// What it is, for help texts and the README.
+    pub summary: &'static str,
+    /// The field of `tolerances:` in a scenario file that overrides its comparison with the map;
+    /// `None` for the map, the reference.
+    pub tolerance_block: Option<&'static str>,
+}
+
 impl ModelId {
     pub const ALL: [ModelId; 4] = [ModelId::Map, ModelId::ClosedForm, ModelId::Rapier, ModelId::RapierF32];
 
-    pub fn name(self) -> &'static str {
+    pub fn info(self) -> ModelInfo {
         match self {
-            ModelId::Map => "map",
-            ModelId::ClosedForm => "closed-form",
-            ModelId::Rapier => "rapier",
-            ModelId::RapierF32 => "rapier-f32",
+            ModelId::Map => ModelInfo {
+                name: "map",
+                summary: "the iterated per-cycle map (Eqs. 1-12): the reference",
+                tolerance_block: None,
+            },
+            ModelId::ClosedForm => ModelInfo {
+                name: "closed-form",
+                summary:
+                    "the closed forms: terminal-state criterion and steady split (Sect. 2.3), Eqs. 23-24",
+                tolerance_block: Some("closed_form"),
+            },
+            ModelId::Rapier => ModelInfo {
+                name: "rapier",
+                summary: "the rig in rapier3d-f64 with an Archard wear hook",
+                tolerance_block: Some("rapier"),
+            },
+            ModelId::RapierF32 => ModelInfo {
+                name: "rapier-f32",
+                summary: "the same rig in rapier3d (f32)",
+                tolerance_block: Some("rapier_f32"),
+            },
         }
+    }
+
+    pub fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    /// The models a scenario's `tolerances:` can override, with their block names.
+    pub fn with_tolerance_blocks() -> impl Iterator<Item = (ModelId, &'static str)> {
+        ModelId::ALL.into_iter().filter_map(|id| Some((id, id.info().tolerance_block?)))
     }
 }
 

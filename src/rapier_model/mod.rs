@@ -33,6 +33,13 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RAPIER_RATE_RESOLUTION: f64 = 2e-3;
 
+/// The rig's dH error without cycle jumping, relative to the largest |dH - dH(0)| of the run: its
+/// loads carry ~1e-5 relative error (contact compliance in series with kN), about 1e-4 of the wear
+/// imbalance, and the height difference keeps that relative size as it grows. Measured on every
+/// stroke of a bifurcating run (fast_wear, 200 strokes): 3.9e-5 in f64, 5.3e-5 in f32
+/// (tests/rapier.rs, `the_unjumped_rig_reproduces_the_map`, which holds the rig to this bound).
+pub const RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = 1e-3;
+
 /// The engine's floating-point precision: rapier3d-f64 or rapier3d (f32).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Precision {
@@ -137,6 +144,14 @@ struct Jump {
 impl<R: EngineRig> Stepper for RapierRun<R> {
     fn relative_rate_resolution(&self) -> f64 {
         RAPIER_RATE_RESOLUTION
+    }
+
+    /// Cycle jumping's estimated error, plus the rig's own, which grows with the signal.
+    fn height_difference_resolution(&self, trajectory: &Trajectory) -> f64 {
+        let start = trajectory.first().map_or(0.0, |s| s.height_difference);
+        let largest_change =
+            trajectory.samples().iter().map(|s| (s.height_difference - start).abs()).fold(0.0, f64::max);
+        self.jumper.estimated_error() + RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR * largest_change
     }
 
     fn next_sample(&mut self, watch: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {

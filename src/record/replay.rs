@@ -96,7 +96,8 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
         let mut trajectory = None;
         let outcome = match (m.relative_rate_resolution, &m.outcome) {
             (Some(resolution), _) => {
-                let t = trajectory_of(m.model, resolution, &series).map_err(damaged)?;
+                let mut t = trajectory_of(m.model, resolution, &series).map_err(damaged)?;
+                t.height_difference_resolution = m.height_difference_resolution.unwrap_or(0.0);
                 let t = trajectory.insert(t);
                 let mut outcome = trajectory::outcome(t);
                 outcome.statistics = m.statistics;

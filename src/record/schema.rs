@@ -82,6 +82,10 @@ pub struct RecordedModel {
     pub model: ModelId,
     /// For models with a trajectory: the resolution its outcome is read with.
     pub relative_rate_resolution: Option<f64>,
+    /// For models with a trajectory: its dH error bound over the run (absent in recordings made
+    /// before it existed: then 0, every change counts as resolved).
+    #[serde(default)]
+    pub height_difference_resolution: Option<f64>,
     pub statistics: Option<RunStatistics>,
     pub termination: Termination,
     pub self_checks: Vec<Check>,
@@ -106,6 +110,7 @@ impl RecordedModel {
         RecordedModel {
             model: run.model,
             relative_rate_resolution: run.trajectory.as_ref().map(|t| t.relative_rate_resolution),
+            height_difference_resolution: run.trajectory.as_ref().map(|t| t.height_difference_resolution),
             statistics: run.outcome.statistics,
             termination: run.outcome.termination,
             self_checks: run.self_checks.clone(),

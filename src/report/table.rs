@@ -102,13 +102,18 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             c.expected.to_string(),
             c.actual.to_string(),
             format!("{}{}", c.tolerance, if c.loosened { "*" } else { "" }),
-            match (c.pass, c.recorded) {
-                (true, false) => "pass",
-                (false, false) => "FAIL",
-                (true, true) => "pass (recorded)",
-                (false, true) => "FAIL (recorded)",
+            match (c.pass, c.recorded, c.unresolved.is_some()) {
+                (true, _, true) => "n/a (limit)",
+                (false, _, true) => "UNRESOLVED",
+                (true, false, false) => "pass",
+                (false, false, false) => "FAIL",
+                (true, true, false) => "pass (recorded)",
+                (false, true, false) => "FAIL (recorded)",
             }
         )?;
+        if let Some(u) = &c.unresolved {
+            writeln!(out, "  {:<width$} (no value: {})", "", u.reason)?;
+        }
         if let Some(cycle) = c.at_cycle {
             writeln!(out, "  {:<width$} (worst at cycle {cycle})", "")?;
         }

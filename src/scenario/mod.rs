@@ -11,6 +11,7 @@ mod validate;
 pub use error::{Problem, ScenarioError};
 pub use params::{BlockParams, Params, Side};
 
+use crate::outcome::ModelId;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -109,6 +110,19 @@ pub struct Tolerances {
     pub rapier_f32: ToleranceOverrides,
 }
 
+impl Tolerances {
+    /// The override block of `model` (the field `ModelInfo::tolerance_block` names); `None` for
+    /// the map, the reference.
+    pub fn block(&self, model: ModelId) -> Option<&ToleranceOverrides> {
+        match model {
+            ModelId::Map => None,
+            ModelId::ClosedForm => Some(&self.closed_form),
+            ModelId::Rapier => Some(&self.rapier),
+            ModelId::RapierF32 => Some(&self.rapier_f32),
+        }
+    }
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ToleranceOverrides {
@@ -124,9 +138,27 @@ pub struct ToleranceOverrides {
     pub first_stroke_wear: Option<f64>,
     /// Relative tolerance on the runaway cycle.
     pub runaway_cycles: Option<f64>,
+    /// The dH checks of a model with a trajectory allow at most this fraction of the map's dH change.
+    pub height_difference_signal_fraction: Option<f64>,
     /// Why a tolerance in this block is looser than its default; required for loosening
     /// (`compare::tolerance`), shown on every loosened check.
     pub reason: Option<String>,
+}
+
+impl ToleranceOverrides {
+    /// Every overridable tolerance as (field name, value if set): the one list the range rules,
+    /// the loosening rule and the comparator read.
+    pub fn values(&self) -> [(&'static str, Option<f64>); 7] {
+        [
+            ("load_fraction", self.load_fraction),
+            ("height_difference", self.height_difference),
+            ("time_constant", self.time_constant),
+            ("trajectory_height_difference", self.trajectory_height_difference),
+            ("first_stroke_wear", self.first_stroke_wear),
+            ("runaway_cycles", self.runaway_cycles),
+            ("height_difference_signal_fraction", self.height_difference_signal_fraction),
+        ]
+    }
 }
 
 /// The rapier rig's defaults that the scenario's range rules need (the rest, and what each was

@@ -6,6 +6,7 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{rapier_defaults, Block, Problem, RapierOverrides, Scenario, Side, ToleranceOverrides};
+use crate::outcome::ModelId;
 
 /// The ranges the models are built for. Inside them every intermediate of the map, the closed
 /// forms and the rig stays a finite f64 (the map's largest coefficient is Xs r <= 1e9, heights
@@ -56,8 +57,11 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if s.cycles > limits::MAX_CYCLES {
         out.fail("cycles", &format!("must be <= {:e}", limits::MAX_CYCLES as f64), s.cycles.to_string());
     }
-    tolerances(&mut out, "tolerances.closed_form", &s.tolerances.closed_form);
-    tolerances(&mut out, "tolerances.rapier", &s.tolerances.rapier);
+    for (model, block) in ModelId::with_tolerance_blocks() {
+        if let Some(overrides) = s.tolerances.block(model) {
+            tolerances(&mut out, &format!("tolerances.{block}"), overrides);
+        }
+    }
     rapier(&mut out, &s.rapier);
     if out.0.is_empty() {
         derived(&mut out, s);
@@ -146,14 +150,7 @@ fn block(out: &mut Rules, side: &str, b: &Block) {
 }
 
 fn tolerances(out: &mut Rules, prefix: &str, t: &ToleranceOverrides) {
-    for (name, value) in [
-        ("load_fraction", t.load_fraction),
-        ("height_difference", t.height_difference),
-        ("time_constant", t.time_constant),
-        ("trajectory_height_difference", t.trajectory_height_difference),
-        ("first_stroke_wear", t.first_stroke_wear),
-        ("runaway_cycles", t.runaway_cycles),
-    ] {
+    for (name, value) in t.values() {
         if let Some(v) = value {
             out.positive(&format!("{prefix}.{name}"), v);
         }

@@ -5,13 +5,14 @@
 //!   the one at 90 % of the run: remaining = |v| / k, with v the last rate and k the decay per
 //!   cycle. The run is settled when that estimate is below [`SETTLE_HEIGHT_DIFFERENCE`], when
 //!   the wear imbalance is below what the model can resolve (its relative rate resolution times
-//!   the largest wear per cycle of the run), or when dH has stopped changing altogether.
+//!   the largest wear per cycle of the run), or when dH has not moved over the last tenth of the
+//!   run by more than the model's dH error bound.
 //! - Regime of a settled run: steady wear when both blocks still wear alike in the last stroke
 //!   (the smaller wear at least half the larger), zero wear when one block has stopped wearing.
 //! - Time constant: the first cycle at which |dH - dH(0)| reaches (1 - 1/e) of its final value,
 //!   interpolated linearly between samples and rounded up to a whole cycle. Only when that change
-//!   exceeds what the model resolves over the run: its rate resolution times the largest wear per
-//!   cycle times the cycles run (below it, the "change" is rounding).
+//!   is at least ten times the model's dH error bound over the run (below it, the "change" cannot
+//!   be told from the model's own error).
 
 use super::{Sample, Trajectory};
 use crate::outcome::{Outcome, Regime};
@@ -50,19 +51,26 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
     }
 }
 
+/// A change of dH counts as resolved when it is this many times the model's dH error bound over
+/// the run: an order of magnitude, so that the 63.2 % crossing is not moved by the error.
+pub const RESOLVED_CHANGE_FACTOR: f64 = 10.0;
+
 /// (1 - 1/e) |dH(end) - dH(0)|: the change of the height difference at one time constant; `None`
-/// when the whole change is within the model's resolution over the run.
+/// when the whole change is not resolved ([`resolved_change`]).
 pub fn time_constant_threshold(trajectory: &Trajectory) -> Option<f64> {
-    let (first, last) = (trajectory.first()?, trajectory.last()?);
-    let change = (last.height_difference - first.height_difference).abs();
+    let change = height_difference_change(trajectory)?;
     (change > resolved_change(trajectory)).then(|| (1.0 - (-1.0f64).exp()) * change)
 }
 
-/// The smallest dH change the model resolves over the run: its relative rate resolution times the
-/// largest wear per cycle of the run times the cycles run.
-fn resolved_change(trajectory: &Trajectory) -> f64 {
-    let cycles = trajectory.last().map_or(0, |s| s.cycle) as f64;
-    trajectory.relative_rate_resolution * largest_wear_per_cycle(trajectory) * cycles
+/// |dH(end) - dH(0)|.
+pub fn height_difference_change(trajectory: &Trajectory) -> Option<f64> {
+    Some((trajectory.last()?.height_difference - trajectory.first()?.height_difference).abs())
+}
+
+/// The smallest dH change the run resolves: [`RESOLVED_CHANGE_FACTOR`] times the model's dH
+/// error bound over it.
+pub fn resolved_change(trajectory: &Trajectory) -> f64 {
+    RESOLVED_CHANGE_FACTOR * trajectory.height_difference_resolution
 }
 
 fn largest_wear_per_cycle(trajectory: &Trajectory) -> f64 {
@@ -85,10 +93,11 @@ fn settling(trajectory: &Trajectory) -> Settling {
     let Some(earlier) = baseline else {
         return Settling::Unsettled { more_cycles: None };
     };
-    // dH did not move at all over the last tenth of the run: the per-cycle change is below what
-    // floating point can add to dH (the map's precision floor, about ulp(dH) / Xs from the
-    // terminal value), so nothing more can happen.
-    if earlier.height_difference == last.height_difference && earlier.cycle < last.cycle {
+    // dH did not move over the last tenth of the run by more than the model's error bound (for
+    // the exact map, often not at all: the per-cycle change is below what floating point can add
+    // to dH), so nothing more can be resolved.
+    let moved = (earlier.height_difference - last.height_difference).abs();
+    if moved <= trajectory.height_difference_resolution && earlier.cycle < last.cycle {
         return Settling::Settled;
     }
     let rate_earlier = earlier.height_difference_rate();
@@ -208,14 +217,34 @@ mod tests {
     }
 
     #[test]
-    fn a_change_below_the_model_resolution_has_no_time_constant() {
-        // Both wear 1e-3 per cycle for 1e5 cycles; resolution 1e-10 x 1e-3 x 1e5 = 1e-8 in dH.
+    fn a_change_below_ten_times_the_models_dh_error_has_no_time_constant() {
+        // Both wear 1e-3 per cycle; dH moves by 3e-9 against an error bound of 1e-9.
         let mut t = Trajectory::new(1e-10);
+        t.height_difference_resolution = 1e-9;
         for (n, y) in [(0u64, 0.0), (50_000, 2e-9), (100_000, 3e-9)] {
             t.insert(sample(n, y, [1e-3, 1e-3]));
         }
         let o = outcome(&t);
         assert_eq!(o.regime, Regime::SteadyWear);
         assert_eq!(o.time_constant_cycles, None);
+        // Ten times the error bound and more: resolved.
+        t.height_difference_resolution = 2.9e-10;
+        assert!(outcome(&t).time_constant_cycles.is_some());
+    }
+
+    #[test]
+    fn a_run_whose_dh_stays_within_its_error_over_the_last_tenth_is_settled() {
+        // A long steady run in macro steps: the imbalance left is rounding noise that does not
+        // decay, but dH moves by less than the run's error bound; without that bound it would
+        // never settle (it did not, before: issue 15).
+        let mut t = Trajectory::new(1e-12);
+        for (k, n) in [0u64, 10_000, 80_000_000, 100_000_000].into_iter().enumerate() {
+            let noise = if k % 2 == 0 { 1e-13 } else { -1e-13 };
+            t.insert(sample(n, if n == 0 { 0.0 } else { 0.17 + 1e-10 * k as f64 }, [1e-4 + noise, 1e-4]));
+        }
+        t.height_difference_resolution = 1e-9;
+        assert_eq!(outcome(&t).regime, Regime::SteadyWear);
+        t.height_difference_resolution = 0.0;
+        assert_eq!(outcome(&t).regime, Regime::Undecided);
     }
 }

@@ -5,7 +5,8 @@
 mod analysis;
 
 pub use analysis::{
-    has_run_away, outcome, time_constant_threshold, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE,
+    has_run_away, height_difference_change, outcome, resolved_change, time_constant_threshold,
+    RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE,
 };
 
 use crate::outcome::{Check, ModelId, Outcome};
@@ -55,11 +56,15 @@ pub struct Trajectory {
     /// The smallest wear imbalance the model resolves, relative to the largest wear per cycle
     /// of the run: below it, d(H_a - H_b)/dn counts as zero.
     pub relative_rate_resolution: f64,
+    /// The model's error bound on dH over this run (absolute, dimensionless): a change of dH within
+    /// it cannot be told from the model's own error. Set when the last sample is in
+    /// (`execute::Stepper::height_difference_resolution`): a simulated run's error is known only then.
+    pub height_difference_resolution: f64,
 }
 
 impl Trajectory {
     pub fn new(relative_rate_resolution: f64) -> Trajectory {
-        Trajectory { samples: Vec::new(), relative_rate_resolution }
+        Trajectory { samples: Vec::new(), relative_rate_resolution, height_difference_resolution: 0.0 }
     }
 
     pub fn samples(&self) -> &[Sample] {
