@@ -115,7 +115,7 @@ proptest! {
     #[test]
     fn the_map_settles_at_the_closed_form_terminal_state(s in arbitrary_scenario(1e-2)) {
         let mut s = s;
-        s.cycles = 200_000;
+        s.cycles = 200_000.into();
         let run = common::run(ModelId::Map, &s);
         prop_assume!(run.outcome.regime != Regime::Undecided); // near-critical rigs settle slowly
         let terminal = terminal::terminal_state(&s.params());
@@ -179,7 +179,7 @@ fn criterion_follows_full_load_traction_not_the_printed_ratio() {
         let t = terminal::terminal_state(&s.params());
         assert_eq!(t.regime, expected, "FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
         let mut s = with_wear_potential(s, 1e-2);
-        s.cycles = 300_000;
+        s.cycles = 300_000.into();
         let run = common::run(ModelId::Map, &s);
         assert_eq!(run.outcome.regime, expected, "map, FT/(L kL) = {load_ratio}, mu_b = {mu_b}");
     }

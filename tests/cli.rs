@@ -355,3 +355,20 @@ fn exact_false_takes_macro_steps_and_reports_them() {
     assert!(table.contains(&format!("{work} steps for 1000000000 cycles")), "{table}");
     assert!(table.contains("map.macro_step_error"), "{table}");
 }
+
+#[test]
+fn cycles_settle_is_read_checked_and_named_like_any_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let ok = scenario_file(
+        dir.path(),
+        "settle.ron",
+        &GOOD.replace("cycles: 100000", "cycles: Settle(max: 1000000000)"),
+    );
+    let out = janus(&["validate", &ok, "--models", "map,closed-form"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+    let zero =
+        scenario_file(dir.path(), "zero.ron", &GOOD.replace("cycles: 100000", "cycles: Settle(max: 0)"));
+    let out = janus(&["validate", &zero]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cycles.max must be >= 1"), "{}", text(&out.stderr));
+}

@@ -79,3 +79,35 @@ fn an_unstopped_run_completes_with_its_last_sample_at_the_final_cycle() {
     assert_eq!(runs.runs[0].outcome.cycles, Some(100_000));
     assert_eq!((observer.inits, observer.finishes), (2, 2), "closed forms are observed too");
 }
+
+#[test]
+fn a_settling_run_stops_once_the_map_has_decided_and_the_other_models_run_as_long() {
+    // Table 1 settles in zero wear after a few 1e4 cycles; the limit is a billion.
+    let mut s = common::table1(0.90, 0.95, 1);
+    s.cycles = janus::scenario::Cycles::Settle(janus::scenario::Settle { max: 1_000_000_000 });
+    let models = [model(ModelId::Map), model(ModelId::ClosedForm)];
+    let runs = run_models(&s, &models, &mut janus::observe::Unobserved, &StopFlag::new());
+    let map = &runs.runs[0].outcome;
+    assert_eq!(map.regime, janus::outcome::Regime::ZeroWear);
+    let needed = map.cycles.unwrap();
+    // The same scenario with a fixed count: settled there, and not settled at a tenth of it.
+    let fixed = |cycles: u64| {
+        let mut f = s.clone();
+        f.cycles = cycles.into();
+        common::run(ModelId::Map, &f).outcome.regime
+    };
+    assert_eq!(fixed(needed), janus::outcome::Regime::ZeroWear);
+    assert_eq!(fixed(needed / 10), janus::outcome::Regime::Undecided);
+    assert!(needed < 200_000, "it stops within twice what deciding needs: {needed}");
+    assert_eq!(runs.runs[1].outcome.regime, janus::outcome::Regime::ZeroWear);
+
+    // On the criterion nothing settles: the map runs to the limit and stays undecided.
+    let mut on = common::table1(0.49, 0.50, 1);
+    (on.cycles, on.exact) =
+        (janus::scenario::Cycles::Settle(janus::scenario::Settle { max: 3_000_000 }), false);
+    let run = common::run(ModelId::Map, &on);
+    assert_eq!(
+        (run.outcome.regime, run.outcome.cycles),
+        (janus::outcome::Regime::Undecided, Some(3_000_000))
+    );
+}

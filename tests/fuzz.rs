@@ -151,7 +151,7 @@ proptest! {
     #[test]
     fn accepted_scenarios_run_without_nan_or_panic(text in mutated()) {
         if let Ok(mut scenario) = Scenario::from_ron(&text, "mutated.ron") {
-            scenario.cycles = scenario.cycles.min(MAX_FUZZ_CYCLES);
+            scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES).into();
             let map = common::run(ModelId::Map, &scenario);
             for s in map.trajectory.as_ref().unwrap().samples() {
                 let values = [s.height_a, s.height_b, s.height_difference, s.load_fraction_a,
@@ -170,7 +170,7 @@ proptest! {
     /// Through the binary: exit 0 or 1 with a report, or exit 2 with nothing written.
     #[test]
     fn the_binary_runs_or_refuses_and_a_refusal_writes_nothing(text in mutated()) {
-        let long = Scenario::from_ron(&text, "m").is_ok_and(|s| s.cycles > MAX_FUZZ_CYCLES);
+        let long = Scenario::from_ron(&text, "m").is_ok_and(|s| s.cycles.count() > MAX_FUZZ_CYCLES);
         prop_assume!(!long);
         let dir = tempfile::tempdir().unwrap();
         let (file, report) = (dir.path().join("mutated.ron"), dir.path().join("report.json"));

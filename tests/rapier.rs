@@ -21,7 +21,11 @@ fn a_jumped_run_matches_an_unjumped_run_within_its_error_estimate() {
         (run(ModelId::Rapier, &jumped_scenario), unjumped.join().unwrap())
     });
     let (js, us) = (jumped.outcome.statistics.unwrap(), unjumped.outcome.statistics.unwrap());
-    assert_eq!(us.strokes_simulated, every_stroke.cycles + 1, "one stroke per cycle, plus the last state");
+    assert_eq!(
+        us.strokes_simulated,
+        every_stroke.cycles.count() + 1,
+        "one stroke per cycle, plus the last state"
+    );
     assert_eq!(us.estimated_jump_error, 0.0);
     assert!(
         js.strokes_simulated < us.strokes_simulated / 3,
@@ -54,7 +58,7 @@ fn the_unjumped_rig_reproduces_the_map() {
     // rig's stated dH error, RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR, comes from, in both
     // precisions.
     let mut s = fixture("fast_wear.ron");
-    s.cycles = 200;
+    s.cycles = 200.into();
     s.rapier.jump_error_budget = Some(0.0);
     let map = run(ModelId::Map, &s).trajectory.unwrap();
     let bound = janus::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
@@ -112,7 +116,7 @@ fn a_rig_measured_before_it_settles_fails_its_own_load_split_self_check() {
     // The example: settle_steps 0 read 0 N / 500 N on the load split while every
     // comparison passed. The scenario's own self-checks now run with its own settings.
     let mut s = fixture("fast_wear.ron");
-    s.cycles = 10;
+    s.cycles = 10.into();
     s.rapier.settle_steps = Some(0);
     let run = run(ModelId::Rapier, &s);
     let failed: Vec<&str> = run.self_checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
@@ -124,7 +128,7 @@ fn the_scenario_self_checks_use_the_scenarios_own_blocks() {
     // mixed_blocks: kN 130/90, kL 8, offset 0.3 mm: Eq. 5 gives 521.77 N on a at 1 mm.
     let s = common::scenario("scenarios/mixed_blocks.ron").scenario;
     let mut short = s.clone();
-    short.cycles = 1;
+    short.cycles = 1.into();
     let checks = run(ModelId::Rapier, &short).self_checks;
     let split = checks.iter().find(|c| c.name == "rapier.self_check.scenario.load_split_n_a_at_1mm").unwrap();
     assert!(split.pass, "{split:?}");
@@ -139,7 +143,7 @@ fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
     // 1e-3 L in every stroke (the check), while block a slips and wears as the map says.
     let mut s = fixture("fast_wear.ron");
     s.b.constrained = true;
-    s.cycles = 20;
+    s.cycles = 20.into();
     s.rapier.jump_error_budget = Some(0.0);
     let rig = run(ModelId::Rapier, &s);
     let held = rig.self_checks.iter().find(|c| c.name == "rapier.self_check.held_block_slip_mm_b");

@@ -220,3 +220,32 @@ fn members_whose_map_has_not_settled_are_unsettled_apart_from_disagreements_and_
     let needed: u64 = rows[1].last().unwrap().parse().expect("an estimate for the unsettled member");
     assert!(needed > 100_000, "it needs more than it ran: {needed}");
 }
+
+#[test]
+fn settle_runs_an_unsettled_member_until_it_is_decided() {
+    // mu_b = 0.48, dmu = 0.01 has not settled after 1e5 cycles; with --settle it is decided and
+    // agrees. The fingerprint includes --settle: a report of the plain run cannot be resumed with it.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("near.ron");
+    let near = std::fs::read_to_string("tests/fixtures/small_sweep.ron")
+        .unwrap()
+        .replace("Range(from: 0.30, to: 0.75, steps: 4)", "List([0.48])")
+        .replace("List([0.02, 0.05, 0.10])", "List([0.01])")
+        .replace("wear_rate: 1.0e-4", "wear_rate: 1.0e-5");
+    std::fs::write(&file, near).unwrap();
+    let report = dir.path().join("near.json");
+    let plain = janus(&["sweep", file.to_str().unwrap(), "--report", report.to_str().unwrap()]);
+    assert!(text(&plain.stdout).contains("unsettled 1"), "{}", text(&plain.stdout));
+    let settled = janus(&["sweep", file.to_str().unwrap(), "--settle", "1000000000"]);
+    assert_eq!(settled.status.code(), Some(0), "{}", text(&settled.stdout));
+    assert!(text(&settled.stdout).contains("verdict:        agree 1"), "{}", text(&settled.stdout));
+    let resumed = janus(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--settle",
+        "1000000000",
+        "--resume",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(resumed.status.code(), Some(2), "{}", text(&resumed.stderr));
+}

@@ -24,12 +24,12 @@ fn outcome(scenario: &Scenario) -> Outcome {
     let terminal = terminal::terminal_state(&p);
     let mut outcome = match constrained::solve(&p) {
         Some(solution) => {
-            let n = scenario.cycles as f64;
+            let n = scenario.cycles.count() as f64;
             Outcome {
                 final_height_difference: Some(solution.height_difference(n)),
                 final_load_fraction_a: Some(solution.load_fraction_a(n)),
                 time_constant_cycles: solution.time_constant_cycles(),
-                cycles: Some(scenario.cycles),
+                cycles: Some(scenario.cycles.count()),
                 ..Outcome::new(terminal.regime)
             }
         }

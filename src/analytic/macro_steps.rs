@@ -209,11 +209,12 @@ mod tests {
     fn against_exact(scenario: &Scenario) -> Comparison {
         let map = DimensionlessMap::new(&scenario.params());
         let (mut exact, mut stepped) = (map.start(), map.start());
-        let mut stepper = MacroStepper::new(scenario.cycles);
+        let cycles = scenario.cycles.count();
+        let mut stepper = MacroStepper::new(cycles);
         let schedule = SampleSchedule::default();
         let (mut worst_height_difference, mut worst_relative_height_a) = (0.0f64, 0.0f64);
-        while exact.cycle < scenario.cycles {
-            let target = schedule.next_after(exact.cycle).min(scenario.cycles);
+        while exact.cycle < cycles {
+            let target = schedule.next_after(exact.cycle).min(cycles);
             map.run_to(&mut exact, target);
             while stepped.cycle < target {
                 let left = target - stepped.cycle;
@@ -231,7 +232,7 @@ mod tests {
             "mu_b {} K {:e}, {} cycles: |dH| error {:.2e}, H_a relative error {:.2e}, {:?}",
             scenario.b.friction,
             scenario.rig.wear_rate_mm3_per_n_mm,
-            scenario.cycles,
+            cycles,
             c.worst_height_difference,
             c.worst_relative_height_a,
             c.statistics
@@ -242,7 +243,7 @@ mod tests {
     fn table1_with(mu_b: f64, wear_rate: f64, cycles: u64) -> Scenario {
         let mut s = Scenario::table1();
         (s.b.friction, s.a.friction) = (mu_b, mu_b - 0.05);
-        (s.rig.wear_rate_mm3_per_n_mm, s.cycles) = (wear_rate, cycles);
+        (s.rig.wear_rate_mm3_per_n_mm, s.cycles) = (wear_rate, cycles.into());
         s
     }
 
@@ -280,7 +281,7 @@ mod tests {
             let scenario = table1_with(mu_b, 1e-8, 100_000_000);
             let c = against_exact(&scenario);
             assert!(c.worst_height_difference <= TOLERANCE_HEIGHT_DIFFERENCE);
-            assert!(c.statistics.steps() * 1000 <= scenario.cycles, "{} steps", c.statistics.steps());
+            assert!(c.statistics.steps() * 1000 <= scenario.cycles.count(), "{} steps", c.statistics.steps());
         }
     }
 }

@@ -6,8 +6,8 @@ use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
 use crate::analytic::macro_steps::{self, MacroStepper};
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
-use crate::outcome::{Check, ModelFailure, ModelId, ToleranceSpec};
-use crate::scenario::{Params, Scenario};
+use crate::outcome::{Check, ModelFailure, ModelId, Regime, ToleranceSpec};
+use crate::scenario::{Cycles, Params, Scenario, Settle};
 use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
 
 /// The map's wear imbalance is a difference of two wear terms computed in f64 from heights that
@@ -22,6 +22,12 @@ const MAP_RATE_RESOLUTION: f64 = 1e-10;
 pub fn rounding_bound(cycles: u64) -> f64 {
     cycles as f64 * f64::EPSILON
 }
+
+/// A settling run (`cycles: Settle(max)`) first runs this many cycles, then looks whether it has
+/// settled; each extension runs the cycles its own estimate says it still needs, plus a tenth, but
+/// at least a tenth and at most as many again as it ran, so it stops within twice the cycles the
+/// regime needed to be decided.
+const FIRST_SETTLE_CYCLES: u64 = 10_000;
 
 pub struct IteratedMap;
 
@@ -38,9 +44,13 @@ impl Model for IteratedMap {
             state: map.start(),
             map,
             schedule: SampleSchedule::default(),
-            last_cycle: scenario.cycles,
+            last_cycle: match scenario.cycles {
+                Cycles::Fixed(cycles) => cycles,
+                Cycles::Settle(Settle { max }) => max.min(FIRST_SETTLE_CYCLES),
+            },
+            settle_max: scenario.cycles.settles().then(|| scenario.cycles.count()),
             sampled: Vec::new(),
-            macro_steps: (!scenario.exact).then(|| MacroStepper::new(scenario.cycles)),
+            macro_steps: (!scenario.exact).then(|| MacroStepper::new(scenario.cycles.count())),
         })))
     }
 }
@@ -50,7 +60,10 @@ struct MapRun {
     map: DimensionlessMap,
     state: MapState,
     schedule: SampleSchedule,
+    /// Where the run stops (for now, when settling).
     last_cycle: u64,
+    /// With `cycles: Settle(max)`: the most it may run.
+    settle_max: Option<u64>,
     /// The state at every sample so far, to replay a stretch from (a sample's y and heights are
     /// rounded, the state is not).
     sampled: Vec<MapState>,
@@ -112,6 +125,19 @@ impl Stepper for MapRun {
 
     fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {
         self.map.growth_rate_per_cycle(height_difference)
+    }
+
+    fn extend(&mut self, trajectory: &Trajectory) -> bool {
+        let Some(max) = self.settle_max else { return false };
+        let ran = self.state.cycle;
+        let outcome = trajectory::outcome(trajectory);
+        if ran >= max || outcome.regime != Regime::Undecided {
+            return false;
+        }
+        // At most as many again (an estimate made early can be far off), at least a tenth more.
+        let more = outcome.more_cycles_needed.map_or(ran, |more| more + more / 10 + 1);
+        self.last_cycle = max.min(ran.saturating_add(more.clamp(ran / 10 + 1, ran.max(1))));
+        true
     }
 }
 

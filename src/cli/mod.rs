@@ -77,6 +77,10 @@ pub enum Command {
         /// did not finish and write the report the uninterrupted run would have written.
         #[arg(long, value_name = "FILE.json", conflicts_with = "report")]
         resume: Option<PathBuf>,
+        /// Run every member with `cycles: Settle(max: MAX)`: the map until its regime is decided
+        /// or MAX cycles pass, the other models for the cycles it needed.
+        #[arg(long, value_name = "MAX")]
+        settle: Option<u64>,
         /// Write one CSV row per member (replaced atomically).
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
@@ -138,19 +142,20 @@ pub fn main() -> ExitCode {
         Command::Validate { scenarios, models, report, rrd, view } => {
             validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref(), view)
         }
-        Command::Sweep { sweep: file, models, jobs, shard, report, resume, csv, rrd } => sweep::run_sweep(
-            &file,
-            &models,
-            jobs,
-            shard.unwrap_or(Shard::WHOLE),
-            sweep::Outputs {
-                report: resume.as_deref().or(report.as_deref()),
-                csv: csv.as_deref(),
-                resume: resume.is_some(),
-            },
-            rrd.as_deref(),
-            &stop_on_signal(),
-        ),
+        Command::Sweep { sweep: file, models, jobs, shard, report, resume, settle, csv, rrd } => {
+            sweep::run_sweep(
+                &file,
+                &models,
+                sweep::Running { jobs, shard: shard.unwrap_or(Shard::WHOLE), settle },
+                sweep::Outputs {
+                    report: resume.as_deref().or(report.as_deref()),
+                    csv: csv.as_deref(),
+                    resume: resume.is_some(),
+                },
+                rrd.as_deref(),
+                &stop_on_signal(),
+            )
+        }
         Command::Merge { reports, report, csv } => sweep::run_merge(
             &reports,
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },

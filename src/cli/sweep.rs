@@ -14,6 +14,15 @@ use crate::study::{self, run, Shard};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
+/// How `janus sweep` runs its members.
+pub(super) struct Running {
+    /// Members at once [default: the cores].
+    pub jobs: Option<usize>,
+    pub shard: Shard,
+    /// `--settle MAX`: every member with `cycles: Settle(max: MAX)`.
+    pub settle: Option<u64>,
+}
+
 /// What `janus sweep` and `janus merge` write.
 pub(super) struct Outputs<'a> {
     pub report: Option<&'a Path>,
@@ -28,19 +37,27 @@ pub(super) struct Outputs<'a> {
 pub(super) fn run_sweep(
     path: &Path,
     model_ids: &[ModelId],
-    jobs: Option<usize>,
-    shard: Shard,
+    running: Running,
     outputs: Outputs,
     rrd: Option<&Path>,
     stop: &StopFlag,
 ) -> Result<u8, CliError> {
+    let Running { jobs, shard, settle } = running;
     let models = models::selection(model_ids)?;
-    let sweep = study::load(path)?;
+    let mut sweep = study::load(path)?;
+    if let Some(max) = settle {
+        sweep.settle(max)?;
+    }
     for p in outputs.report.into_iter().chain(outputs.csv).chain(rrd) {
         writable_dir(p)?;
     }
     let model_names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
     let definition = ron::ser::to_string(&sweep.file).expect("a sweep serialises");
+    // --settle changes every member's run, so it is part of what identifies the run.
+    let definition = match settle {
+        Some(max) => format!("{definition}\n--settle {max}"),
+        None => definition,
+    };
     let header = Header {
         sweep: sweep.file.name.clone(),
         fingerprint: report::fingerprint(&format!("{definition}\n{}", model_names.join(","))),

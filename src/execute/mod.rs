@@ -50,6 +50,11 @@ pub trait Stepper {
     /// d(dH_{n+1})/d(dH_n) - 1 of the reduced map at height difference `y`: how a perturbation
     /// of a steady-wear fixed point there grows per cycle.
     fn fixed_point_growth_rate(&self, height_difference: f64) -> f64;
+    /// Asked when the last sample is in: whether the run goes on (a settling map that has not
+    /// settled, `cycles: Settle(max)`); `next_sample` then continues from where it stopped.
+    fn extend(&mut self, _trajectory: &Trajectory) -> bool {
+        false
+    }
 }
 
 /// What an iterating model adds to its outcome at the end.
@@ -99,18 +104,24 @@ pub fn execute(
         }
         Start::Iterating(mut stepper) => {
             let mut trajectory = Trajectory::new(stepper.relative_rate_resolution());
-            let mut watch = BoundWatch { observer: &mut *observer, model: id, total_cycles: scenario.cycles };
+            let mut watch =
+                BoundWatch { observer: &mut *observer, model: id, total_cycles: scenario.cycles.count() };
             let mut termination = Termination::Completed;
             // The first sample is always taken, so that even an interrupted run has a trajectory.
-            while let Some(sample) = stepper.next_sample(&mut watch)? {
-                watch.observer.sample(id, &sample);
-                trajectory.insert(sample);
-                if stop.requested() {
-                    termination = Termination::Interrupted;
+            loop {
+                while let Some(sample) = stepper.next_sample(&mut watch)? {
+                    watch.observer.sample(id, &sample);
+                    trajectory.insert(sample);
+                    if stop.requested() {
+                        termination = Termination::Interrupted;
+                        break;
+                    }
+                }
+                trajectory.height_difference_resolution = stepper.height_difference_resolution(&trajectory);
+                if termination == Termination::Interrupted || !stepper.extend(&trajectory) {
                     break;
                 }
             }
-            trajectory.height_difference_resolution = stepper.height_difference_resolution(&trajectory);
             let finished = stepper.finish(&mut trajectory)?;
             let mut outcome = trajectory::outcome(&trajectory);
             outcome.statistics = finished.statistics;
@@ -143,7 +154,9 @@ pub struct Runs {
 }
 
 /// Runs `models` one after another on the scenario. A failed model does not stop the others; a
-/// stop request does (the interrupted run is kept, later models do not start).
+/// stop request does (the interrupted run is kept, later models do not start). With `cycles:
+/// Settle(max)` the map, which comes first, runs until it settles, and the models after it run
+/// for the cycles it needed.
 pub fn run_models(
     scenario: &Scenario,
     models: &[Box<dyn Model>],
@@ -152,12 +165,19 @@ pub fn run_models(
 ) -> Runs {
     let mut runs = Vec::with_capacity(models.len());
     let mut failure = None;
+    let mut settled: Option<Scenario> = None;
     for model in models {
         if stop.requested() {
             break;
         }
-        match execute(model.as_ref(), scenario, observer, stop) {
-            Ok(run) => runs.push(run),
+        match execute(model.as_ref(), settled.as_ref().unwrap_or(scenario), observer, stop) {
+            Ok(run) => {
+                if scenario.cycles.settles() && run.model == ModelId::Map {
+                    let needed = run.outcome.cycles.unwrap_or(scenario.cycles.count());
+                    settled = Some(Scenario { cycles: needed.into(), ..scenario.clone() });
+                }
+                runs.push(run);
+            }
             Err(e) => failure = failure.or(Some(e)),
         }
     }

@@ -98,8 +98,10 @@ const RIG_CYCLES: u64 = 300_000;
 /// above 1/2, a billion exact cycles each.
 fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     let cases = [(0.40, 0.05), (0.50, 0.05), (0.60, 0.05)];
-    let scenarios: Vec<Scenario> =
-        cases.iter().map(|&(mu_b, dmu)| Scenario { cycles: BILLION, ..table1(mu_b, dmu, 1e-5) }).collect();
+    let scenarios: Vec<Scenario> = cases
+        .iter()
+        .map(|&(mu_b, dmu)| Scenario { cycles: BILLION.into(), ..table1(mu_b, dmu, 1e-5) })
+        .collect();
     let maps: Vec<DimensionlessMap> = scenarios.iter().map(|s| DimensionlessMap::new(&s.params())).collect();
     let runs = lanes::run_all(&maps, BILLION, inputs.threads);
     // The rig to RIG_CYCLES only: spread over 1e9 cycles, cycle jumping's error budget leaves a
@@ -107,7 +109,7 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     // so a billion cycles would take about as many strokes. By 3e5 cycles every case has
     // bifurcated.
     let rig_scenarios: Vec<Scenario> =
-        scenarios.iter().map(|s| Scenario { cycles: RIG_CYCLES, ..s.clone() }).collect();
+        scenarios.iter().map(|s| Scenario { cycles: RIG_CYCLES.into(), ..s.clone() }).collect();
     let rig_runs = run_rig(inputs, &rig_scenarios)?;
     let mut csv = String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
     let cycles = Axis { label: "cycles", range: (1.0, 1e9), log: true };
@@ -205,7 +207,7 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     let constrained_scenario = |mu_a: f64, wear_rate: f64, cycles: u64| {
         let mut s = table1(0.95, 0.95 - mu_a, wear_rate);
         s.b.constrained = true;
-        s.cycles = cycles;
+        s.cycles = cycles.into();
         s
     };
     let run_map =

@@ -23,7 +23,7 @@ impl Default for Progress {
 
 impl Observe for Progress {
     fn init(&mut self, model: ModelId, scenario: &Scenario) {
-        let bar = ProgressBar::with_draw_target(Some(scenario.cycles), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(Some(scenario.cycles.count()), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} cycles ({elapsed})")
                 .expect("the template is valid")

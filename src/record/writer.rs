@@ -293,7 +293,8 @@ impl Observe for Recorder {
     fn init(&mut self, _model: ModelId, scenario: &Scenario) {
         self.frames.clear();
         // Watch the first stroke, the first ones past 10 % and 50 % of the run, and the last.
-        self.watch_marks = vec![0, scenario.cycles / 10, scenario.cycles / 2, scenario.cycles];
+        let cycles = scenario.cycles.count();
+        self.watch_marks = vec![0, cycles / 10, cycles / 2, cycles];
     }
 
     fn watch_stroke(&mut self, _model: ModelId, cycle: u64, _total_cycles: u64) -> bool {

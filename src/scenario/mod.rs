@@ -30,8 +30,8 @@ pub struct Scenario {
     pub rig: Rig,
     pub a: Block,
     pub b: Block,
-    /// Number of slider strokes to simulate (one stroke = one cycle).
-    pub cycles: u64,
+    /// Number of slider strokes to simulate (one stroke = one cycle), or `Settle(max: N)`.
+    pub cycles: Cycles,
     /// `false`: the map takes error-controlled steps of many cycles, within 1e-6 in dH of
     /// running every cycle (`analytic::macro_steps`). Every cycle by default.
     #[serde(default = "every_cycle", skip_serializing_if = "is_every_cycle")]
@@ -42,6 +42,42 @@ pub struct Scenario {
     /// Overrides of the rapier rig's defaults (`rapier_model::RapierSettings`).
     #[serde(default)]
     pub rapier: RapierOverrides,
+}
+
+/// How long a run is: a fixed number of cycles (`cycles: 100000`), or `cycles: Settle(max: N)`:
+/// the map runs until its regime is decided or N cycles pass, and the other models then run for
+/// the cycles the map needed (`execute::run_models`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Cycles {
+    Fixed(u64),
+    Settle(Settle),
+}
+
+/// `Settle(max: N)`: see [`Cycles::Settle`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename = "Settle", deny_unknown_fields)]
+pub struct Settle {
+    pub max: u64,
+}
+
+impl Cycles {
+    /// The cycles to run: the fixed count, or the most a settling run may take.
+    pub fn count(self) -> u64 {
+        match self {
+            Cycles::Fixed(n) | Cycles::Settle(Settle { max: n }) => n,
+        }
+    }
+
+    pub fn settles(self) -> bool {
+        matches!(self, Cycles::Settle(_))
+    }
+}
+
+impl From<u64> for Cycles {
+    fn from(cycles: u64) -> Cycles {
+        Cycles::Fixed(cycles)
+    }
 }
 
 fn every_cycle() -> bool {

@@ -51,11 +51,12 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     if s.a.constrained && s.b.constrained {
         out.fail("b.constrained", "cannot be true when a.constrained is: nothing would wear", "true".into());
     }
-    if s.cycles < 1 {
-        out.fail("cycles", "must be >= 1", s.cycles.to_string());
+    let (cycles, field) = (s.cycles.count(), if s.cycles.settles() { "cycles.max" } else { "cycles" });
+    if cycles < 1 {
+        out.fail(field, "must be >= 1", cycles.to_string());
     }
-    if s.cycles > limits::MAX_CYCLES {
-        out.fail("cycles", &format!("must be <= {:e}", limits::MAX_CYCLES as f64), s.cycles.to_string());
+    if cycles > limits::MAX_CYCLES {
+        out.fail(field, &format!("must be <= {:e}", limits::MAX_CYCLES as f64), cycles.to_string());
     }
     for (model, block) in ModelId::with_tolerance_blocks() {
         if let Some(overrides) = s.tolerances.block(model) {

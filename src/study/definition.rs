@@ -19,7 +19,7 @@
 
 use super::parameters::{self, PathError};
 use crate::compare::tolerance;
-use crate::scenario::{ron_error, ron_options, Scenario, ScenarioError};
+use crate::scenario::{ron_error, ron_options, Cycles, Scenario, ScenarioError, Settle};
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::Distribution as _;
 use serde::{Deserialize, Serialize};
@@ -176,6 +176,26 @@ impl Sweep {
             members.push(Member { index, parameters, scenario });
         }
         Ok(Sweep { file, origin: origin.into(), parameter_paths, members })
+    }
+}
+
+impl Sweep {
+    /// Every member runs with `cycles: Settle(max)` (`janus sweep --settle`), checked as a scenario
+    /// field is.
+    pub fn settle(&mut self, max: u64) -> Result<(), SweepError> {
+        for member in &mut self.members {
+            let scenario = Scenario { cycles: Cycles::Settle(Settle { max }), ..member.scenario.clone() };
+            member.scenario =
+                scenario.checked(&format!("{} with --settle", self.origin)).map_err(|source| {
+                    SweepError::Member {
+                        origin: self.origin.clone(),
+                        index: member.index,
+                        parameters: describe(&member.parameters),
+                        source,
+                    }
+                })?;
+        }
+        Ok(())
     }
 }
 

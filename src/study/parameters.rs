@@ -130,7 +130,7 @@ mod tests {
             ],
         )
         .unwrap();
-        assert_eq!((s.b.friction, s.a.normal_stiffness_n_per_mm, s.cycles), (0.4, Some(120.0), 5000));
+        assert_eq!((s.b.friction, s.a.normal_stiffness_n_per_mm, s.cycles.count()), (0.4, Some(120.0), 5000));
         assert!((s.a.friction - 0.3).abs() < 1e-15, "{}", s.a.friction);
     }
 

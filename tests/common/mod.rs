@@ -48,7 +48,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         },
         a: block(mu_a),
         b: block(mu_b),
-        cycles,
+        cycles: cycles.into(),
         exact: true,
         tolerances: Tolerances::default(),
         rapier: Default::default(),
