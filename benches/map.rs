@@ -166,9 +166,47 @@ fn lanes(c: &mut Criterion) {
     group.finish();
 }
 
+/// Fig. 4 as a `janus sweep`: its seven 1e9-cycle members (a LogRange over the wear rate) through
+/// the sweep runner on every core, against one bare 1e9-cycle chain of the same recurrence on one
+/// core (the floor of a single run). Issue 15 asks for the sweep within 1.4x of the chain.
+const FIG4_SWEEP: &str = r#"Sweep(
+    name: "fig4",
+    base: Scenario(
+        name: "fig4",
+        rig: Rig(total_load: 1000.0, normal_stiffness: 100.0, lateral_stiffness: 10.0, stroke: 50.0,
+                 contact_area: 100.0, wear_rate: 1.0e-5),
+        a: Block(friction: 0.90),
+        b: Block(friction: 0.95),
+        cycles: 1000000000,
+    ),
+    grid: [Axis(parameter: "rig.wear_rate", values: LogRange(from: 1.0e-3, to: 1.0e-9, steps: 7))],
+)"#;
+
+fn fig4_sweep_against_one_bare_chain(c: &mut Criterion) {
+    use janus::execute::StopFlag;
+    use janus::outcome::ModelId;
+    let sweep = janus::study::Sweep::from_ron(FIG4_SWEEP, "fig4 sweep").unwrap();
+    let members: Vec<_> = sweep.members.iter().collect();
+    let models = janus::cli::models::selection(&[ModelId::Map, ModelId::ClosedForm]).unwrap();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut steady = Scenario::table1();
+    (steady.b.friction, steady.a.friction) = (0.40, 0.35);
+    let map = DimensionlessMap::new(&steady.params());
+    let (increment, wear_a) = map.cycle_at(0.0);
+    let mut group = c.benchmark_group("fig4_sweep_7x1e9_against_bare_chain_1e9");
+    group.sample_size(10);
+    group.bench_function("bare_chain_one_core", |b| {
+        b.iter(|| with_fma(|| bare_loop(black_box(increment), black_box(wear_a), 1_000_000_000)))
+    });
+    group.bench_function("janus_sweep_all_cores", |b| {
+        b.iter(|| janus::study::run::run(&sweep, &members, &models, cores, &StopFlag::new(), |_| {}).len())
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = map_against_bare, map_against_models, lanes
+    targets = map_against_bare, map_against_models, lanes, fig4_sweep_against_one_bare_chain
 }
 criterion_main!(benches);

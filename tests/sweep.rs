@@ -249,3 +249,29 @@ fn settle_runs_an_unsettled_member_until_it_is_decided() {
     ]);
     assert_eq!(resumed.status.code(), Some(2), "{}", text(&resumed.stderr));
 }
+
+#[test]
+fn members_run_in_lanes_give_the_report_lines_of_members_run_alone() {
+    use janus::compare::judge;
+    use janus::execute::{run_models, StopFlag};
+    use janus::observe::Unobserved;
+    use janus::outcome::ModelId;
+    use janus::study::run::{self, MemberResult};
+    let sweep = janus::study::load(Path::new("tests/fixtures/small_sweep.ron")).unwrap();
+    let models = janus::cli::models::selection(&[ModelId::Map, ModelId::ClosedForm]).unwrap();
+    let members: Vec<_> = sweep.members.iter().collect();
+    for jobs in [1, 2, 3] {
+        let together = run::run(&sweep, &members, &models, jobs, &StopFlag::new(), |_| {});
+        assert_eq!(together.len(), members.len());
+        for (r, m) in together.iter().zip(&sweep.members) {
+            let loaded = janus::scenario::LoadedScenario {
+                origin: format!("{} member {}", sweep.origin, m.index),
+                scenario: m.scenario.clone(),
+            };
+            let alone = judge(&loaded, run_models(&m.scenario, &models, &mut Unobserved, &StopFlag::new()));
+            let alone = MemberResult { member: m.clone(), result: alone };
+            let line = janus::study::report::member_line;
+            assert_eq!(line(r), line(&alone), "member {} with {jobs} jobs", m.index);
+        }
+    }
+}

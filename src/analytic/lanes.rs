@@ -4,6 +4,7 @@
 //! running it alone; only the wall time changes.
 
 use super::dimensionless::{DimensionlessMap, MapState};
+use crate::execute::pool;
 use crate::trajectory::SampleSchedule;
 
 pub use super::dimensionless::LANES;
@@ -11,33 +12,33 @@ pub use super::dimensionless::LANES;
 /// Every run's states at its sample cycles (cycle 0, then as the map model samples: on the
 /// schedule and at every clamp change), for `cycles` cycles each, on `threads` threads.
 pub fn run_all(maps: &[DimensionlessMap], cycles: u64, threads: usize) -> Vec<Vec<MapState>> {
-    let schedule = SampleSchedule::default();
     let groups: Vec<&[DimensionlessMap]> = maps.chunks(LANES).collect();
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let results = std::sync::Mutex::new(vec![Vec::new(); groups.len()]);
-    std::thread::scope(|scope| {
-        for _ in 0..threads.max(1).min(groups.len().max(1)) {
-            scope.spawn(|| loop {
-                let g = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(group) = groups.get(g) else { break };
-                let samples = run_group(group, cycles, schedule);
-                results.lock().expect("no worker panics holding the lock")[g] = samples;
-            });
-        }
-    });
-    results.into_inner().expect("the workers have ended").into_iter().flatten().collect()
+    let never = || false;
+    pool::map_in_order(threads, &groups, |group| run_group(group, cycles, &never).expect("never stopped"))
+        .into_iter()
+        .flatten()
+        .collect()
 }
 
-/// Up to LANES runs in one interleaved loop.
-fn run_group(maps: &[DimensionlessMap], cycles: u64, schedule: SampleSchedule) -> Vec<Vec<MapState>> {
+/// Up to LANES runs in one interleaved loop: each run's states at its sample cycles, or `None` if
+/// `stopped()` said so between two chunks of cycles.
+pub fn run_group(
+    maps: &[DimensionlessMap],
+    cycles: u64,
+    stopped: &dyn Fn() -> bool,
+) -> Option<Vec<Vec<MapState>>> {
     assert!(!maps.is_empty() && maps.len() <= LANES);
+    let schedule = SampleSchedule::default();
     let lane_maps: [&DimensionlessMap; LANES] = std::array::from_fn(|i| &maps[i.min(maps.len() - 1)]);
     let mut states: [MapState; LANES] = std::array::from_fn(|i| lane_maps[i].start());
     let mut samples: Vec<Vec<MapState>> = (0..maps.len()).map(|i| vec![states[i]]).collect();
     loop {
         let active: [bool; LANES] = std::array::from_fn(|i| i < maps.len() && states[i].cycle < cycles);
         if !active.contains(&true) {
-            return samples;
+            return Some(samples);
+        }
+        if stopped() {
+            return None;
         }
         // Each lane's next sample is due where the map model would take it: the schedule's next
         // cycle after its last sample (the lanes share chunks up to the nearest one).

@@ -37,9 +37,34 @@ impl Model for IteratedMap {
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        Ok(Start::Iterating(Box::new(MapRun::new(scenario, None))))
+    }
+}
+
+/// The map of one scenario whose states at its sample cycles were already computed alongside
+/// others (`lanes::run_group`, a sweep's members): the same run as [`IteratedMap`]'s, bit for bit
+/// (the lanes are bit-identical to a run alone, `lanes` tests), with its crossings resolved and
+/// its outcome read as there. Only for an exact run of a fixed number of cycles.
+pub struct PrecomputedMap {
+    pub states: Vec<MapState>,
+}
+
+impl Model for PrecomputedMap {
+    fn id(&self) -> ModelId {
+        ModelId::Map
+    }
+
+    fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        assert!(scenario.exact && !scenario.cycles.settles(), "lanes run exact fixed-length maps only");
+        Ok(Start::Iterating(Box::new(MapRun::new(scenario, Some(self.states.clone())))))
+    }
+}
+
+impl MapRun {
+    fn new(scenario: &Scenario, precomputed: Option<Vec<MapState>>) -> MapRun {
         let params = scenario.params();
         let map = DimensionlessMap::new(&params);
-        Ok(Start::Iterating(Box::new(MapRun {
+        MapRun {
             params,
             state: map.start(),
             map,
@@ -51,7 +76,8 @@ impl Model for IteratedMap {
             settle_max: scenario.cycles.settles().then(|| scenario.cycles.count()),
             sampled: Vec::new(),
             macro_steps: (!scenario.exact).then(|| MacroStepper::new(scenario.cycles.count())),
-        })))
+            precomputed: precomputed.map(Vec::into_iter),
+        }
     }
 }
 
@@ -69,6 +95,8 @@ struct MapRun {
     sampled: Vec<MapState>,
     /// With `exact: false`: how the run steps between samples.
     macro_steps: Option<MacroStepper>,
+    /// The states at the sample cycles, computed already ([`PrecomputedMap`]).
+    precomputed: Option<std::vec::IntoIter<MapState>>,
 }
 
 impl Stepper for MapRun {
@@ -83,6 +111,12 @@ impl Stepper for MapRun {
     }
 
     fn next_sample(&mut self, _rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {
+        if let Some(states) = &mut self.precomputed {
+            let Some(state) = states.next() else { return Ok(None) };
+            self.state = state;
+            self.sampled.push(state);
+            return Ok(Some(sample_of(&self.params, &state)));
+        }
         // The first sample is the start.
         if !self.sampled.is_empty() {
             if self.state.cycle >= self.last_cycle {

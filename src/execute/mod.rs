@@ -4,6 +4,7 @@
 //! outcome off it, and timing. A stop request ends a run as [`Termination::Interrupted`] with
 //! the samples it has; it is not a failure.
 
+pub mod pool;
 mod stop;
 
 pub use stop::StopFlag;
@@ -157,9 +158,9 @@ pub struct Runs {
 /// stop request does (the interrupted run is kept, later models do not start). With `cycles:
 /// Settle(max)` the map, which comes first, runs until it settles, and the models after it run
 /// for the cycles it needed.
-pub fn run_models(
+pub fn run_models<M: std::borrow::Borrow<dyn Model>>(
     scenario: &Scenario,
-    models: &[Box<dyn Model>],
+    models: &[M],
     observer: &mut dyn Observe,
     stop: &StopFlag,
 ) -> Runs {
@@ -170,7 +171,7 @@ pub fn run_models(
         if stop.requested() {
             break;
         }
-        match execute(model.as_ref(), settled.as_ref().unwrap_or(scenario), observer, stop) {
+        match execute(model.borrow(), settled.as_ref().unwrap_or(scenario), observer, stop) {
             Ok(run) => {
                 if scenario.cycles.settles() && run.model == ModelId::Map {
                     let needed = run.outcome.cycles.unwrap_or(scenario.cycles.count());

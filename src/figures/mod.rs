@@ -7,7 +7,7 @@ mod chart;
 use crate::analytic::constrained;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
 use crate::analytic::lanes;
-use crate::execute::{execute, Model, StopFlag};
+use crate::execute::{execute, pool, Model, StopFlag};
 use crate::observe::Unobserved;
 use crate::scenario::Scenario;
 use crate::study::{self, report, run};
@@ -308,21 +308,13 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
 /// threads; none without a rig.
 fn run_rig(inputs: &Inputs, scenarios: &[Scenario]) -> Result<Vec<Vec<Sample>>, String> {
     let Some(rig) = inputs.rig else { return Ok(Vec::new()) };
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let results = std::sync::Mutex::new(vec![Ok(Vec::new()); scenarios.len()]);
-    std::thread::scope(|scope| {
-        for _ in 0..inputs.threads.clamp(1, scenarios.len().max(1)) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(s) = scenarios.get(i) else { break };
-                let run = execute(rig, s, &mut Unobserved, &StopFlag::new())
-                    .map(|r| r.trajectory.map(|t| t.samples().to_vec()).unwrap_or_default())
-                    .map_err(|e| format!("the rapier rig on {}: {e}", s.name));
-                results.lock().expect("no worker panics holding the lock")[i] = run;
-            });
-        }
-    });
-    results.into_inner().expect("the workers have ended").into_iter().collect()
+    pool::map_in_order(inputs.threads, scenarios, |s| {
+        execute(rig, s, &mut Unobserved, &StopFlag::new())
+            .map(|r| r.trajectory.map(|t| t.samples().to_vec()).unwrap_or_default())
+            .map_err(|e| format!("the rapier rig on {}: {e}", s.name))
+    })
+    .into_iter()
+    .collect()
 }
 
 /// Runs a sweep (from its RON text) and returns its members' records and CSV text.

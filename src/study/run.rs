@@ -4,12 +4,15 @@
 //! small record each.
 
 use super::definition::{Member, Sweep};
+use crate::analytic::dimensionless::{DimensionlessMap, MapState};
+use crate::analytic::lanes::{self, LANES};
+use crate::analytic::map_model::PrecomputedMap;
 use crate::compare::{self, ScenarioResult};
-use crate::execute::{self, Model, StopFlag};
+use crate::execute::{self, pool, Model, StopFlag};
 use crate::observe::Unobserved;
+use crate::outcome::ModelId;
 use crate::scenario::LoadedScenario;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use rayon::prelude::*;
 
 /// Which members a run takes: all, or those with index = K-1 (mod N) for `--shard K/N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,6 +60,10 @@ pub struct MemberResult {
 /// flag kept from starting are left out (the caller reports the run as interrupted).
 /// `on_member_done` sees each member as it finishes, trajectories included (the progress bar, the
 /// recorder, the journal); only the outcomes are kept after it.
+///
+/// Map members run in lanes: up to [`LANES`] members of the same length, run exactly, share one
+/// interleaved loop (`analytic::lanes`), bit for bit the runs alone; the groups, and the members'
+/// other models, run on `jobs` threads.
 pub fn run(
     sweep: &Sweep,
     members: &[&Member],
@@ -65,33 +72,78 @@ pub fn run(
     stop: &StopFlag,
     on_member_done: impl Fn(&MemberResult) + Sync,
 ) -> Vec<MemberResult> {
-    let next = AtomicUsize::new(0);
-    let done: Mutex<Vec<Option<MemberResult>>> = Mutex::new(vec![None; members.len()]);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1).min(members.len().max(1)) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= members.len() || stop.requested() {
-                    break;
-                }
-                let member = members[i];
-                let loaded = LoadedScenario {
-                    origin: format!("{} member {}", sweep.origin, member.index),
-                    scenario: member.scenario.clone(),
-                };
-                let result = compare::judge(
-                    &loaded,
-                    execute::run_models(&loaded.scenario, models, &mut Unobserved, stop),
-                );
-                let mut finished = MemberResult { member: member.clone(), result };
-                on_member_done(&finished);
-                // Only the outcomes are kept: memory stays flat in the member count.
-                for run in &mut finished.result.runs {
-                    run.trajectory = None;
-                }
-                done.lock().expect("no worker panics while holding the lock")[i] = Some(finished);
-            });
+    let lanes_apply = models.iter().any(|m| m.id() == ModelId::Map);
+    let units = units(members, lanes_apply);
+    let run_unit = |unit: &Vec<&Member>| -> Vec<MemberResult> {
+        if stop.requested() {
+            return Vec::new();
         }
-    });
-    done.into_inner().expect("the workers have ended").into_iter().flatten().collect()
+        let precomputed = if lanes_apply && in_lanes(unit[0]) {
+            let maps: Vec<DimensionlessMap> =
+                unit.iter().map(|m| DimensionlessMap::new(&m.scenario.params())).collect();
+            let cycles = unit[0].scenario.cycles.count();
+            let Some(states) = lanes::run_group(&maps, cycles, &|| stop.requested()) else {
+                return Vec::new();
+            };
+            states.into_iter().map(Some).collect()
+        } else {
+            vec![None; unit.len()]
+        };
+        let run_member = |(member, states): &(&Member, Option<Vec<MapState>>)| -> Option<MemberResult> {
+            if stop.requested() {
+                return None;
+            }
+            let loaded = LoadedScenario {
+                origin: format!("{} member {}", sweep.origin, member.index),
+                scenario: member.scenario.clone(),
+            };
+            let lane_map = states.clone().map(|states| PrecomputedMap { states });
+            let member_models: Vec<&dyn Model> = models
+                .iter()
+                .map(|m| match (&lane_map, m.id()) {
+                    (Some(lane_map), ModelId::Map) => lane_map as &dyn Model,
+                    _ => m.as_ref(),
+                })
+                .collect();
+            let result = compare::judge(
+                &loaded,
+                execute::run_models(&loaded.scenario, &member_models, &mut Unobserved, stop),
+            );
+            let mut finished = MemberResult { member: (*member).clone(), result };
+            on_member_done(&finished);
+            // Only the outcomes are kept: memory stays flat in the member count.
+            for run in &mut finished.result.runs {
+                run.trajectory = None;
+            }
+            Some(finished)
+        };
+        let with_states: Vec<(&Member, Option<Vec<MapState>>)> =
+            unit.iter().copied().zip(precomputed).collect();
+        // The unit's members on the same threads (a rig's members are the slow part).
+        with_states.par_iter().map(run_member).collect::<Vec<_>>().into_iter().flatten().collect()
+    };
+    pool::map_in_order(jobs, &units, run_unit).into_iter().flatten().collect()
+}
+
+/// Whether a member's map can run in lanes: exactly (`exact: true`) for a fixed number of cycles.
+fn in_lanes(member: &Member) -> bool {
+    member.scenario.exact && !member.scenario.cycles.settles()
+}
+
+/// The members as units of work, in member order: groups of up to [`LANES`] consecutive lane
+/// members of the same length, every other member alone.
+fn units<'a>(members: &[&'a Member], lanes_apply: bool) -> Vec<Vec<&'a Member>> {
+    let mut units: Vec<Vec<&Member>> = Vec::new();
+    for &member in members {
+        let joins = lanes_apply
+            && in_lanes(member)
+            && units.last().is_some_and(|last| {
+                last.len() < LANES && in_lanes(last[0]) && last[0].scenario.cycles == member.scenario.cycles
+            });
+        match units.last_mut() {
+            Some(last) if joins => last.push(member),
+            _ => units.push(vec![member]),
+        }
+    }
+    units
 }
