@@ -1,6 +1,6 @@
 //! The fault rows of docs/sensitivity.md for table1 stay true: four named engine faults are
-//! caught, and `wear_through_set_shape` is not (it changes nothing on the rig's half-space
-//! slider). The bisections are a user command (`janus sensitivity`), not run here. The test is
+//! caught, and `wear_through_set_shape` is inert, not missed: the rig runs bit for bit as without
+//! it (it changes nothing on the rig's half-space slider). The bisections are a user command (`janus sensitivity`), not run here. The test is
 //! ignored by plain `cargo test` (it takes ~20 s of engine runs); `.ci/run` runs it.
 
 mod common;
@@ -14,18 +14,23 @@ use janus::study::sensitivity;
 fn the_documented_fault_rows_hold_on_table1() {
     let scenario = common::scenario("scenarios/table1.ron");
     let map_run = sensitivity::reference(&scenario, model(ModelId::Map).as_ref()).unwrap();
-    let rows = sensitivity::fault_rows(&scenario, &map_run, &|_| {});
-    let caught: Vec<(&str, bool)> = rows.iter().map(|r| (r.fault.as_str(), r.caught)).collect();
+    let clean = common::run(ModelId::Rapier, &scenario.scenario);
+    let rows = sensitivity::fault_rows(&scenario, &map_run, Some(&clean), &|_| {});
+    let caught: Vec<(&str, bool, bool)> =
+        rows.iter().map(|r| (r.fault.as_str(), r.caught, r.inert)).collect();
     assert_eq!(
         caught,
         [
-            ("default_contact_softness", true),
-            ("friction_combined_by_average", true),
-            ("friction_in_bias_pass_off", true),
-            ("wear_through_set_shape", false),
-            ("wear_from_the_other_blocks_load", true),
+            ("default_contact_softness", true, false),
+            ("friction_combined_by_average", true, false),
+            ("friction_in_bias_pass_off", true, false),
+            ("wear_through_set_shape", false, true),
+            ("wear_from_the_other_blocks_load", true, false),
         ]
     );
+    // Without the clean run to compare with, nothing can be called inert: a miss is a miss.
+    let blind = sensitivity::fault_rows(&scenario, &map_run, None, &|_| {});
+    assert!(blind.iter().all(|r| !r.inert));
     let creep = &rows[2].failed_checks;
     assert!(creep.iter().any(|c| c == "rapier.self_check.sticking_block_creep_mm"), "{creep:?}");
     let other_load = &rows[4].failed_checks;

@@ -131,8 +131,13 @@ pub(super) fn sensitivity(paths: &[PathBuf], report_path: Option<&Path>) -> Resu
         let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
         let name = scenario.scenario.name.clone();
         let progress = move |step: &str| bar.set_message(format!("{name}: {step}"));
-        let study = sensitivity::study(scenario, map.as_ref(), &progress)
-            .map_err(|e| CliError::Usage(format!("{}: the map failed: {e}", scenario.origin)))?;
+        let study = match sensitivity::study(scenario, map.as_ref(), &progress) {
+            Ok(study) => study,
+            Err(e) => {
+                eprintln!("janus: {e}");
+                return Ok(super::exit::SIMULATION_FAILED);
+            }
+        };
         out.print(&sensitivity::table(std::slice::from_ref(&study)));
         studies.push(study);
     }
@@ -152,13 +157,13 @@ pub(super) fn sensitivity(paths: &[PathBuf], report_path: Option<&Path>) -> Resu
     }
     let all_caught = studies
         .iter()
-        .all(|s| s.baseline == crate::compare::Verdict::Agree && s.faults.iter().all(|f| f.caught));
+        .all(|s| s.baseline == crate::compare::Verdict::Agree && s.faults.iter().all(|f| f.answered()));
     out.print(&format!(
         "{}\n",
         if all_caught {
-            "every fault is caught"
+            "every fault that changes the run is caught"
         } else {
-            "some fault passes the gate (or a scenario disagrees without one)"
+            "some fault that changes the run passes the gate (or a scenario disagrees without one)"
         }
     ));
     Ok(if all_caught { super::exit::AGREE } else { super::exit::DISAGREE })
