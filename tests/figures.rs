@@ -41,7 +41,33 @@ fn an_unknown_figure_is_named_with_the_ones_there_are() {
         &janus::figures::Inputs { threads: 1, models: &[], rig: None },
     )
     .unwrap_err();
-    assert!(e.contains("fig3, fig4, fig5, regime_map, variability"), "{e}");
+    assert!(matches!(e, janus::figures::FigureError::Unknown(_)), "{e:?}");
+    assert!(e.to_string().contains("fig3, fig4, fig5, regime_map, variability"), "{e}");
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_a_write_failure_exit_4() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["figures", "--no-rig", "--out", file.join("figures").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(4), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+}
+
+#[test]
+fn the_variability_figure_shows_the_steady_splits_where_no_rig_runs_away() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: None };
+    janus::figures::make("variability", dir.path(), &inputs).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("variability.svg")).unwrap();
+    assert!(svg.contains("runaway cycles, mu = 0.95"), "the panel above the criterion");
+    assert!(svg.contains("steady splits, mu = 0.4") && svg.contains("final FN_a/FT"), "the panel below it");
+    assert!(svg.contains("1000 of 1000 in steady wear"));
 }
 
 /// The rig's strokes over Fig. 5 (ignored by plain `cargo test` for its ~5 s of rapier; `.ci/run`

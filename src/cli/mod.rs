@@ -323,7 +323,40 @@ fn figures(out: &Path, jobs: Option<usize>, with_rig: bool) -> Result<u8, CliErr
         }
         Err(e) => {
             eprintln!("janus: {e} (figures written so far are complete; fix the cause and run again)");
-            Ok(exit::WRITE_FAILED)
+            Ok(figure_exit_status(&e))
+        }
+    }
+}
+
+/// The README's exit status for each way a figure can fail.
+fn figure_exit_status(e: &crate::figures::FigureError) -> u8 {
+    use crate::figures::FigureError;
+    match e {
+        FigureError::Unknown(_) | FigureError::Sweep(_) => exit::BAD_INPUT,
+        FigureError::Simulation { .. } => exit::SIMULATION_FAILED,
+        FigureError::Write { .. } | FigureError::Draw { .. } => exit::WRITE_FAILED,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figures::FigureError;
+    use crate::outcome::ModelFailure;
+
+    #[test]
+    fn each_figure_failure_has_its_exit_status() {
+        let sweep = crate::study::Sweep::from_ron("Sweep(", "broken.ron").unwrap_err();
+        let failure = ModelFailure { model: ModelId::Rapier, cycle: 3, reason: "NaN".into() };
+        let io = || std::io::Error::other("disk full");
+        for (error, status) in [
+            (FigureError::Unknown("fig9".into()), exit::BAD_INPUT),
+            (FigureError::Sweep(sweep), exit::BAD_INPUT),
+            (FigureError::Simulation { figure: "fig3", failure }, exit::SIMULATION_FAILED),
+            (FigureError::Write { path: "f.csv".into(), source: io() }, exit::WRITE_FAILED),
+            (FigureError::Draw { path: "f.png".into(), message: "disk full".into() }, exit::WRITE_FAILED),
+        ] {
+            assert_eq!(figure_exit_status(&error), status, "{error}");
         }
     }
 }

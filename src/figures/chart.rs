@@ -91,15 +91,15 @@ fn register_font() {
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`.
-pub fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<(), String> {
+/// A failure is (the file, what plotters said): drawing into a file fails only when the file
+/// cannot be written.
+pub fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<(), (std::path::PathBuf, String)> {
     register_font();
     let size = (560 * panels.len() as u32, 440);
     let svg = dir.join(format!("{stem}.svg"));
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels)
-        .map_err(|e| format!("{}: {e}", svg.display()))?;
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels).map_err(|e| (svg.clone(), e))?;
     let png = dir.join(format!("{stem}.png"));
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels)
-        .map_err(|e| format!("{}: {e}", png.display()))
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels).map_err(|e| (png.clone(), e))
 }
 
 /// A tick label: powers of ten on log axes (other log ticks unlabelled); plain numbers with as

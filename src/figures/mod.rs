@@ -9,8 +9,9 @@ use crate::analytic::dimensionless::{DimensionlessMap, MapState};
 use crate::analytic::lanes;
 use crate::execute::{execute, pool, Model, StopFlag};
 use crate::observe::Unobserved;
+use crate::outcome::ModelFailure;
 use crate::scenario::Scenario;
-use crate::study::{self, report, run};
+use crate::study::{self, report, run, SweepError};
 use crate::trajectory::Sample;
 use chart::{Axis, Cell, Mark, Panel, Series, PALETTE};
 use plotters::style::RGBColor;
@@ -38,7 +39,24 @@ pub struct Inputs<'a> {
     pub rig: Option<&'a dyn Model>,
 }
 
-type Maker = fn(&Path, &Inputs) -> Result<Vec<String>, String>;
+/// Why a figure could not be made, each mapped to an exit status by the command line.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    #[error("no figure named {0:?}; the figures are {names}", names = NAMES.join(", "))]
+    Unknown(String),
+    /// A built-in sweep file did not parse or validate.
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    /// A model's simulation blew up.
+    #[error("{figure}: {failure}")]
+    Simulation { figure: &'static str, failure: ModelFailure },
+    #[error("{}: cannot write: {source} (free space or fix permissions, then run again)", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+    #[error("{}: cannot draw: {message} (free space or fix permissions, then run again)", path.display())]
+    Draw { path: PathBuf, message: String },
+}
+
+type Maker = fn(&Path, &Inputs) -> Result<Vec<String>, FigureError>;
 
 fn maker(name: &str) -> Option<Maker> {
     Some(match name {
@@ -52,15 +70,14 @@ fn maker(name: &str) -> Option<Maker> {
 }
 
 /// Makes one figure (see [`NAMES`]) in `dir` and returns the files it wrote.
-pub fn make(name: &str, dir: &Path, inputs: &Inputs) -> Result<Vec<PathBuf>, String> {
-    let make = maker(name)
-        .ok_or_else(|| format!("no figure named {name:?}; the figures are {}", NAMES.join(", ")))?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+pub fn make(name: &str, dir: &Path, inputs: &Inputs) -> Result<Vec<PathBuf>, FigureError> {
+    let make = maker(name).ok_or_else(|| FigureError::Unknown(name.to_string()))?;
+    std::fs::create_dir_all(dir).map_err(|source| FigureError::Write { path: dir.to_path_buf(), source })?;
     Ok(make(dir, inputs)?.into_iter().map(|f| dir.join(f)).collect())
 }
 
 /// Makes every figure in `dir`. `progress` is told each figure's name as it starts.
-pub fn make_all(dir: &Path, inputs: &Inputs, mut progress: impl FnMut(&str)) -> Result<Made, String> {
+pub fn make_all(dir: &Path, inputs: &Inputs, mut progress: impl FnMut(&str)) -> Result<Made, FigureError> {
     let mut made = Made { files: Vec::new(), timings: Vec::new() };
     for name in NAMES {
         progress(name);
@@ -71,14 +88,14 @@ pub fn make_all(dir: &Path, inputs: &Inputs, mut progress: impl FnMut(&str)) -> 
     Ok(made)
 }
 
-fn write(dir: &Path, name: &str, text: String) -> Result<String, String> {
+fn write(dir: &Path, name: &str, text: String) -> Result<String, FigureError> {
     crate::report::write_atomically(&dir.join(name), |out| out.write_all(text.as_bytes()))
-        .map_err(|e| format!("{}: cannot write: {e}", dir.join(name).display()))?;
+        .map_err(|source| FigureError::Write { path: dir.join(name), source })?;
     Ok(name.to_string())
 }
 
-fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<Vec<String>, String> {
-    chart::save(panels, dir, stem)?;
+fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<Vec<String>, FigureError> {
+    chart::save(panels, dir, stem).map_err(|(path, message)| FigureError::Draw { path, message })?;
     Ok(vec![format!("{stem}.svg"), format!("{stem}.png")])
 }
 
@@ -96,7 +113,7 @@ const RIG_CYCLES: u64 = 300_000;
 
 /// Fig. 3: H_a, H_b and the load split on the Table 1 rig (Xs = 5e-4) for mu_b below, at and
 /// above 1/2, a billion exact cycles each.
-fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let cases = [(0.40, 0.05), (0.50, 0.05), (0.60, 0.05)];
     let scenarios: Vec<Scenario> = cases
         .iter()
@@ -110,7 +127,7 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     // bifurcated.
     let rig_scenarios: Vec<Scenario> =
         scenarios.iter().map(|s| Scenario { cycles: RIG_CYCLES.into(), ..s.clone() }).collect();
-    let rig_runs = run_rig(inputs, &rig_scenarios)?;
+    let rig_runs = run_rig(inputs, &rig_scenarios, "fig3")?;
     let mut csv = String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
     let cycles = Axis { label: "cycles", range: (1.0, 1e9), log: true };
     let mut heights = Panel::new(
@@ -169,7 +186,7 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
 }
 
 /// Fig. 4: mu_b = 0.95, dmu = 0.05, K from 1e-3 to 1e-9 mm^3/(N mm), a billion exact cycles each.
-fn fig4(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+fn fig4(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let rates: Vec<f64> = (3..=9).map(|k| 10f64.powi(-k)).collect();
     let maps: Vec<DimensionlessMap> =
         rates.iter().map(|&k| DimensionlessMap::new(&table1(0.95, 0.05, k).params())).collect();
@@ -202,7 +219,7 @@ fn fig4(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
 
 /// Fig. 5: block b constrained (Sect. 2.4): (a) block a's wear per cycle and (b) H_a, map and
 /// Eq. 23; (c) Ns against So* for three Xs, Eq. 24 as curves and the map as points.
-fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let map_model = inputs.models.first().expect("the map is the first model").as_ref();
     let constrained_scenario = |mu_a: f64, wear_rate: f64, cycles: u64| {
         let mut s = table1(0.95, 0.95 - mu_a, wear_rate);
@@ -211,10 +228,10 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
         s
     };
     let run_map =
-        |s: &Scenario| execute(map_model, s, &mut Unobserved, &StopFlag::new()).map_err(|e| e.to_string());
+        |s: &Scenario| execute(map_model, s, &mut Unobserved, &StopFlag::new()).map_err(simulation("fig5"));
     let s = constrained_scenario(0.90, 1e-5, 60_000);
     let run = run_map(&s)?;
-    let rig_strokes = run_rig(inputs, std::slice::from_ref(&s))?.pop().unwrap_or_default();
+    let rig_strokes = run_rig(inputs, std::slice::from_ref(&s), "fig5")?.pop().unwrap_or_default();
     let solution = constrained::solve(&s.params()).expect("one block is constrained");
     let samples = run.trajectory.as_ref().expect("the map has a trajectory").samples().to_vec();
     let cycles = Axis { label: "cycles", range: (0.0, 60_000.0), log: false };
@@ -306,34 +323,42 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
 
 /// The rig's simulated strokes on each scenario, run side by side on up to `inputs.threads`
 /// threads; none without a rig.
-fn run_rig(inputs: &Inputs, scenarios: &[Scenario]) -> Result<Vec<Vec<Sample>>, String> {
+/// A model failure inside `figure`.
+fn simulation(figure: &'static str) -> impl Fn(ModelFailure) -> FigureError {
+    move |failure| FigureError::Simulation { figure, failure }
+}
+
+fn run_rig(
+    inputs: &Inputs,
+    scenarios: &[Scenario],
+    figure: &'static str,
+) -> Result<Vec<Vec<Sample>>, FigureError> {
     let Some(rig) = inputs.rig else { return Ok(Vec::new()) };
     pool::map_in_order(inputs.threads, scenarios, |s| {
         execute(rig, s, &mut Unobserved, &StopFlag::new())
             .map(|r| r.trajectory.map(|t| t.samples().to_vec()).unwrap_or_default())
-            .map_err(|e| format!("the rapier rig on {}: {e}", s.name))
+            .map_err(simulation(figure))
     })
     .into_iter()
     .collect()
 }
 
-/// Runs a sweep (from its RON text) and returns its members' records and CSV text.
+/// Runs a sweep and returns its members' records and CSV text.
 fn sweep(
-    text: &str,
-    origin: &str,
+    sweep: &study::Sweep,
     threads: usize,
     models: &[Box<dyn Model>],
-) -> Result<(Vec<report::MemberRecord>, String), String> {
-    let sweep = study::Sweep::from_ron(text, origin).map_err(|e| e.to_string())?;
+) -> Result<(Vec<report::MemberRecord>, String), FigureError> {
     let members: Vec<&study::definition::Member> = sweep.members.iter().collect();
-    let results = run::run(&sweep, &members, models, threads, &StopFlag::new(), |_| {});
+    let results = run::run(sweep, &members, models, threads, &StopFlag::new(), |_| {});
     let records: Vec<report::MemberRecord> = results
         .iter()
         .map(|r| report::MemberRecord::parse(&report::member_line(r)).expect("a member line parses back"))
         .collect();
     let names: Vec<String> = models.iter().map(|m| m.id().name().to_string()).collect();
     let mut csv = Vec::new();
-    report::write_csv(&sweep.parameter_paths, &names, &records, &mut csv).map_err(|e| e.to_string())?;
+    report::write_csv(&sweep.parameter_paths, &names, &records, &mut csv)
+        .expect("writing to memory cannot fail");
     Ok((records, String::from_utf8(csv).expect("CSV is UTF-8")))
 }
 
@@ -354,12 +379,40 @@ fn number(r: &report::MemberRecord, path: &str) -> f64 {
     r.parameters.get(path).and_then(|v| v.as_f64()).expect("the sweep sets this path")
 }
 
+const REGIME_MAP: &str = include_str!("../../scenarios/regime_map.ron");
+
+/// The regime map's sweep moved to FT/(L kL) from 0.5 to 4 through kL (FT = 1000 N, L = 50 mm)
+/// at dmu = 0.05, with 41 values of mu_b over the same range: built from the parsed sweep, so a
+/// reformatted file cannot change what is plotted.
+fn over_load_ratio(mut file: study::definition::SweepFile) -> study::definition::SweepFile {
+    use study::definition::{Axis as SweepAxis, Values};
+    let rig = file.base.rig.clone();
+    let stiffness: Vec<f64> =
+        (0..15).map(|i| rig.total_load_n / (rig.stroke_mm * (0.5 + 0.25 * i as f64))).collect();
+    let friction_b = file
+        .grid
+        .as_ref()
+        .and_then(|axes| axes.iter().find(|a| a.parameter == "b.friction"))
+        .map(|a| match a.values {
+            Values::Range { from, to, .. } => Values::Range { from, to, steps: 41 },
+            ref other => other.clone(),
+        })
+        .expect("regime_map.ron has a b.friction axis");
+    file.name = "regime_map_load_ratio".into();
+    file.grid = Some(vec![
+        SweepAxis { parameter: "b.friction".into(), values: friction_b },
+        SweepAxis { parameter: "rig.lateral_stiffness".into(), values: Values::List(stiffness) },
+        SweepAxis { parameter: "friction_difference".into(), values: Values::List(vec![0.05]) },
+    ]);
+    file
+}
+
 /// The regime map: regime per (mu_b, dmu) cell shaded by time constant, with the criterion
 /// mu_b FT = kL L; and the same over FT/(L kL), where the criterion moves (mu_b = L kL / FT).
-fn regime_map(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+fn regime_map(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let (threads, models) = (inputs.threads, inputs.models);
-    let (records, csv) =
-        sweep(include_str!("../../scenarios/regime_map.ron"), "scenarios/regime_map.ron", threads, models)?;
+    let shipped = study::Sweep::from_ron(REGIME_MAP, "scenarios/regime_map.ron")?;
+    let (records, csv) = sweep(&shipped, threads, models)?;
     let mut grid = Panel::new(
         "Regime map (blue steady, orange zero wear; darker: longer Ns)",
         Axis { label: "mu_b", range: (0.1, 1.0), log: false },
@@ -384,17 +437,9 @@ fn regime_map(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
     grid.note = Some("rows: dmu = 0.01, 0.05, 0.10".into());
     grid.legend = chart::SeriesLabelPosition::UpperRight;
 
-    // FT/(L kL) from 0.5 to 4 through kL (FT = 1000 N, L = 50 mm), dmu = 0.05.
-    let ratios: Vec<f64> = (0..15).map(|i| 0.5 + 0.25 * i as f64).collect();
-    let stiffness: Vec<String> = ratios.iter().map(|r| format!("{:?}", 1000.0 / (50.0 * r))).collect();
-    let text = include_str!("../../scenarios/regime_map.ron")
-        .replace("name: \"regime_map\",\n    description", "name: \"regime_map_load_ratio\",\n    description")
-        .replace(
-            "Axis(parameter: \"friction_difference\", values: List([0.01, 0.05, 0.10])),",
-            &format!("Axis(parameter: \"rig.lateral_stiffness\", values: List([{}])),\n        Axis(parameter: \"friction_difference\", values: List([0.05])),", stiffness.join(", ")),
-        )
-        .replace("steps: 81", "steps: 41");
-    let (moved, moved_csv) = sweep(&text, "regime map over FT/(L kL)", threads, models)?;
+    let load_ratio =
+        study::Sweep::from_definition(over_load_ratio(shipped.file), "regime map over FT/(L kL)")?;
+    let (moved, moved_csv) = sweep(&load_ratio, threads, models)?;
     let mut over_ratio = Panel::new(
         "The criterion moves with FT/(L kL) (dmu = 0.05)",
         Axis { label: "FT/(L kL)", range: (0.4, 4.1), log: false },
@@ -427,8 +472,9 @@ fn regime_map(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
 }
 
 /// Sect. 4: histograms of runaway_cycles over 1000 scattered rigs above the criterion, beside the
-/// same scatter below it.
-fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
+/// same scatter below it, where no rig runs away: there, the histogram of the steady splits the
+/// scattered rigs settle at (FN_a/FT).
+fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let (threads, models) = (inputs.threads, inputs.models);
     let mut panels = Vec::new();
     let mut files = Vec::new();
@@ -436,42 +482,77 @@ fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, String> {
         (include_str!("../../scenarios/variability.ron"), "variability"),
         (include_str!("../../scenarios/variability_below.ron"), "variability_below"),
     ] {
-        let (records, csv) = sweep(text, name, threads, models)?;
+        let study_sweep = study::Sweep::from_ron(text, &format!("scenarios/{name}.ron"))?;
+        let (records, csv) = sweep(&study_sweep, threads, models)?;
         files.push(write(dir, &format!("{name}.csv"), csv)?);
+        let map_outcomes: Vec<&crate::outcome::Outcome> =
+            records.iter().filter_map(|r| r.models.get("map")).collect();
         let runaway: Vec<f64> =
-            records.iter().filter_map(|r| r.models.get("map")?.runaway_cycles).map(|c| c as f64).collect();
-        let mu = number_of_base(text);
-        let mut panel = Panel::new(
-            format!("runaway cycles, mu = {mu} both, {} rigs", records.len()),
-            Axis { label: "runaway_cycles", range: (0.0, 50_000.0), log: false },
-            Axis { label: "rigs", range: (0.0, 300.0), log: false },
-        );
-        let width = 2000.0;
-        for bin in 0..25 {
-            let lo = bin as f64 * width;
-            let count = runaway.iter().filter(|&&c| c >= lo && c < lo + width).count() as f64;
-            panel.cells.push(Cell { x: (lo, lo + width * 0.9), y: (0.0, count), color: PALETTE[0] });
-        }
-        if runaway.is_empty() {
-            panel.note = Some(format!(
-                "no rig ran away ({} of {} in steady wear)",
-                records
-                    .iter()
-                    .filter(|r| r
-                        .models
-                        .get("map")
-                        .is_some_and(|m| m.regime == crate::outcome::Regime::SteadyWear))
-                    .count(),
-                records.len()
-            ));
-        }
+            map_outcomes.iter().filter_map(|m| m.runaway_cycles).map(|c| c as f64).collect();
+        let mu = study_sweep.file.base.b.friction;
+        let panel = if runaway.is_empty() {
+            let steady: Vec<f64> = map_outcomes
+                .iter()
+                .filter(|m| m.regime == crate::outcome::Regime::SteadyWear)
+                .filter_map(|m| m.final_load_fraction_a)
+                .collect();
+            let mut panel = histogram(
+                format!("steady splits, mu = {mu} both, {} rigs", records.len()),
+                "final FN_a/FT",
+                &steady,
+                (0.15, 0.85),
+            );
+            panel.note =
+                Some(format!("no rig ran away; {} of {} in steady wear", steady.len(), records.len()));
+            panel
+        } else {
+            histogram(
+                format!("runaway cycles, mu = {mu} both, {} rigs", records.len()),
+                "runaway_cycles",
+                &runaway,
+                (0.0, 50_000.0),
+            )
+        };
         panels.push(panel);
     }
     files.extend(save(&panels, dir, "variability")?);
     Ok(files)
 }
 
-/// The base friction of a variability sweep (both blocks share it).
-fn number_of_base(text: &str) -> f64 {
-    study::Sweep::from_ron(text, "variability").map_or(f64::NAN, |s| s.file.base.b.friction)
+/// 25 bins over `range`, the count of rigs per bin; the count axis fits the fullest bin.
+fn histogram(title: String, label: &'static str, values: &[f64], range: (f64, f64)) -> Panel {
+    let width = (range.1 - range.0) / 25.0;
+    let bins: Vec<(f64, f64)> = (0..25)
+        .map(|bin| {
+            let lo = range.0 + bin as f64 * width;
+            (lo, values.iter().filter(|&&c| c >= lo && c < lo + width).count() as f64)
+        })
+        .collect();
+    let fullest = bins.iter().map(|b| b.1).fold(0.0, f64::max);
+    let rigs = Axis { label: "rigs", range: (0.0, (1.15 * fullest).max(10.0).ceil()), log: false };
+    let mut panel = Panel::new(title, Axis { label, range, log: false }, rigs);
+    for (lo, count) in bins {
+        panel.cells.push(Cell { x: (lo, lo + width * 0.9), y: (0.0, count), color: PALETTE[0] });
+    }
+    panel
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_load_ratio_panel_sweeps_the_parsed_regime_map_over_lateral_stiffness() {
+        let shipped = study::Sweep::from_ron(REGIME_MAP, "regime_map.ron").unwrap();
+        let moved = study::Sweep::from_definition(over_load_ratio(shipped.file.clone()), "t").unwrap();
+        assert_eq!(moved.parameter_paths, ["b.friction", "rig.lateral_stiffness", "friction_difference"]);
+        assert_eq!(moved.members.len(), 41 * 15);
+        let first = &moved.members[0].scenario;
+        assert_eq!(first.b.friction, shipped.members[0].scenario.b.friction, "same mu_b range");
+        let ratio = |s: &Scenario| s.rig.total_load_n / (s.rig.stroke_mm * s.rig.lateral_stiffness_n_per_mm);
+        assert!(
+            (ratio(first) - 0.5).abs() < 1e-12 && (ratio(&moved.members[14].scenario) - 4.0).abs() < 1e-12
+        );
+        assert!((first.b.friction - first.a.friction - 0.05).abs() < 1e-12, "dmu = 0.05");
+    }
 }

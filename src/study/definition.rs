@@ -133,6 +133,17 @@ impl Sweep {
             let (line, column, message) = ron_error(&e);
             SweepError::Syntax { origin: origin.into(), line, column, message }
         })?;
+        Sweep::build(file, origin, text)
+    }
+
+    /// Builds and validates the members of a sweep defined in code (a figure's variant of a
+    /// shipped sweep); errors name line 1 of `origin`.
+    pub fn from_definition(file: SweepFile, origin: &str) -> Result<Sweep, SweepError> {
+        Sweep::build(file, origin, "")
+    }
+
+    /// Every member built and validated; `text` is the file's, for the lines errors name.
+    fn build(file: SweepFile, origin: &str, text: &str) -> Result<Sweep, SweepError> {
         let invalid = |needle: &str, message: String| SweepError::Invalid {
             origin: origin.into(),
             line: line_of(text, needle),
