@@ -169,7 +169,19 @@ fn replaying_an_agreeing_recording_gives_the_same_report_and_the_plots_end_at_it
         assert_eq!(last, json_number_after(&json, model, "final_height_difference"), "{model}");
     }
     assert!(contents.series.keys().any(|k| k == "plots/load_fraction_a/rapier"));
-    assert!(contents.texts.contains_key("janus/scenario") && contents.texts.contains_key("janus/verdict"));
+    assert!(contents.texts.contains_key("janus/scenario"));
+    // The verdict as a one-column Markdown table of inline-code rows, so the viewer shows it
+    // monospace and unwrapped: every non-blank line of the printed table, in order.
+    let verdict = &contents.texts["janus/verdict"];
+    let mut rows = verdict.lines();
+    let header = rows.next().and_then(|l| l.strip_prefix("| ")?.strip_suffix(" |")).unwrap();
+    assert_eq!(rows.next(), Some("|:--|"), "{verdict}");
+    let rows: Vec<&str> =
+        rows.map(|l| l.strip_prefix("| `").and_then(|l| l.strip_suffix("` |")).unwrap()).collect();
+    let printed = text(&out.stdout);
+    let printed: Vec<&str> = printed.lines().filter(|l| !l.trim().is_empty()).collect();
+    let start = printed.iter().position(|l| *l == header).expect("the header is the table's first line");
+    assert_eq!(rows, printed[start + 1..start + 1 + rows.len()], "the printed table, row for row");
     assert!(contents.texts.keys().any(|k| k.starts_with("checks/rapier.self_check.")));
 }
 

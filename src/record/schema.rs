@@ -34,7 +34,7 @@ pub const FORMAT: &str = "janus-recording-2";
 pub const SCENARIO: &str = "janus/scenario";
 /// RON: what cannot be re-derived from the series (see `replay::Recorded`).
 pub const RECORDED: &str = "janus/recorded";
-/// The verdict table as printed.
+/// The verdict table as printed, as a Markdown code block: monospace and unwrapped in the viewer.
 pub const VERDICT_TABLE: &str = "janus/verdict";
 /// One text document per check, `checks/<check name>`.
 pub const CHECKS: &str = "checks";

@@ -177,7 +177,9 @@ impl Recorder {
             self.stream.log_static(path, &TextDocument::new(text)).map_err(|e| e.to_string())
         };
         log(schema::RECORDED.to_string(), recorded)?;
-        log(schema::VERDICT_TABLE.to_string(), table.to_string())?;
+        // As Markdown (see `verdict_markdown`): as plain text the viewer wrapped each row mid-way.
+        let verdict = TextDocument::from_markdown(verdict_markdown(table));
+        self.stream.log_static(schema::VERDICT_TABLE, &verdict).map_err(|e| e.to_string())?;
         for c in &result.checks {
             let text = format!(
                 "{}\nexpected {}\nactual {}\ntolerance {}",
@@ -340,6 +342,19 @@ impl Observe for Recorder {
     }
 }
 
+/// The verdict table as the stock viewer shows it whole: a one-column Markdown table whose header
+/// is the table's first line and each row one further line as inline code. Table cells do not
+/// wrap (a code block does), inline code is monospace and keeps its spaces, so the columns line
+/// up; a wide table scrolls sideways. Blank lines are left out; `|` is escaped.
+pub fn verdict_markdown(table: &str) -> String {
+    let mut lines = table.lines().filter(|l| !l.trim().is_empty()).map(|l| l.replace('|', "\\|"));
+    let mut out = format!("| {} |\n|:--|\n", lines.next().unwrap_or_default());
+    for line in lines {
+        out += &format!("| `{line}` |\n");
+    }
+    out
+}
+
 /// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
 /// quantity on the right, each showing every model's series of it overlaid.
 fn layout_views() -> Blueprint {
@@ -350,7 +365,8 @@ fn layout_views() -> Blueprint {
         Spatial3DView::new("rig").with_origin(schema::RIG).into(),
         TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
     ]);
-    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]))
+    // The left column a little wider than the plots' grid: the verdict's rows are ~110 characters.
+    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]).with_column_shares([1.1, 1.0]))
         .with_time_panel(first_look_time_panel())
 }
 
