@@ -22,11 +22,41 @@ use output::Stdout;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// Every argument has its help text (`help_expected`, checked by `Cli::command().debug_assert()`
+/// in the tests); arguments several commands share are defined once, below, and flattened in.
 #[derive(Debug, Parser)]
-#[command(name = "janus", version, about = "Checks models of the Janus-blocks wear rig against each other")]
+#[command(
+    name = "janus",
+    version,
+    about = "Checks models of the Janus-blocks wear rig against each other",
+    help_expected = true
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// Scenario files, or the built-in Table 1 (`validate`, `sensitivity`).
+#[derive(Debug, clap::Args)]
+pub struct ScenarioFiles {
+    /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
+    pub scenarios: Vec<PathBuf>,
+}
+
+/// `--report FILE.json` (`validate`, `sensitivity`, `replay`).
+#[derive(Debug, clap::Args)]
+pub struct JsonReport {
+    /// Also write the results as JSON to this file (replaced atomically).
+    #[arg(long, value_name = "FILE.json")]
+    pub report: Option<PathBuf>,
+}
+
+/// `--jobs N` (`sweep`, `figures`).
+#[derive(Debug, clap::Args)]
+pub struct Jobs {
+    /// Threads to run on [default: the number of cores].
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -37,14 +67,13 @@ pub enum Command {
     /// written), 3 a simulation failed, 4 a report or recording could not be written, 130 stopped
     /// by Ctrl-C, SIGTERM or SIGHUP (recordings and the report are still written whole).
     Validate {
-        /// Scenario files (RON). Without any, the paper's Table 1 scenario built into janus runs.
-        scenarios: Vec<PathBuf>,
+        #[command(flatten)]
+        scenarios: ScenarioFiles,
         /// Models to run, comma-separated; the map is the reference and must be among them.
         #[arg(long, value_delimiter = ',', default_values_t = ModelId::ALL.to_vec())]
         models: Vec<ModelId>,
-        /// Also write the results as JSON to this file (replaced atomically).
-        #[arg(long, value_name = "FILE.json")]
-        report: Option<PathBuf>,
+        #[command(flatten)]
+        report: JsonReport,
         /// Record each scenario to a Rerun file: FILE.rrd for one scenario, FILE-<name>.rrd
         /// beside it for each of several.
         #[arg(long, value_name = "FILE.rrd")]
@@ -62,9 +91,8 @@ pub enum Command {
         /// Models to run per member, comma-separated; the map must be among them.
         #[arg(long, value_delimiter = ',', default_values_t = [ModelId::Map, ModelId::ClosedForm])]
         models: Vec<ModelId>,
-        /// Members run at once [default: the number of cores].
-        #[arg(long)]
-        jobs: Option<usize>,
+        #[command(flatten)]
+        jobs: Jobs,
         /// Run only the members with index = K-1 (mod N); merge the shard reports with `janus merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<Shard>,
@@ -94,8 +122,10 @@ pub enum Command {
         /// Shard reports written by `janus sweep --shard K/N --report`.
         #[arg(required = true)]
         reports: Vec<PathBuf>,
+        /// Where to write the merged report (replaced atomically).
         #[arg(long, value_name = "FILE.json")]
         report: PathBuf,
+        /// Also write the merged CSV, one row per member (replaced atomically).
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
     },
@@ -105,9 +135,8 @@ pub enum Command {
         /// Where to write them (created if missing).
         #[arg(long, default_value = "figures")]
         out: PathBuf,
-        /// Threads [default: the number of cores].
-        #[arg(long)]
-        jobs: Option<usize>,
+        #[command(flatten)]
+        jobs: Jobs,
         /// Leave out the rapier rig's strokes drawn over Figs. 3 and 5 (and their CSVs).
         #[arg(long)]
         no_rig: bool,
@@ -120,11 +149,10 @@ pub enum Command {
     /// (or the scenario disagrees without a fault), 2 bad input, 3 the map (the reference)
     /// failed, 4 the report could not be written.
     Sensitivity {
-        /// Scenario files; without any, the built-in Table 1 scenario.
-        scenarios: Vec<PathBuf>,
-        /// Also write the results as JSON (replaced atomically).
-        #[arg(long, value_name = "FILE.json")]
-        report: Option<PathBuf>,
+        #[command(flatten)]
+        scenarios: ScenarioFiles,
+        #[command(flatten)]
+        report: JsonReport,
     },
     /// Re-check recordings without re-simulating: rebuild every model's outcome from the
     /// recorded series, re-run the checks, print the same table with the same exit status.
@@ -132,9 +160,8 @@ pub enum Command {
         /// Recordings made by `janus validate --rrd`.
         #[arg(required = true)]
         recordings: Vec<PathBuf>,
-        /// Also write the results as JSON to this file (replaced atomically).
-        #[arg(long, value_name = "FILE.json")]
-        report: Option<PathBuf>,
+        #[command(flatten)]
+        report: JsonReport,
     },
 }
 
@@ -142,13 +169,13 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Validate { scenarios, models, report, rrd, view } => {
-            validate::run(&scenarios, &models, report.as_deref(), rrd.as_deref(), view)
+            validate::run(&scenarios.scenarios, &models, report.report.as_deref(), rrd.as_deref(), view)
         }
         Command::Sweep { sweep: file, models, jobs, shard, report, resume, settle, csv, rrd } => {
             sweep::run_sweep(
                 &file,
                 &models,
-                sweep::Running { jobs, shard: shard.unwrap_or(Shard::WHOLE), settle },
+                sweep::Running { jobs: jobs.jobs, shard: shard.unwrap_or(Shard::WHOLE), settle },
                 sweep::Outputs {
                     report: resume.as_deref().or(report.as_deref()),
                     csv: csv.as_deref(),
@@ -162,9 +189,11 @@ pub fn main() -> ExitCode {
             &reports,
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
-        Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
-        Command::Sensitivity { scenarios, report } => validate::sensitivity(&scenarios, report.as_deref()),
-        Command::Replay { recordings, report } => replay::run(&recordings, report.as_deref()),
+        Command::Figures { out, jobs, no_rig } => figures(&out, jobs.jobs, !no_rig),
+        Command::Sensitivity { scenarios, report } => {
+            validate::sensitivity(&scenarios.scenarios, report.report.as_deref())
+        }
+        Command::Replay { recordings, report } => replay::run(&recordings, report.report.as_deref()),
     };
     match result {
         Ok(status) => ExitCode::from(status),
@@ -343,6 +372,13 @@ mod tests {
     use super::*;
     use crate::figures::FigureError;
     use crate::outcome::ModelFailure;
+
+    #[test]
+    fn every_argument_has_help_and_the_command_line_is_consistent() {
+        use clap::CommandFactory;
+        // With help_expected, debug_assert panics naming any argument without a help text.
+        Cli::command().debug_assert();
+    }
 
     #[test]
     fn each_figure_failure_has_its_exit_status() {

@@ -2,21 +2,27 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// The models janus knows, each with one spelling (`name`): on the command line, in tables, as
-/// the key in JSON reports and recordings, and as the prefix of its check names.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum, Serialize, Deserialize,
-)]
-// clap spells variants in kebab-case by default, as serde does here.
+/// the key in JSON reports and recordings, and as the prefix of its check names. What each is:
+/// [`ModelId::info`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+// The same kebab-case spelling as `ModelInfo::name` (a test holds them together).
 #[serde(rename_all = "kebab-case")]
 pub enum ModelId {
-    /// The iterated per-cycle map (Eqs. 1–12): the reference every other model is checked against.
     Map,
-    /// The closed forms: terminal-state criterion and steady split (Sect. 2.3), Eqs. 23–24.
     ClosedForm,
-    /// The rig built in rapier3d-f64 with an Archard wear hook.
     Rapier,
-    /// The same rig in rapier3d (f32).
     RapierF32,
+}
+
+/// The command line's values and their help, from [`ModelId::info`].
+impl clap::ValueEnum for ModelId {
+    fn value_variants<'a>() -> &'a [Self] {
+        &ModelId::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()).help(self.info().summary))
+    }
 }
 
 /// What janus knows of a model, in one place: every other list of models derives from
@@ -77,5 +83,18 @@ impl ModelId {
 impl fmt::Display for ModelId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ModelId;
+
+    #[test]
+    fn reports_and_the_command_line_spell_every_model_by_its_name() {
+        for id in ModelId::ALL {
+            assert_eq!(serde_json::to_value(id).unwrap(), id.name(), "serde");
+            assert_eq!(<ModelId as clap::ValueEnum>::from_str(id.name(), false), Ok(id), "clap");
+        }
     }
 }
