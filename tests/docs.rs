@@ -88,7 +88,8 @@ fn every_relative_link_and_anchor_resolves() {
 
 #[test]
 fn every_repository_path_the_docs_name_exists() {
-    const TOP: [&str; 8] = ["src/", "tests/", "scenarios/", "docs/", "examples/", "benches/", ".ci/", "assets/"];
+    const TOP: [&str; 8] =
+        ["src/", "tests/", "scenarios/", "docs/", "examples/", "benches/", ".ci/", "assets/"];
     let mut missing = Vec::new();
     for page in pages() {
         let text = std::fs::read_to_string(&page).unwrap();

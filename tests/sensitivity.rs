@@ -1,6 +1,6 @@
 //! The fault rows of docs/sensitivity.md for table1 stay true: four named engine faults are
-//! caught, and `wear_through_set_shape` is inert, not missed: the rig runs bit for bit as without
-//! it (it changes nothing on the rig's half-space slider). The bisections are a user command (`janus sensitivity`), not run here. The test is
+//! caught, and `wear_through_set_shape` is inert, not missed: it moves no check by a thousandth of
+//! its tolerance (it changes nothing on the rig's half-space slider). The bisections are a user command (`janus sensitivity`), not run here. The test is
 //! ignored by plain `cargo test` (it takes ~20 s of engine runs); `.ci/run` runs it.
 
 mod common;
@@ -14,7 +14,7 @@ use janus::study::sensitivity;
 fn the_documented_fault_rows_hold_on_table1() {
     let scenario = common::scenario("scenarios/table1.ron");
     let map_run = sensitivity::reference(&scenario, model(ModelId::Map).as_ref()).unwrap();
-    let clean = common::run(ModelId::Rapier, &scenario.scenario);
+    let (_, clean) = sensitivity::baseline(&scenario, &map_run);
     let rows = sensitivity::fault_rows(&scenario, &map_run, Some(&clean), &|_| {});
     let caught: Vec<(&str, bool, bool)> =
         rows.iter().map(|r| (r.fault.as_str(), r.caught, r.inert)).collect();
@@ -35,4 +35,28 @@ fn the_documented_fault_rows_hold_on_table1() {
     assert!(creep.iter().any(|c| c == "rapier.self_check.sticking_block_creep_mm"), "{creep:?}");
     let other_load = &rows[4].failed_checks;
     assert!(other_load.iter().any(|c| c == "rapier.trajectory_height_difference"), "{other_load:?}");
+}
+
+/// A reference that cannot run: the study stops with a simulation failure (exit 3 in `janus
+/// sensitivity`), not with "bad input".
+struct FailingMap;
+
+impl janus::execute::Model for FailingMap {
+    fn id(&self) -> ModelId {
+        ModelId::Map
+    }
+    fn start(
+        &self,
+        _: &janus::scenario::Scenario,
+    ) -> Result<janus::execute::Start, janus::outcome::ModelFailure> {
+        Err(janus::outcome::ModelFailure { model: ModelId::Map, cycle: 0, reason: "NaN on purpose".into() })
+    }
+}
+
+#[test]
+fn a_failing_reference_stops_the_study_as_a_simulation_failure() {
+    let scenario = common::scenario("scenarios/table1.ron");
+    let e = sensitivity::study(&scenario, &FailingMap, &|_| {}).unwrap_err();
+    assert_eq!((e.failure.model, e.failure.reason.as_str()), (ModelId::Map, "NaN on purpose"));
+    assert!(e.to_string().contains("the map, the reference of the study, failed"), "{e}");
 }

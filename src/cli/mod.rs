@@ -144,8 +144,8 @@ pub enum Command {
     /// Run the rapier rig under each named engine fault (injected into the rig only) and report
     /// which checks catch it, and the smallest friction and kN errors the gate detects.
     ///
-    /// A fault the rig runs bit for bit as without it is `inert` (it cannot act on that rig), not
-    /// missed. Exit status: 0 every fault that changes the run is caught, 1 some such fault passes
+    /// A fault that moves no check by a thousandth of its tolerance is `inert` (it does not act
+    /// on that rig), not missed. Exit status: 0 every fault that changes the run is caught, 1 some such fault passes
     /// (or the scenario disagrees without a fault), 2 bad input, 3 the map (the reference)
     /// failed, 4 the report could not be written.
     Sensitivity {

@@ -7,7 +7,7 @@
 use crate::compare::{self, Verdict};
 use crate::execute::{execute, pool, Model, Runs, StopFlag};
 use crate::observe::Unobserved;
-use crate::outcome::ModelFailure;
+use crate::outcome::{Check, CheckValue, ModelFailure, ToleranceSpec};
 use crate::rapier_model::faults::{self, EngineFaults};
 use crate::rapier_model::RapierModel;
 use crate::scenario::LoadedScenario;
@@ -19,13 +19,13 @@ pub struct FaultResult {
     pub fault: String,
     /// The comparison did not agree (it disagreed, or the simulation failed).
     pub caught: bool,
-    /// Not caught, and the faulty rig's run differs from the clean one by less than
-    /// [`INERT_FRACTION`] of the rig's own dH error bound: the fault does not act on this rig, so
-    /// there was nothing to catch. Not a miss.
+    /// Not caught, and no check of the faulty rig moved from the clean rig's value by as much as
+    /// [`INERT_FRACTION`] of its tolerance: the fault does not act on this rig, so there was
+    /// nothing to catch. Not a miss.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub inert: bool,
-    /// The largest difference of dH or of FN_a/FT between the faulty and the clean run at their
-    /// common samples (infinite if they sampled different cycles).
+    /// How far the fault moved the checks: the largest |actual - clean actual| over what the
+    /// check's tolerance allows (infinite if a check appeared, vanished or changed its regime).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub effect: Option<f64>,
     pub failed_checks: Vec<String>,
@@ -63,19 +63,17 @@ pub struct ScenarioSensitivity {
 const ERROR_RANGE: (f64, f64) = (1e-4, 0.3);
 const BISECTION_STEPS: usize = 8;
 
-/// The rig with `faults` against `map_run`: the verdict, the failing checks, and the rig's run.
+/// The rig with `faults` against `map_run`: the verdict, the failing checks' names, every check.
 fn judge_with(
     scenario: &LoadedScenario,
     map_run: &ModelRun,
     faults: EngineFaults,
-) -> (Verdict, Vec<String>, Option<ModelRun>) {
+) -> (Verdict, Vec<String>, Vec<Check>) {
     let model = RapierModel { faults, ..RapierModel::default() };
     let stop = StopFlag::new();
-    let (runs, rig) = match execute(&model, &scenario.scenario, &mut Unobserved, &stop) {
-        Ok(rig) => {
-            (Runs { runs: vec![map_run.clone(), rig.clone()], failure: None, stopped: false }, Some(rig))
-        }
-        Err(failure) => (Runs { runs: vec![map_run.clone()], failure: Some(failure), stopped: false }, None),
+    let runs = match execute(&model, &scenario.scenario, &mut Unobserved, &stop) {
+        Ok(rig) => Runs { runs: vec![map_run.clone(), rig], failure: None, stopped: false },
+        Err(failure) => Runs { runs: vec![map_run.clone()], failure: Some(failure), stopped: false },
     };
     let result = compare::judge(scenario, runs);
     let failed = result.checks.iter().filter(|c| !c.pass).map(|c| c.name.clone()).collect::<Vec<_>>();
@@ -83,29 +81,43 @@ fn judge_with(
         Some(f) => [vec![format!("simulation failed: {f}")], failed].concat(),
         None => failed,
     };
-    (result.verdict, failed, rig)
+    (result.verdict, failed, result.checks)
 }
 
-/// A fault is inert when it moves the run by less than this fraction of the rig's own dH error
-/// bound (`rapier_model`: jump estimate plus 1e-3 of the signal): a thousand times below what
-/// the rig itself resolves, no check can, or should, see it. `wear_through_set_shape` moves
-/// table1's dH by 1.5e-10 against a bound of 1.8e-3.
+/// The clean rig against `map_run`: its verdict and checks, what each fault is measured against.
+pub fn baseline(scenario: &LoadedScenario, map_run: &ModelRun) -> (Verdict, Vec<Check>) {
+    let (verdict, _, checks) = judge_with(scenario, map_run, EngineFaults::default());
+    (verdict, checks)
+}
+
+/// A fault is inert when it moves no check by as much as this fraction of its tolerance: a
+/// thousand times below what the gate allows, no check can, or should, see it.
+/// `wear_through_set_shape` moves its checks by 7.7e-9 (table1) and 3.3e-5 (steady_wear) of their
+/// tolerances (docs/sensitivity.md).
 pub const INERT_FRACTION: f64 = 1e-3;
 
-/// The largest |dH| or |FN_a/FT| difference between two runs at their samples; infinite when they
-/// sampled different cycles.
-fn effect(faulty: &ModelRun, clean: &ModelRun) -> f64 {
-    let (Some(a), Some(b)) = (&faulty.trajectory, &clean.trajectory) else { return f64::INFINITY };
-    if a.samples().len() != b.samples().len() {
+/// The largest move of a check from `clean` to `faulty`, in units of what its tolerance allows.
+fn effect(faulty: &[Check], clean: &[Check]) -> f64 {
+    if faulty.len() != clean.len() {
         return f64::INFINITY;
     }
-    a.samples().iter().zip(b.samples()).fold(0.0, |worst, (x, y)| {
-        if x.cycle != y.cycle {
-            return f64::INFINITY;
-        }
-        let moved = (x.height_difference - y.height_difference)
-            .abs()
-            .max((x.load_fraction_a - y.load_fraction_a).abs());
+    faulty.iter().zip(clean).fold(0.0, |worst, (f, c)| {
+        let moved = match (f.name == c.name, f.expected, f.actual, c.actual) {
+            (true, CheckValue::Number(expected), CheckValue::Number(a), CheckValue::Number(b)) => {
+                let allowed = match f.tolerance {
+                    ToleranceSpec::Absolute(t) => t,
+                    ToleranceSpec::Relative(t) => t * expected.abs(),
+                    ToleranceSpec::Equal => 0.0,
+                };
+                if a == b {
+                    0.0
+                } else {
+                    (a - b).abs() / allowed
+                }
+            }
+            (true, _, a, b) if a == b => 0.0,
+            _ => f64::INFINITY,
+        };
         worst.max(moved)
     })
 }
@@ -132,21 +144,20 @@ fn smallest_caught(caught: impl Fn(f64) -> bool) -> Option<f64> {
 }
 
 /// The rig under each named fault against `map_run`, on two threads, in report order; `clean` is
-/// the rig's run without a fault, to tell an inert fault from a missed one.
+/// the checks of the rig without a fault ([`baseline`]), to tell an inert fault from a missed one.
 pub fn fault_rows(
     scenario: &LoadedScenario,
     map_run: &ModelRun,
-    clean: Option<&ModelRun>,
+    clean: Option<&[Check]>,
     progress: &(dyn Fn(&str) + Sync),
 ) -> Vec<FaultResult> {
     let named = faults::named();
     pool::map_in_order(2, &named, |(name, f)| {
         progress(name);
-        let (verdict, failed_checks, rig) = judge_with(scenario, map_run, *f);
+        let (verdict, failed_checks, checks) = judge_with(scenario, map_run, *f);
         let caught = verdict != Verdict::Agree;
-        let effect = rig.as_ref().zip(clean).map(|(rig, clean)| effect(rig, clean));
-        let bound = clean.and_then(|c| c.trajectory.as_ref()).map_or(0.0, |t| t.height_difference_resolution);
-        let inert = !caught && effect.is_some_and(|e| e <= INERT_FRACTION * bound);
+        let effect = clean.map(|clean| effect(&checks, clean));
+        let inert = !caught && effect.is_some_and(|e| e <= INERT_FRACTION);
         FaultResult { fault: name.to_string(), caught, inert, effect, failed_checks }
     })
 }
@@ -165,8 +176,8 @@ pub fn study(
 ) -> Result<ScenarioSensitivity, SensitivityError> {
     let map_run = reference(scenario, map)?;
     progress("baseline");
-    let (baseline, _, clean) = judge_with(scenario, &map_run, EngineFaults::default());
-    let faults = fault_rows(scenario, &map_run, clean.as_ref(), progress);
+    let (verdict, clean) = baseline(scenario, &map_run);
+    let faults = fault_rows(scenario, &map_run, Some(&clean), progress);
     // The two bisections side by side.
     let caught_with = |faults: fn(f64) -> EngineFaults| {
         smallest_caught(|e| {
@@ -181,7 +192,7 @@ pub fn study(
     );
     Ok(ScenarioSensitivity {
         name: scenario.scenario.name.clone(),
-        baseline,
+        baseline: verdict,
         faults,
         detectable_friction_error: friction,
         detectable_normal_stiffness_error: stiffness,
@@ -205,8 +216,8 @@ pub fn table(studies: &[ScenarioSensitivity]) -> String {
                 },
                 if f.inert {
                     format!(
-                        "moves the run by {:.1e} at most, below {INERT_FRACTION:e} of the rig's own dH \
-                         error bound: it does not act on this rig",
+                        "moves no check by more than {:.1e} of its tolerance (inert below \
+                         {INERT_FRACTION:e}): it does not act on this rig",
                         f.effect.unwrap_or(0.0)
                     )
                 } else {
