@@ -7,7 +7,10 @@
 //! - [`constrained`]: the one-block-wears case, Eqs. 20–24.
 //! - [`macro_steps`]: the map in error-controlled steps of many cycles (`exact: false`).
 //! - [`map_model`] and [`closed_form`]: the two as models the comparator runs.
+//! - [`array`]: N blocks and their couplings (rigid or tilting platen, a lateral chain): the load
+//!   and slip solves, the N-block map, the rigid platen's closed forms.
 
+pub mod array;
 pub mod closed_form;
 pub mod constrained;
 pub mod dimensional;
