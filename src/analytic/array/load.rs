@@ -28,10 +28,9 @@ pub struct Loads {
 
 /// The loads for worn heights h_i [mm].
 pub fn split(array: &BlockArray, worn_mm: &[f64]) -> Loads {
-    let gaps: Vec<f64> =
-        array.blocks.iter().zip(worn_mm).map(|(b, &h)| h - b.height_offset_mm).collect();
+    let gaps: Vec<f64> = array.blocks.iter().zip(worn_mm).map(|(b, &h)| h - b.height_offset_mm).collect();
     let stiffness: Vec<f64> = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).collect();
-    let z = water_filling(&stiffness, &gaps, array.total_load_n);
+    let z = rigid_platen_mm(array, worn_mm);
     let (platen_mm, tilt_rad) = match array.platen {
         Platen::Rigid => (z, 0.0),
         Platen::Tilting { rotational_stiffness_n_mm_per_rad } => tilting(
@@ -47,6 +46,24 @@ pub fn split(array: &BlockArray, worn_mm: &[f64]) -> Loads {
         .map(|i| stiffness[i] * (platen_mm + tilt_rad * array.positions_mm[i] - gaps[i]).max(0.0))
         .collect();
     Loads { load_n, platen_mm, tilt_rad }
+}
+
+/// The rigid platen's z [mm] for worn heights h_i: with every block in contact when the platen
+/// that would make reaches them all (one pass, no allocation: the common case, and the map's
+/// inner loop), else by water-filling.
+pub fn rigid_platen_mm(array: &BlockArray, worn_mm: &[f64]) -> f64 {
+    let (mut k, mut kw) = (0.0, 0.0);
+    for (b, &h) in array.blocks.iter().zip(worn_mm) {
+        k += b.normal_stiffness_n_per_mm;
+        kw += b.normal_stiffness_n_per_mm * (h - b.height_offset_mm);
+    }
+    let z = (array.total_load_n + kw) / k;
+    if array.blocks.iter().zip(worn_mm).all(|(b, &h)| z > h - b.height_offset_mm) {
+        return z;
+    }
+    let gaps: Vec<f64> = array.blocks.iter().zip(worn_mm).map(|(b, &h)| h - b.height_offset_mm).collect();
+    let stiffness: Vec<f64> = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).collect();
+    water_filling(&stiffness, &gaps, array.total_load_n)
 }
 
 /// The z with sum_i k_i max(0, z - w_i) = FT: blocks join in order of w until the next one's w
@@ -153,14 +170,18 @@ mod tests {
     fn a_stiff_torsional_spring_is_the_rigid_platen_and_a_free_hinged_pair_shares_equally() {
         let worn = [0.0, 1.5, 0.2, 0.9];
         let rigid = split(&table1_array(4, Platen::Rigid), &worn).load_n;
-        let stiff = split(&table1_array(4, Platen::Tilting { rotational_stiffness_n_mm_per_rad: 1e13 }), &worn);
+        let stiff =
+            split(&table1_array(4, Platen::Tilting { rotational_stiffness_n_mm_per_rad: 1e13 }), &worn);
         for i in 0..4 {
             assert!((stiff.load_n[i] - rigid[i]).abs() < 1e-3, "{:?} vs {rigid:?}", stiff.load_n);
         }
         let pair = table1_array(2, Platen::Tilting { rotational_stiffness_n_mm_per_rad: 0.0 });
         for worn in [[0.0, 0.0], [3.0, 0.0], [0.0, 7.5]] {
             let loads = split(&pair, &worn);
-            assert!((loads.load_n[0] - 500.0).abs() < 1e-9 && (loads.load_n[1] - 500.0).abs() < 1e-9, "{loads:?}");
+            assert!(
+                (loads.load_n[0] - 500.0).abs() < 1e-9 && (loads.load_n[1] - 500.0).abs() < 1e-9,
+                "{loads:?}"
+            );
         }
     }
 
@@ -174,9 +195,9 @@ mod tests {
             + 2e5 * loads.tilt_rad;
         assert!((loads.load_n.iter().sum::<f64>() - 1000.0).abs() < 1e-8, "{loads:?}");
         assert!(moment.abs() < 1e-6 * 1000.0 * 60.0, "moment {moment}");
-        for i in 0..5 {
-            let gap = loads.platen_mm + loads.tilt_rad * array.positions_mm[i] - worn[i];
-            assert!(loads.load_n[i] == 0.0 && gap <= 1e-9 || (loads.load_n[i] - 100.0 * gap).abs() < 1e-9);
+        for ((load, d), w) in loads.load_n.iter().zip(&array.positions_mm).zip(worn) {
+            let gap = loads.platen_mm + loads.tilt_rad * d - w;
+            assert!(*load == 0.0 && gap <= 1e-9 || (load - 100.0 * gap).abs() < 1e-9, "{load} at gap {gap}");
         }
     }
 }

@@ -3,7 +3,7 @@
 //! The general path, in physical units; the two-block rigid case also has its fast path
 //! (`dimensionless`), which this reproduces (tests).
 
-use super::{BlockArray, Stroke};
+use super::{load, BlockArray, Platen, Stroke};
 
 /// The worn heights after `cycle` cycles.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,10 +29,30 @@ impl BlockArray {
         stroke
     }
 
-    /// Runs until `state.cycle == cycle`.
+    /// Runs until `state.cycle == cycle`. The rigid platen with uncoupled slip runs in place (no
+    /// allocation per cycle); its loads, slips and wear are [`BlockArray::stroke`]'s to the bit
+    /// (the same operations in the same order; tested).
     pub fn run_to(&self, state: &mut ArrayState, cycle: u64) {
+        let uncoupled = self.chain_stiffness_n_per_mm.is_none_or(|k| k <= 0.0);
+        if self.platen != Platen::Rigid || !uncoupled {
+            while state.cycle < cycle {
+                self.step(state);
+            }
+            return;
+        }
+        let (stroke_mm, area) = (self.stroke_mm, self.contact_area_mm2);
         while state.cycle < cycle {
-            self.step(state);
+            let z = load::rigid_platen_mm(self, &state.worn_mm);
+            for (b, h) in self.blocks.iter().zip(state.worn_mm.iter_mut()) {
+                let load = b.normal_stiffness_n_per_mm * (z - (*h - b.height_offset_mm)).max(0.0);
+                let slip = if b.constrained {
+                    0.0
+                } else {
+                    (stroke_mm - b.friction * load / b.lateral_stiffness_n_per_mm).clamp(0.0, stroke_mm)
+                };
+                *h += b.wear_rate_mm3_per_n_mm * load * slip / area;
+            }
+            state.cycle += 1;
         }
     }
 
@@ -45,6 +65,22 @@ impl BlockArray {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_in_place_rigid_loop_is_the_stroke_by_stroke_map_to_the_bit() {
+        let mut s = crate::scenario::Scenario::table1();
+        s.b.height_offset_mm = 0.01;
+        let p = s.params();
+        let mut array = BlockArray::of_pair(&p);
+        array.blocks.push(crate::scenario::BlockParams { friction: 0.6, ..p.blocks[0] });
+        array.positions_mm = crate::analytic::array::default_positions_mm(3, p.contact_area_mm2);
+        let (mut fast, mut plain) = (array.start(), array.start());
+        array.run_to(&mut fast, 30_000);
+        while plain.cycle < 30_000 {
+            array.step(&mut plain);
+        }
+        assert_eq!(fast, plain);
+    }
     use crate::analytic::dimensionless::DimensionlessMap;
     use crate::scenario::Scenario;
 
@@ -62,7 +98,12 @@ mod tests {
         (steady.a.friction, steady.b.friction) = (0.30, 0.40);
         let mut constrained = Scenario::table1();
         constrained.b.constrained = true;
-        for (name, s) in [("table1", Scenario::table1()), ("steady", steady), ("mixed", mixed), ("constrained", constrained)] {
+        for (name, s) in [
+            ("table1", Scenario::table1()),
+            ("steady", steady),
+            ("mixed", mixed),
+            ("constrained", constrained),
+        ] {
             let p = s.params();
             let (array, pair) = (BlockArray::of_pair(&p), DimensionlessMap::new(&p));
             let (mut general, mut fast) = (array.start(), pair.start());
@@ -71,12 +112,10 @@ mod tests {
                 array.run_to(&mut general, cycle);
                 pair.run_to(&mut fast, cycle);
                 let h = array.dimensionless_heights(&general);
-                for i in 0..2 {
+                for (i, (general, fast)) in h.iter().zip(fast.heights()).enumerate() {
                     assert!(
-                        (h[i] - fast.heights()[i]).abs() <= 1e-9 * (1.0 + fast.heights()[i].abs()),
-                        "{name}, cycle {cycle}, block {i}: {} vs {}",
-                        h[i],
-                        fast.heights()[i]
+                        (general - fast).abs() <= 1e-9 * (1.0 + fast.abs()),
+                        "{name}, cycle {cycle}, block {i}: {general} vs {fast}"
                     );
                 }
             }

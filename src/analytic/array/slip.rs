@@ -26,7 +26,8 @@ pub fn slips(array: &BlockArray, load_n: &[f64]) -> Vec<f64> {
                 if b.constrained {
                     0.0
                 } else {
-                    (array.stroke_mm - b.friction * load / b.lateral_stiffness_n_per_mm).clamp(0.0, array.stroke_mm)
+                    (array.stroke_mm - b.friction * load / b.lateral_stiffness_n_per_mm)
+                        .clamp(0.0, array.stroke_mm)
                 }
             })
             .collect(),
@@ -130,7 +131,10 @@ mod tests {
     fn array(frictions: &[f64], chain: Option<f64>) -> BlockArray {
         let p = Scenario::table1().params();
         let mut array = BlockArray::of_pair(&p);
-        array.blocks = frictions.iter().map(|&mu| crate::scenario::BlockParams { friction: mu, ..p.blocks[0] }).collect();
+        array.blocks = frictions
+            .iter()
+            .map(|&mu| crate::scenario::BlockParams { friction: mu, ..p.blocks[0] })
+            .collect();
         array.positions_mm = default_positions_mm(frictions.len(), p.contact_area_mm2);
         (array.platen, array.chain_stiffness_n_per_mm) = (Platen::Rigid, chain);
         array

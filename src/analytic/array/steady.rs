@@ -112,7 +112,9 @@ pub fn growth_rates(array: &BlockArray, load_n: &[f64]) -> Vec<f64> {
         .blocks
         .iter()
         .zip(load_n)
-        .map(|(b, &f)| b.wear_rate_mm3_per_n_mm / area * (l - 2.0 * b.friction * f / b.lateral_stiffness_n_per_mm))
+        .map(|(b, &f)| {
+            b.wear_rate_mm3_per_n_mm / area * (l - 2.0 * b.friction * f / b.lateral_stiffness_n_per_mm)
+        })
         .collect();
     let jacobian = DMatrix::from_fn(n, n, |i, j| {
         let p = if i == j { kn[i] } else { 0.0 } - kn[i] * kn[j] / total;
@@ -120,7 +122,8 @@ pub fn growth_rates(array: &BlockArray, load_n: &[f64]) -> Vec<f64> {
     });
     let mut rates: Vec<f64> = jacobian.complex_eigenvalues().iter().map(|e| e.re).collect();
     // The neutral mode (every height moved together) is the eigenvalue 0.
-    let neutral = (0..rates.len()).min_by(|&a, &b| rates[a].abs().total_cmp(&rates[b].abs())).expect("N >= 1");
+    let neutral =
+        (0..rates.len()).min_by(|&a, &b| rates[a].abs().total_cmp(&rates[b].abs())).expect("N >= 1");
     rates.remove(neutral);
     rates.sort_by(|a, b| b.total_cmp(a));
     rates
@@ -192,7 +195,11 @@ mod tests {
         let split = steady_split(&BlockArray::of_pair(&p)).unwrap();
         let pair = terminal::terminal_state(&p);
         assert_eq!((split.branch, pair.regime), (Branch::Rising, Regime::SteadyWear));
-        assert!((split.load_n[0] / 1000.0 - pair.load_fraction_a).abs() < 1e-9, "{:?} vs {pair:?}", split.load_n);
+        assert!(
+            (split.load_n[0] / 1000.0 - pair.load_fraction_a).abs() < 1e-9,
+            "{:?} vs {pair:?}",
+            split.load_n
+        );
         assert!(split.growth_rates_per_cycle[0] < 0.0);
     }
 
