@@ -67,16 +67,22 @@ fn resume(report: &Path, csv: &Path) -> i32 {
 }
 
 #[test]
-fn a_sweep_stopped_by_sigterm_keeps_its_members_and_resumes_to_the_same_bytes() {
+fn a_sweep_stopped_by_sigterm_or_sighup_keeps_its_members_and_resumes_to_the_same_bytes() {
     let dir = tempfile::tempdir().unwrap();
     let (whole, whole_csv, whole_status) = uninterrupted(dir.path());
-    let (report, csv) = (dir.path().join("cut.json"), dir.path().join("cut.csv"));
+    for signal in ["TERM", "HUP"] {
+        stop_and_resume(dir.path(), signal, (&whole, &whole_csv, whole_status));
+    }
+}
+
+fn stop_and_resume(dir: &Path, signal: &str, (whole, whole_csv, whole_status): (&[u8], &[u8], i32)) {
+    let (report, csv) = (dir.join(format!("cut-{signal}.json")), dir.join(format!("cut-{signal}.csv")));
     let mut child = start(&report, &csv);
     wait_for_members(&report, 3);
-    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    let killed = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
     assert!(killed.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "SIGTERM stops a sweep as Ctrl-C does: {status:?}");
+    assert_eq!(status.code(), Some(130), "SIG{signal} stops a sweep as Ctrl-C does: {status:?}");
     let cut = text(&read(&report));
     let finished = cut.lines().filter(|l| l.contains("\"index\"") && !l.contains("\"interrupted\"")).count();
     assert!((3..60).contains(&finished), "the report keeps the finished members: {finished}");
