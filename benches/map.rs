@@ -88,7 +88,7 @@ fn janus_map(p: &janus::scenario::Params, cycles: u64) -> [f64; 3] {
 /// recurrence exactly (checked to the bit before timing).
 fn map_against_bare(c: &mut Criterion) {
     let mut steady = Scenario::table1();
-    (steady.b.friction, steady.a.friction) = (0.40, 0.35);
+    (steady.blocks[1].friction, steady.blocks[0].friction) = (0.40, 0.35);
     let p = steady.params();
     let map = DimensionlessMap::new(&p);
     let (increment, wear_a) = map.cycle_at(0.0);
@@ -190,7 +190,7 @@ fn fig4_sweep_against_one_bare_chain(c: &mut Criterion) {
     let models = janus::cli::models::selection(&[ModelId::Map, ModelId::ClosedForm]).unwrap();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut steady = Scenario::table1();
-    (steady.b.friction, steady.a.friction) = (0.40, 0.35);
+    (steady.blocks[1].friction, steady.blocks[0].friction) = (0.40, 0.35);
     let map = DimensionlessMap::new(&steady.params());
     let (increment, wear_a) = map.cycle_at(0.0);
     let mut group = c.benchmark_group("fig4_sweep_7x1e9_against_bare_chain_1e9");

@@ -27,12 +27,12 @@ fn arbitrary_scenario(xs: f64) -> impl Strategy<Value = Scenario> {
             let mut s = with_wear_potential(table1(mu_a, mu_b, 1), xs);
             s.rig.lateral_stiffness_n_per_mm = s.rig.total_load_n / (load_ratio * s.rig.stroke_mm);
             let k = s.rig.wear_rate_mm3_per_n_mm;
-            s.a.wear_rate_mm3_per_n_mm = Some(k * ka);
-            s.b.wear_rate_mm3_per_n_mm = Some(k * kb);
-            s.a.normal_stiffness_n_per_mm = Some(kna);
-            s.b.normal_stiffness_n_per_mm = Some(knb);
-            s.a.height_offset_mm = oa;
-            s.b.height_offset_mm = ob;
+            s.blocks[0].wear_rate_mm3_per_n_mm = Some(k * ka);
+            s.blocks[1].wear_rate_mm3_per_n_mm = Some(k * kb);
+            s.blocks[0].normal_stiffness_n_per_mm = Some(kna);
+            s.blocks[1].normal_stiffness_n_per_mm = Some(knb);
+            s.blocks[0].height_offset_mm = oa;
+            s.blocks[1].height_offset_mm = ob;
             s
         })
 }
@@ -128,7 +128,7 @@ proptest! {
     #[test]
     fn the_constrained_closed_form_follows_the_map(s in arbitrary_scenario(1e-3), constrain_a in any::<bool>()) {
         let mut s = s;
-        if constrain_a { s.a.constrained = true } else { s.b.constrained = true }
+        if constrain_a { s.blocks[0].constrained = true } else { s.blocks[1].constrained = true }
         let p = s.params();
         let solution = constrained::solve(&p);
         prop_assume!(solution.is_some());
@@ -213,7 +213,7 @@ fn the_printed_eq18_does_not_give_the_steady_split_and_the_rederived_one_does() 
 fn eq24_matches_the_time_constant_of_the_iterated_map() {
     // Sect. 2.4 constrained case on the Table 1 rig, mu = 0.9: So* = 0.1, Xs = 5e-4.
     let mut s = table1(0.9, 0.95, 200_000);
-    s.b.constrained = true;
+    s.blocks[1].constrained = true;
     let closed = constrained::solve(&s.params()).unwrap();
     let printed_eq24 = -(2.0 / 5e-4) * (0.1f64.ln() - (std::f64::consts::E - 1.0 + 0.1).ln());
     assert_relative_eq!(closed.time_constant_cycles().unwrap(), printed_eq24, max_relative = 1e-12);
@@ -227,8 +227,8 @@ fn a_block_constrained_on_either_side_wears_the_other_to_lift_off() {
     for side in Side::BOTH {
         let mut s = table1(0.9, 0.9, 1);
         match side {
-            Side::A => s.a.constrained = true,
-            Side::B => s.b.constrained = true,
+            Side::A => s.blocks[0].constrained = true,
+            Side::B => s.blocks[1].constrained = true,
         }
         let t = terminal::terminal_state(&s.params());
         assert_eq!(t.regime, Regime::ZeroWear);
@@ -266,7 +266,7 @@ fn the_maps_rounding_error_stays_at_the_level_of_one_rounding_per_cycle() {
     // fused Horner form plus one add stays at 7e-17. The reference is the same recurrence in
     // double-double; the limit, 1e-15, is 15 ulp of y ~ 2.5e-3.
     let mut s = with_wear_potential(Scenario::table1(), 5e-8);
-    (s.a.friction, s.b.friction) = (0.30, 0.40);
+    (s.blocks[0].friction, s.blocks[1].friction) = (0.30, 0.40);
     let p = s.params();
     let (xs, ra, rb) = (p.wear_potential(Side::A), p.traction_ratio(Side::A), p.traction_ratio(Side::B));
     // Equal blocks, both slipping: f = (1 - y)/2, dH_a - dH_b as a quadratic in y (Eq. 12).

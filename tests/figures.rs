@@ -85,7 +85,7 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
 
     // Fig. 5a/b's scenario: Table 1, mu_a = 0.90, block b constrained, K = 1e-5.
     let mut s = janus::scenario::Scenario::table1();
-    (s.a.friction, s.b.constrained) = (0.90, true);
+    (s.blocks[0].friction, s.blocks[1].constrained) = (0.90, true);
     let map = DimensionlessMap::new(&s.params());
     let mut state = map.start();
     let csv = std::fs::read_to_string(dir.path().join("fig5_rapier.csv")).unwrap();

@@ -18,7 +18,7 @@ impl Model for PrintedEq18 {
         ModelId::ClosedForm
     }
     fn start(&self, s: &Scenario) -> Result<Start, ModelFailure> {
-        let (mu_b, dmu) = (s.b.friction, s.b.friction - s.a.friction);
+        let (mu_b, dmu) = (s.blocks[1].friction, s.blocks[1].friction - s.blocks[0].friction);
         let (a, b, c) = (2.0 * mu_b - dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5);
         let f = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
         let f = if (0.0..=0.5).contains(&f) { f } else { (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a) };
@@ -56,7 +56,7 @@ impl Model for WearsTwoPercentMore {
     }
     fn start(&self, s: &Scenario) -> Result<Start, ModelFailure> {
         let mut wrong = s.clone();
-        wrong.a.wear_rate_mm3_per_n_mm = Some(1.02 * s.rig.wear_rate_mm3_per_n_mm);
+        wrong.blocks[0].wear_rate_mm3_per_n_mm = Some(1.02 * s.rig.wear_rate_mm3_per_n_mm);
         model(ModelId::Map).start(&wrong)
     }
 }

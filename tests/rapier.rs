@@ -102,8 +102,8 @@ fn the_rig_runs_away_from_the_unstable_symmetric_state_as_the_map_does() {
     // cycle, tests/edge_cases.rs). A 1 um offset on a gives f0 = 0.50005; at Xs = 0.05 it grows
     // by e^(0.045 n), so within ~200 cycles one block takes the whole load.
     let mut s = fixture("fast_wear.ron");
-    s.a.friction = 0.95;
-    s.a.height_offset_mm = 1e-3;
+    s.blocks[0].friction = 0.95;
+    s.blocks[0].height_offset_mm = 1e-3;
     let (rig, map) = (run(ModelId::Rapier, &s).outcome, run(ModelId::Map, &s).outcome);
     assert_eq!(map.regime, janus::outcome::Regime::ZeroWear);
     assert_eq!(rig.regime, map.regime, "rig {rig:?}");
@@ -142,7 +142,7 @@ fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
     // treats it like any block, so its wear is its measured slip's, which must stay below
     // 1e-3 L in every stroke (the check), while block a slips and wears as the map says.
     let mut s = fixture("fast_wear.ron");
-    s.b.constrained = true;
+    s.blocks[1].constrained = true;
     s.cycles = 20.into();
     s.rapier.jump_error_budget = Some(0.0);
     let rig = run(ModelId::Rapier, &s);

@@ -79,7 +79,8 @@ fn stop_and_resume(dir: &Path, signal: &str, (whole, whole_csv, whole_status): (
     let (report, csv) = (dir.join(format!("cut-{signal}.json")), dir.join(format!("cut-{signal}.csv")));
     let mut child = start(&report, &csv);
     wait_for_members(&report, 3);
-    let killed = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
+    let killed =
+        Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
     assert!(killed.success());
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "SIG{signal} stops a sweep as Ctrl-C does: {status:?}");

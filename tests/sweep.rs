@@ -24,7 +24,7 @@ fn sweep(dir: &Path, name: &str, extra: &[&str]) -> (i32, PathBuf, PathBuf) {
 fn the_grid_is_the_product_of_its_axes_with_the_first_varying_slowest() {
     let s = janus::study::load(Path::new("tests/fixtures/small_sweep.ron")).unwrap();
     assert_eq!(s.members.len(), 12);
-    let at = |i: usize| (s.members[i].scenario.b.friction, s.members[i].scenario.a.friction);
+    let at = |i: usize| (s.members[i].scenario.blocks[1].friction, s.members[i].scenario.blocks[0].friction);
     assert_eq!(at(0).0, 0.30);
     assert!((at(0).1 - 0.28).abs() < 1e-12, "friction_difference sets a = b - dmu: {:?}", at(0));
     assert_eq!(at(1).0, 0.30);
@@ -162,7 +162,7 @@ fn samples_are_reproducible_by_seed_and_independent_of_the_number_of_jobs() {
     assert_eq!(a, b, "same seed, different --jobs: the same bytes");
     assert_ne!(a, run("c.json", &seed_2, "2"), "another seed gives other members");
     let parsed = Sweep::from_ron(&std::fs::read_to_string(&seed_1).unwrap(), "s").unwrap();
-    let frictions: Vec<f64> = parsed.members.iter().map(|m| m.scenario.a.friction).collect();
+    let frictions: Vec<f64> = parsed.members.iter().map(|m| m.scenario.blocks[0].friction).collect();
     let mean = frictions.iter().sum::<f64>() / frictions.len() as f64;
     assert!(
         (mean - 0.95).abs() < 3.0 * 0.00475 / (20f64).sqrt() * 2.0,

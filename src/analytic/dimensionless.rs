@@ -651,8 +651,8 @@ mod tests {
     fn steady_and_zero_wear_maps() -> [DimensionlessMap; LANES] {
         std::array::from_fn(|k| {
             let mut s = Scenario::table1();
-            s.b.friction = [0.40, 0.95, 0.52, 0.48][k];
-            s.a.friction = s.b.friction - 0.05;
+            s.blocks[1].friction = [0.40, 0.95, 0.52, 0.48][k];
+            s.blocks[0].friction = s.blocks[1].friction - 0.05;
             DimensionlessMap::new(&s.params())
         })
     }
@@ -720,9 +720,10 @@ mod tests {
                 for wear_rate in [1e-9, 1e-6, 1e-5, 1e-4, 6e-3] {
                     for (kn_b, offset_mm) in [(100.0, 0.0), (150.0, 0.002)] {
                         let mut s = Scenario::table1();
-                        (s.b.friction, s.a.friction) = (mu_b, mu_b - dmu);
+                        (s.blocks[1].friction, s.blocks[0].friction) = (mu_b, mu_b - dmu);
                         s.rig.wear_rate_mm3_per_n_mm = wear_rate;
-                        (s.b.normal_stiffness_n_per_mm, s.a.height_offset_mm) = (Some(kn_b), offset_mm);
+                        (s.blocks[1].normal_stiffness_n_per_mm, s.blocks[0].height_offset_mm) =
+                            (Some(kn_b), offset_mm);
                         maps.push(DimensionlessMap::new(&s.params()));
                     }
                 }

@@ -91,7 +91,7 @@ mod tests {
         .enumerate()
         .map(|(k, &(mu_a, mu_b))| {
             let mut s = Scenario::table1();
-            (s.a.friction, s.b.friction) = (mu_a, mu_b);
+            (s.blocks[0].friction, s.blocks[1].friction) = (mu_a, mu_b);
             s.rig.wear_rate_mm3_per_n_mm = 1e-4 * (1.0 + k as f64);
             DimensionlessMap::new(&s.params())
         })

@@ -230,7 +230,7 @@ mod tests {
             Comparison { worst_height_difference, worst_relative_height_a, statistics: stepper.statistics };
         eprintln!(
             "mu_b {} K {:e}, {} cycles: |dH| error {:.2e}, H_a relative error {:.2e}, {:?}",
-            scenario.b.friction,
+            scenario.blocks[1].friction,
             scenario.rig.wear_rate_mm3_per_n_mm,
             cycles,
             c.worst_height_difference,
@@ -242,7 +242,7 @@ mod tests {
 
     fn table1_with(mu_b: f64, wear_rate: f64, cycles: u64) -> Scenario {
         let mut s = Scenario::table1();
-        (s.b.friction, s.a.friction) = (mu_b, mu_b - 0.05);
+        (s.blocks[1].friction, s.blocks[0].friction) = (mu_b, mu_b - 0.05);
         (s.rig.wear_rate_mm3_per_n_mm, s.cycles) = (wear_rate, cycles.into());
         s
     }
@@ -254,7 +254,7 @@ mod tests {
     #[test]
     fn macro_steps_stay_within_the_tolerance_of_the_exact_map() {
         let mut mixed = table1_with(0.95, 1e-5, 200_000);
-        (mixed.b.normal_stiffness_n_per_mm, mixed.a.height_offset_mm) = (Some(150.0), 0.002);
+        (mixed.blocks[1].normal_stiffness_n_per_mm, mixed.blocks[0].height_offset_mm) = (Some(150.0), 0.002);
         let cases = [
             table1_with(0.95, 1e-5, 100_000),
             table1_with(0.40, 1e-5, 200_000),
@@ -266,7 +266,8 @@ mod tests {
         ];
         for scenario in &cases {
             let c = against_exact(scenario);
-            let case = format!("mu_b {} K {:e}", scenario.b.friction, scenario.rig.wear_rate_mm3_per_n_mm);
+            let case =
+                format!("mu_b {} K {:e}", scenario.blocks[1].friction, scenario.rig.wear_rate_mm3_per_n_mm);
             assert!(c.worst_height_difference <= TOLERANCE_HEIGHT_DIFFERENCE, "{case}");
             assert!(c.worst_relative_height_a <= TOLERANCE_HEIGHT_DIFFERENCE, "{case}");
             assert!(c.statistics.estimated_error <= TOLERANCE_HEIGHT_DIFFERENCE, "{case}");

@@ -102,7 +102,7 @@ fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<Vec<String>, FigureE
 /// The Table 1 rig with a friction pair and a wear rate.
 fn table1(mu_b: f64, dmu: f64, wear_rate: f64) -> Scenario {
     let mut s = Scenario::table1();
-    (s.a.friction, s.b.friction) = (mu_b - dmu, mu_b);
+    (s.blocks[0].friction, s.blocks[1].friction) = (mu_b - dmu, mu_b);
     s.rig.wear_rate_mm3_per_n_mm = wear_rate;
     s
 }
@@ -223,7 +223,7 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     let map_model = inputs.models.first().expect("the map is the first model").as_ref();
     let constrained_scenario = |mu_a: f64, wear_rate: f64, cycles: u64| {
         let mut s = table1(0.95, 0.95 - mu_a, wear_rate);
-        s.b.constrained = true;
+        s.blocks[1].constrained = true;
         s.cycles = cycles.into();
         s
     };
@@ -489,7 +489,7 @@ fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> 
             records.iter().filter_map(|r| r.models.get("map")).collect();
         let runaway: Vec<f64> =
             map_outcomes.iter().filter_map(|m| m.runaway_cycles).map(|c| c as f64).collect();
-        let mu = study_sweep.file.base.b.friction;
+        let mu = study_sweep.file.base.blocks[1].friction;
         let panel = if runaway.is_empty() {
             let steady: Vec<f64> = map_outcomes
                 .iter()
@@ -548,11 +548,14 @@ mod tests {
         assert_eq!(moved.parameter_paths, ["b.friction", "rig.lateral_stiffness", "friction_difference"]);
         assert_eq!(moved.members.len(), 41 * 15);
         let first = &moved.members[0].scenario;
-        assert_eq!(first.b.friction, shipped.members[0].scenario.b.friction, "same mu_b range");
+        assert_eq!(
+            first.blocks[1].friction, shipped.members[0].scenario.blocks[1].friction,
+            "same mu_b range"
+        );
         let ratio = |s: &Scenario| s.rig.total_load_n / (s.rig.stroke_mm * s.rig.lateral_stiffness_n_per_mm);
         assert!(
             (ratio(first) - 0.5).abs() < 1e-12 && (ratio(&moved.members[14].scenario) - 4.0).abs() < 1e-12
         );
-        assert!((first.b.friction - first.a.friction - 0.05).abs() < 1e-12, "dmu = 0.05");
+        assert!((first.blocks[1].friction - first.blocks[0].friction - 0.05).abs() < 1e-12, "dmu = 0.05");
     }
 }

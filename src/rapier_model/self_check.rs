@@ -30,7 +30,7 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RapierSettings) -> Result<Ve
     let table1 = Scenario::table1();
     let first_stroke = |mu_a: f64, mu_b: f64, checks: &mut Vec<Check>| -> Result<R, RigFailure> {
         let mut s = table1.clone();
-        (s.a.friction, s.b.friction) = (mu_a, mu_b);
+        (s.blocks[0].friction, s.blocks[1].friction) = (mu_a, mu_b);
         let p = s.params();
         let mut rig = R::new(&p, settings);
         rig.set_worn_heights([0.0, 0.0])?;
@@ -197,7 +197,7 @@ mod tests {
     #[test]
     fn a_held_block_that_slips_more_than_a_thousandth_of_the_stroke_fails() {
         let mut s = Scenario::table1();
-        s.b.constrained = true;
+        s.blocks[1].constrained = true;
         let p = s.params(); // L = 50 mm: the limit is 0.05 mm
         let mut held = HeldBlockSlip::default();
         held.observe(&p, [30.0, 0.04]);

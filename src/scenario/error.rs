@@ -11,7 +11,7 @@ pub enum ScenarioError {
     },
     #[error("{origin}:{line}:{column}: {message}\n  (scenario files are RON; see scenarios/table1.ron for the expected shape)")]
     Syntax { origin: String, line: usize, column: usize, message: String },
-    #[error("{origin}: invalid scenario:\n{}\n  (fix the fields named above; README \"Scenarios\" lists every field and its unit)", list(problems))]
+    #[error("{origin}: invalid scenario:\n{}\n  (fix the fields named above; docs/scenarios.md lists every field and its unit)", list(problems))]
     Invalid { origin: String, problems: Vec<Problem> },
 }
 

@@ -20,28 +20,195 @@ pub const TABLE1_RON: &str = include_str!("../../scenarios/table1.ron");
 /// Where the built-in Table 1 scenario claims to come from, for reports.
 pub const TABLE1_ORIGIN: &str = "<built-in scenarios/table1.ron>";
 
+/// A scenario: the rig, its blocks and how they are coupled, and the run. A file lists the blocks
+/// as `a:` and `b:` (the paper's pair) or as `blocks: [Block(...), ...]` (2 to 64); both read into
+/// [`Scenario::blocks`], and a pair on the paper's platen is written back as `a:`/`b:`, so every
+/// file, report and recording of two blocks keeps its text (`ScenarioFile`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "ScenarioFile", into = "ScenarioFile")]
 pub struct Scenario {
     /// Short identifier; used in reports and to name recordings, so limited to `[A-Za-z0-9_.-]`.
     pub name: String,
-    #[serde(default)]
     pub description: String,
     pub rig: Rig,
-    pub a: Block,
-    pub b: Block,
+    /// The blocks in list order (a chain couples neighbours in this order).
+    pub blocks: Vec<Block>,
+    /// How the platen carries the load.
+    pub coupling: Coupling,
+    /// Lateral springs between neighbouring blocks, if any.
+    pub chain: Option<Chain>,
     /// Number of slider strokes to simulate (one stroke = one cycle), or `Settle(max: N)`.
     pub cycles: Cycles,
     /// `false`: the map takes error-controlled steps of many cycles, within 1e-6 in dH of
     /// running every cycle (`analytic::macro_steps`). Every cycle by default.
-    #[serde(default = "every_cycle", skip_serializing_if = "is_every_cycle")]
     pub exact: bool,
     /// Overrides of the comparator's default tolerances.
-    #[serde(default)]
     pub tolerances: Tolerances,
     /// Overrides of the rapier rig's defaults (`rapier_model::RapierSettings`).
-    #[serde(default)]
     pub rapier: RapierOverrides,
+}
+
+/// A scenario as written in a file: the blocks as `a:`/`b:` or as `blocks:`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Scenario", deny_unknown_fields)]
+struct ScenarioFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    rig: Rig,
+    #[serde(default, skip_serializing_if = "Option::is_none", serialize_with = "the_value")]
+    a: Option<Block>,
+    #[serde(default, skip_serializing_if = "Option::is_none", serialize_with = "the_value")]
+    b: Option<Block>,
+    #[serde(default, skip_serializing_if = "Option::is_none", serialize_with = "the_value")]
+    blocks: Option<Vec<Block>>,
+    #[serde(default, skip_serializing_if = "Coupling::is_rigid")]
+    coupling: Coupling,
+    #[serde(default, skip_serializing_if = "Option::is_none", serialize_with = "the_value")]
+    chain: Option<Chain>,
+    cycles: Cycles,
+    #[serde(default = "every_cycle", skip_serializing_if = "is_every_cycle")]
+    exact: bool,
+    #[serde(default)]
+    tolerances: Tolerances,
+    #[serde(default)]
+    rapier: RapierOverrides,
+}
+
+/// Writes a present optional field as its value (`a: (friction: 0.9)`), as the files have it and
+/// as the two-block scenario always was, rather than as `Some(...)`: recordings and sweep
+/// fingerprints keep their text.
+fn the_value<T: Serialize, S: serde::Serializer>(value: &Option<T>, s: S) -> Result<S::Ok, S::Error> {
+    value.as_ref().expect("skipped when absent").serialize(s)
+}
+
+impl TryFrom<ScenarioFile> for Scenario {
+    type Error = String;
+    fn try_from(f: ScenarioFile) -> Result<Scenario, String> {
+        let blocks = match (f.a, f.b, f.blocks) {
+            (Some(a), Some(b), None) => vec![a, b],
+            (None, None, Some(blocks)) => blocks,
+            (_, _, Some(_)) => {
+                return Err("give the blocks either as a: and b: or as blocks: [...], not both".into())
+            }
+            _ => return Err(
+                "a scenario needs its blocks: a: Block(...) and b: Block(...), or blocks: [Block(...), ...]"
+                    .into(),
+            ),
+        };
+        Ok(Scenario {
+            name: f.name,
+            description: f.description,
+            rig: f.rig,
+            blocks,
+            coupling: f.coupling,
+            chain: f.chain,
+            cycles: f.cycles,
+            exact: f.exact,
+            tolerances: f.tolerances,
+            rapier: f.rapier,
+        })
+    }
+}
+
+impl From<Scenario> for ScenarioFile {
+    fn from(s: Scenario) -> ScenarioFile {
+        let pair = s.is_paper_pair();
+        let mut blocks = s.blocks.into_iter();
+        let (a, b, blocks) =
+            if pair { (blocks.next(), blocks.next(), None) } else { (None, None, Some(blocks.collect())) };
+        ScenarioFile {
+            name: s.name,
+            description: s.description,
+            rig: s.rig,
+            a,
+            b,
+            blocks,
+            coupling: s.coupling,
+            chain: s.chain,
+            cycles: s.cycles,
+            exact: s.exact,
+            tolerances: s.tolerances,
+            rapier: s.rapier,
+        }
+    }
+}
+
+/// How the platen carries the load (docs/couplings.md).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub enum Coupling {
+    /// Translates only: the paper's platen.
+    #[default]
+    Rigid,
+    /// Also tilts about the sliding axis through the load point, against a torsional spring
+    /// [N mm/rad]; 0.0 is a free hinge.
+    Tilting {
+        #[serde(rename = "rotational_stiffness")]
+        rotational_stiffness_n_mm_per_rad: f64,
+    },
+}
+
+impl Coupling {
+    fn is_rigid(&self) -> bool {
+        *self == Coupling::Rigid
+    }
+}
+
+/// Lateral springs between neighbouring blocks (in list order).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Chain", deny_unknown_fields)]
+pub struct Chain {
+    /// k_c [N/mm].
+    #[serde(rename = "stiffness")]
+    pub stiffness_n_per_mm: f64,
+}
+
+/// Blocks evenly spaced and centred on the load point, 4 sqrt(A) apart: two blocks sit at
+/// -2 sqrt(A) and +2 sqrt(A), where the rapier rig has always put them (20 mm for A = 100 mm^2).
+pub fn default_positions_mm(blocks: usize, contact_area_mm2: f64) -> Vec<f64> {
+    let pitch = 4.0 * contact_area_mm2.sqrt();
+    (0..blocks).map(|i| pitch * (i as f64 - (blocks as f64 - 1.0) / 2.0)).collect()
+}
+
+/// Block names by index when a file gives none: a, b, c, ..., z, then b26, b27, ...
+pub fn default_block_name(index: usize) -> String {
+    match u8::try_from(index).ok().filter(|&i| i < 26) {
+        Some(i) => char::from(b'a' + i).to_string(),
+        None => format!("b{index}"),
+    }
+}
+
+impl Scenario {
+    /// Two unnamed blocks without positions on the paper's rigid platen, laterally uncoupled: what
+    /// a file's `a:`/`b:` say, and what the two-block models run.
+    pub fn is_paper_pair(&self) -> bool {
+        self.blocks.len() == 2
+            && self.blocks.iter().all(|b| b.name.is_none() && b.position_mm.is_none())
+            && self.coupling == Coupling::Rigid
+            && self.chain.is_none()
+    }
+
+    /// Block `index`'s name: its own, or a, b, c, ... by index.
+    pub fn block_name(&self, index: usize) -> String {
+        self.blocks[index].name.clone().unwrap_or_else(|| default_block_name(index))
+    }
+
+    /// Each block's position d_i [mm]: its own, else evenly spaced and centred, 4 sqrt(A) apart
+    /// (two blocks at -2 sqrt(A) and +2 sqrt(A), where the rapier rig puts them).
+    pub fn block_positions_mm(&self) -> Vec<f64> {
+        let defaults = default_positions_mm(self.blocks.len(), self.rig.contact_area_mm2);
+        self.blocks.iter().zip(defaults).map(|(b, d)| b.position_mm.unwrap_or(d)).collect()
+    }
+
+    /// How errors name a field of block `index`: `a.friction` in a pair file, `blocks[3].friction`
+    /// in a list.
+    pub fn block_field(&self, index: usize, field: &str) -> String {
+        if self.is_paper_pair() {
+            format!("{}.{field}", default_block_name(index))
+        } else {
+            format!("blocks[{index}].{field}")
+        }
+    }
 }
 
 /// How long a run is: a fixed number of cycles (`cycles: 100000`), or `cycles: Settle(max: N)`:
@@ -116,6 +283,13 @@ pub struct Rig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Block {
+    /// Its name in reports: `[A-Za-z0-9_.-]`, unique; by default a, b, c, ... by index.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Its offset across the sliding direction from the platen's load point [mm]; by default
+    /// evenly spaced and centred (`analytic::array::default_positions_mm`).
+    #[serde(rename = "position", default, skip_serializing_if = "Option::is_none")]
+    pub position_mm: Option<f64>,
     /// mu, friction coefficient against the slider.
     pub friction: f64,
     #[serde(rename = "normal_stiffness", default)]

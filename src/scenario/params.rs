@@ -1,6 +1,6 @@
 //! Resolved physical parameters of one scenario: per-block overrides applied, units in names.
 
-use super::{Block, Scenario};
+use super::{Block, Rig, Scenario};
 
 /// Which block.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -52,10 +52,10 @@ pub struct Params {
     pub blocks: [BlockParams; 2],
 }
 
-impl Params {
-    pub fn from_scenario(s: &Scenario) -> Params {
-        let rig = &s.rig;
-        let block = |b: &Block| BlockParams {
+impl BlockParams {
+    /// A block's parameters: its overrides, else the rig's.
+    pub fn of(rig: &Rig, b: &Block) -> BlockParams {
+        BlockParams {
             friction: b.friction,
             normal_stiffness_n_per_mm: b.normal_stiffness_n_per_mm.unwrap_or(rig.normal_stiffness_n_per_mm),
             lateral_stiffness_n_per_mm: b
@@ -64,13 +64,21 @@ impl Params {
             wear_rate_mm3_per_n_mm: b.wear_rate_mm3_per_n_mm.unwrap_or(rig.wear_rate_mm3_per_n_mm),
             height_offset_mm: b.height_offset_mm,
             constrained: b.constrained,
-        };
+        }
+    }
+}
+
+impl Params {
+    /// The two-block view of a scenario: its first two blocks (the two-block models run only
+    /// scenarios that are `Scenario::is_paper_pair`; `analytic::array` takes any).
+    pub fn from_scenario(s: &Scenario) -> Params {
+        let rig = &s.rig;
         Params {
             total_load_n: rig.total_load_n,
             stroke_mm: rig.stroke_mm,
             contact_area_mm2: rig.contact_area_mm2,
             reference_normal_stiffness_n_per_mm: rig.normal_stiffness_n_per_mm,
-            blocks: [block(&s.a), block(&s.b)],
+            blocks: [BlockParams::of(rig, &s.blocks[0]), BlockParams::of(rig, &s.blocks[1])],
         }
     }
 

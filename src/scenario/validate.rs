@@ -5,7 +5,10 @@
 //! derived quantities the models compute with are checked too, each against the range named in
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
-use super::{rapier_defaults, Block, Problem, RapierOverrides, Scenario, Side, ToleranceOverrides};
+use super::{
+    rapier_defaults, Block, BlockParams, Coupling, Problem, RapierOverrides, Scenario, Side,
+    ToleranceOverrides,
+};
 use crate::outcome::ModelId;
 
 /// The ranges the models are built for. Inside them every intermediate of the map, the closed
@@ -46,11 +49,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     out.positive("rig.stroke", r.stroke_mm);
     out.positive("rig.contact_area", r.contact_area_mm2);
     out.non_negative("rig.wear_rate", r.wear_rate_mm3_per_n_mm);
-    block(&mut out, "a", &s.a);
-    block(&mut out, "b", &s.b);
-    if s.a.constrained && s.b.constrained {
-        out.fail("b.constrained", "cannot be true when a.constrained is: nothing would wear", "true".into());
-    }
+    blocks(&mut out, s);
     let (cycles, field) = (s.cycles.count(), if s.cycles.settles() { "cycles.max" } else { "cycles" });
     if cycles < 1 {
         out.fail(field, "must be >= 1", cycles.to_string());
@@ -70,40 +69,71 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     out.0
 }
 
-/// The derived quantities of a scenario whose fields are each in range.
+/// The derived quantities of a scenario whose fields are each in range, for every block.
 fn derived(out: &mut Rules, s: &Scenario) {
     let p = s.params();
-    for side in Side::BOTH {
-        let label = side.label();
-        let b = p.block(side);
-        let xs = p.wear_potential(side);
+    let rig = &s.rig;
+    let blocks: Vec<BlockParams> = s.blocks.iter().map(|b| BlockParams::of(rig, b)).collect();
+    for (i, b) in blocks.iter().enumerate() {
+        let label = if s.is_paper_pair() { Side::BOTH[i].label().to_string() } else { s.block_name(i) };
+        let own = |f: &str| s.block_field(i, f);
+        let xs = if b.constrained {
+            0.0
+        } else {
+            b.wear_rate_mm3_per_n_mm * rig.normal_stiffness_n_per_mm * rig.stroke_mm / rig.contact_area_mm2
+        };
         out.within(
-            &format!("Xs of block {label} (Eq. 10: K kN L / A, from {label}.wear_rate or rig.wear_rate, rig.normal_stiffness, rig.stroke, rig.contact_area)"),
+            &format!("Xs of block {label} (Eq. 10: K kN L / A, from {} or rig.wear_rate, rig.normal_stiffness, rig.stroke, rig.contact_area)", own("wear_rate")),
             xs,
             (if xs == 0.0 { 0.0 } else { limits::MIN_WEAR_POTENTIAL }, limits::MAX_WEAR_POTENTIAL),
         );
         out.within(
-            &format!("r of block {label} (mu FT / (kL L), from {label}.friction, rig.total_load, {label}.lateral_stiffness or rig.lateral_stiffness, rig.stroke)"),
-            p.traction_ratio(side),
+            &format!("r of block {label} (mu FT / (kL L), from {}, rig.total_load, {} or rig.lateral_stiffness, rig.stroke)", own("friction"), own("lateral_stiffness")),
+            b.friction * rig.total_load_n / (b.lateral_stiffness_n_per_mm * rig.stroke_mm),
             (0.0, limits::MAX_TRACTION_RATIO),
         );
         out.within(
-            &format!("FT/kN of block {label} in mm (rig.total_load over {label}.normal_stiffness or rig.normal_stiffness)"),
-            p.total_load_n / b.normal_stiffness_n_per_mm,
+            &format!(
+                "FT/kN of block {label} in mm (rig.total_load over {} or rig.normal_stiffness)",
+                own("normal_stiffness")
+            ),
+            rig.total_load_n / b.normal_stiffness_n_per_mm,
             limits::HEIGHT_SCALE_MM,
         );
     }
-    let [a, b] = p.blocks;
-    out.within(
-        "kN_a / kN_b (a.normal_stiffness over b.normal_stiffness, or the rig's)",
-        a.normal_stiffness_n_per_mm / b.normal_stiffness_n_per_mm,
-        limits::STIFFNESS_RATIO,
+    let fold = |f: fn(&BlockParams) -> f64, pick: fn(f64, f64) -> f64, start: f64| {
+        blocks.iter().map(f).fold(start, pick)
+    };
+    let (stiffest, softest) = (
+        fold(|b| b.normal_stiffness_n_per_mm, f64::max, 0.0),
+        fold(|b| b.normal_stiffness_n_per_mm, f64::min, f64::INFINITY),
     );
-    out.within(
-        "|o_a - o_b| kN / FT (a.height_offset - b.height_offset in units of FT/kN)",
-        (a.height_offset_mm - b.height_offset_mm).abs() / p.height_scale_mm(),
-        (0.0, limits::MAX_OFFSET_IN_HEIGHT_SCALES),
-    );
+    let (highest, lowest) =
+        (fold(|b| b.height_offset_mm, f64::max, f64::MIN), fold(|b| b.height_offset_mm, f64::min, f64::MAX));
+    if s.is_paper_pair() {
+        let [a, b] = p.blocks;
+        out.within(
+            "kN_a / kN_b (a.normal_stiffness over b.normal_stiffness, or the rig's)",
+            a.normal_stiffness_n_per_mm / b.normal_stiffness_n_per_mm,
+            limits::STIFFNESS_RATIO,
+        );
+        out.within(
+            "|o_a - o_b| kN / FT (a.height_offset - b.height_offset in units of FT/kN)",
+            (a.height_offset_mm - b.height_offset_mm).abs() / p.height_scale_mm(),
+            (0.0, limits::MAX_OFFSET_IN_HEIGHT_SCALES),
+        );
+    } else {
+        out.within(
+            "the stiffest block's kN over the softest's (blocks[*].normal_stiffness, or the rig's)",
+            stiffest / softest,
+            (1.0, limits::STIFFNESS_RATIO.1),
+        );
+        out.within(
+            "the spread of the offsets in units of FT/kN (blocks[*].height_offset)",
+            (highest - lowest) / p.height_scale_mm(),
+            (0.0, limits::MAX_OFFSET_IN_HEIGHT_SCALES),
+        );
+    }
     let r = &s.rapier;
     let stroke_steps = r.stroke_duration.unwrap_or(rapier_defaults::STROKE_DURATION_S)
         / r.timestep.unwrap_or(rapier_defaults::TIMESTEP_S);
@@ -136,7 +166,65 @@ fn rapier(out: &mut Rules, r: &RapierOverrides) {
     }
 }
 
-fn block(out: &mut Rules, side: &str, b: &Block) {
+/// The list of blocks (2 to 64, unique names) and how they are coupled.
+fn blocks(out: &mut Rules, s: &Scenario) {
+    let n = s.blocks.len();
+    if !(MIN_BLOCKS..=MAX_BLOCKS).contains(&n) {
+        out.fail("blocks", &format!("must list {MIN_BLOCKS} to {MAX_BLOCKS} blocks"), n.to_string());
+    }
+    for (i, b) in s.blocks.iter().enumerate() {
+        block(out, &|field| s.block_field(i, field), b);
+    }
+    let mut names: Vec<(String, usize)> = (0..n).map(|i| (s.block_name(i), i)).collect();
+    names.sort();
+    for pair in names.windows(2).filter(|w| w[0].0 == w[1].0) {
+        out.fail(
+            &s.block_field(pair[1].1, "name"),
+            &format!("must be unique: blocks[{}] has it too", pair[0].1),
+            format!("{:?}", pair[1].0),
+        );
+    }
+    if n > 0 && s.blocks.iter().all(|b| b.constrained) {
+        out.fail(
+            &s.block_field(n - 1, "constrained"),
+            "cannot be true for every block: nothing would wear",
+            "true".into(),
+        );
+    }
+    if let Coupling::Tilting { rotational_stiffness_n_mm_per_rad: k } = s.coupling {
+        out.non_negative("coupling.rotational_stiffness", k);
+        let positions = s.block_positions_mm();
+        let (left, right) = (positions.iter().any(|&d| d <= 0.0), positions.iter().any(|&d| d >= 0.0));
+        if k == 0.0 && !(left && right) {
+            out.fail(
+                "blocks[*].position",
+                "on a free hinge (rotational_stiffness: 0.0) must not put every block on one side of the load point (position 0): no moment balance exists",
+                format!("{positions:?}"),
+            );
+        }
+    }
+    if let Some(chain) = s.chain {
+        out.positive("chain.stiffness", chain.stiffness_n_per_mm);
+    }
+}
+
+/// Fewest and most blocks in a scenario.
+pub const MIN_BLOCKS: usize = 2;
+pub const MAX_BLOCKS: usize = 64;
+
+/// One block's fields; `field(name)` is how errors name them (`a.friction`, `blocks[3].friction`).
+fn block(out: &mut Rules, field: &dyn Fn(&str) -> String, b: &Block) {
+    if let Some(name) = &b.name {
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        {
+            out.fail(&field("name"), "must be non-empty and use only A-Z a-z 0-9 _ - .", format!("{name:?}"));
+        }
+    }
+    if let Some(d) = b.position_mm {
+        out.finite(&field("position"), d);
+    }
+    let side = field("");
+    let side = side.trim_end_matches('.');
     out.non_negative(&format!("{side}.friction"), b.friction);
     if let Some(k) = b.normal_stiffness_n_per_mm {
         out.positive(&format!("{side}.normal_stiffness"), k);

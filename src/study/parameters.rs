@@ -55,7 +55,7 @@ pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario,
     let mut scenario: Scenario =
         serde_json::from_value(tree).expect("numbers set on numeric fields deserialise");
     if let Some(dmu) = difference {
-        scenario.a.friction = scenario.b.friction - dmu;
+        scenario.blocks[0].friction = scenario.blocks[1].friction - dmu;
     }
     Ok(scenario)
 }
@@ -130,8 +130,11 @@ mod tests {
             ],
         )
         .unwrap();
-        assert_eq!((s.b.friction, s.a.normal_stiffness_n_per_mm, s.cycles.count()), (0.4, Some(120.0), 5000));
-        assert!((s.a.friction - 0.3).abs() < 1e-15, "{}", s.a.friction);
+        assert_eq!(
+            (s.blocks[1].friction, s.blocks[0].normal_stiffness_n_per_mm, s.cycles.count()),
+            (0.4, Some(120.0), 5000)
+        );
+        assert!((s.blocks[0].friction - 0.3).abs() < 1e-15, "{}", s.blocks[0].friction);
     }
 
     #[test]

@@ -46,8 +46,9 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
             contact_area_mm2: 100.0,
             wear_rate_mm3_per_n_mm: 1e-5,
         },
-        a: block(mu_a),
-        b: block(mu_b),
+        blocks: vec![block(mu_a), block(mu_b)],
+        coupling: Default::default(),
+        chain: None,
         cycles: cycles.into(),
         exact: true,
         tolerances: Tolerances::default(),
@@ -57,6 +58,8 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
 
 pub fn block(friction: f64) -> Block {
     Block {
+        name: None,
+        position_mm: None,
         friction,
         normal_stiffness_n_per_mm: None,
         lateral_stiffness_n_per_mm: None,

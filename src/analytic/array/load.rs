@@ -142,8 +142,8 @@ mod tests {
     #[test]
     fn two_blocks_on_the_rigid_platen_split_as_eq5() {
         let mut s = Scenario::table1();
-        s.a.normal_stiffness_n_per_mm = Some(130.0);
-        s.b.height_offset_mm = 0.4;
+        s.blocks[0].normal_stiffness_n_per_mm = Some(130.0);
+        s.blocks[1].height_offset_mm = 0.4;
         let p = s.params();
         let array = BlockArray::of_pair(&p);
         for worn in [[0.0, 0.0], [1.0, 0.0], [0.3, 2.0], [20.0, 0.0], [0.0, 20.0]] {

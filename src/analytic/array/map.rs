@@ -69,7 +69,7 @@ mod tests {
     #[test]
     fn the_in_place_rigid_loop_is_the_stroke_by_stroke_map_to_the_bit() {
         let mut s = crate::scenario::Scenario::table1();
-        s.b.height_offset_mm = 0.01;
+        s.blocks[1].height_offset_mm = 0.01;
         let p = s.params();
         let mut array = BlockArray::of_pair(&p);
         array.blocks.push(crate::scenario::BlockParams { friction: 0.6, ..p.blocks[0] });
@@ -90,14 +90,14 @@ mod tests {
     #[test]
     fn on_two_blocks_the_general_path_reproduces_the_two_block_map_over_a_whole_run() {
         let mut mixed = Scenario::table1();
-        mixed.a.normal_stiffness_n_per_mm = Some(120.0);
-        mixed.b.lateral_stiffness_n_per_mm = Some(12.0);
-        mixed.a.wear_rate_mm3_per_n_mm = Some(1.1e-5);
-        mixed.b.height_offset_mm = 0.002;
+        mixed.blocks[0].normal_stiffness_n_per_mm = Some(120.0);
+        mixed.blocks[1].lateral_stiffness_n_per_mm = Some(12.0);
+        mixed.blocks[0].wear_rate_mm3_per_n_mm = Some(1.1e-5);
+        mixed.blocks[1].height_offset_mm = 0.002;
         let mut steady = Scenario::table1();
-        (steady.a.friction, steady.b.friction) = (0.30, 0.40);
+        (steady.blocks[0].friction, steady.blocks[1].friction) = (0.30, 0.40);
         let mut constrained = Scenario::table1();
-        constrained.b.constrained = true;
+        constrained.blocks[1].constrained = true;
         for (name, s) in [
             ("table1", Scenario::table1()),
             ("steady", steady),

@@ -9,7 +9,8 @@ pub mod map;
 pub mod slip;
 pub mod steady;
 
-use crate::scenario::{BlockParams, Params};
+pub use crate::scenario::default_positions_mm;
+use crate::scenario::{BlockParams, Coupling, Params, Scenario};
 
 /// How the platen carries the load (COUPLINGS.md, couplings 1 and 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +68,26 @@ impl BlockArray {
         }
     }
 
+    /// The rig of any scenario: its blocks with their overrides, positions and couplings.
+    pub fn from_scenario(s: &Scenario) -> BlockArray {
+        let rig = &s.rig;
+        BlockArray {
+            total_load_n: rig.total_load_n,
+            stroke_mm: rig.stroke_mm,
+            contact_area_mm2: rig.contact_area_mm2,
+            reference_normal_stiffness_n_per_mm: rig.normal_stiffness_n_per_mm,
+            blocks: s.blocks.iter().map(|b| BlockParams::of(rig, b)).collect(),
+            positions_mm: s.block_positions_mm(),
+            platen: match s.coupling {
+                Coupling::Rigid => Platen::Rigid,
+                Coupling::Tilting { rotational_stiffness_n_mm_per_rad } => {
+                    Platen::Tilting { rotational_stiffness_n_mm_per_rad }
+                }
+            },
+            chain_stiffness_n_per_mm: s.chain.map(|c| c.stiffness_n_per_mm),
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.blocks.len()
     }
@@ -93,11 +114,4 @@ impl BlockArray {
             .collect();
         Stroke { load_n, slip_mm, wear_mm }
     }
-}
-
-/// Blocks evenly spaced and centred on the load point, 4 sqrt(A) apart: two blocks sit at
-/// -2 sqrt(A) and +2 sqrt(A), where the rapier rig has always put them (20 mm for A = 100 mm^2).
-pub fn default_positions_mm(blocks: usize, contact_area_mm2: f64) -> Vec<f64> {
-    let pitch = 4.0 * contact_area_mm2.sqrt();
-    (0..blocks).map(|i| pitch * (i as f64 - (blocks as f64 - 1.0) / 2.0)).collect()
 }

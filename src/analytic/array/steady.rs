@@ -190,7 +190,7 @@ mod tests {
     #[test]
     fn a_rising_split_of_two_blocks_is_the_two_block_steady_state() {
         let mut s = Scenario::table1();
-        (s.a.friction, s.b.friction) = (0.30, 0.40);
+        (s.blocks[0].friction, s.blocks[1].friction) = (0.30, 0.40);
         let p = s.params();
         let split = steady_split(&BlockArray::of_pair(&p)).unwrap();
         let pair = terminal::terminal_state(&p);
