@@ -320,3 +320,20 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_long_run_in_macro_steps_is_decided_with_the_exact_runs_regime_and_time_constant() {
+    // Issue 15: mu 0.35/0.40 on the Table 1 rig to 1e8 cycles with exact: false came out
+    // undecided with no time constant, because the resolved change grew with the cycles run;
+    // the exact run says steady_wear, tau 8112. Resolution is now judged on dH and its error.
+    let mut long = common::table1(0.35, 0.40, 100_000_000);
+    long.exact = false;
+    let exact = common::table1(0.35, 0.40, 1_000_000);
+    let (stepped, every) =
+        (common::run(ModelId::Map, &long).outcome, common::run(ModelId::Map, &exact).outcome);
+    assert_eq!((stepped.regime, every.regime), (Regime::SteadyWear, Regime::SteadyWear));
+    let (a, b) = (stepped.time_constant_cycles.unwrap(), every.time_constant_cycles.unwrap());
+    assert!((a / b - 1.0).abs() < 1e-3, "time constants {a} (macro steps) and {b} (exact)");
+    let (ya, yb) = (stepped.final_height_difference.unwrap(), every.final_height_difference.unwrap());
+    assert!((ya - yb).abs() < 1e-6, "final dH {ya} and {yb}");
+}
