@@ -99,3 +99,37 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
     }
     assert!(strokes > 100, "{strokes} strokes drawn");
 }
+
+#[test]
+fn the_arrays_figure_counts_carrying_pads_within_the_sticking_bound_and_the_four_pad_cascade_ends_on_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: None };
+    janus::figures::make("arrays", dir.path(), &inputs).unwrap();
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    let mut rows = 0;
+    for line in read("arrays.csv").lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (blocks, ratio, carrying) = (v[0], v[1], v[2]);
+        // Steady wear keeps every pad wearing, so every pad carries; a zero-wear end state is a
+        // set of pads that stick, which the bound limits.
+        assert!(carrying == blocks || carrying <= ratio, "{line}");
+        assert!(carrying >= 1.0, "{line}");
+        rows += 1;
+    }
+    assert_eq!(rows, 4 * 21);
+    let last = read("arrays_cascade.csv").lines().last().unwrap().to_string();
+    let fractions: Vec<f64> = last.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+    assert!(
+        fractions[3] > 0.999 && fractions[..3].iter().all(|f| *f < 1e-3),
+        "the mu 0.96 pad carries it all: {last}"
+    );
+    let couplings = read("arrays_couplings.csv");
+    let fraction = |coupling: &str, pad: usize| -> f64 {
+        let row = couplings.lines().find(|l| l.starts_with(&format!("{coupling},{pad},"))).unwrap();
+        row.rsplit(',').next().unwrap().parse().unwrap()
+    };
+    // On a free hinge the outer pads at -60 and +60 mm balance the moment with half each.
+    assert!((fraction("free hinge", 1) - 0.5).abs() < 1e-6 && (fraction("free hinge", 4) - 0.5).abs() < 1e-6);
+    assert!(fraction("rigid", 4) > 0.999);
+}

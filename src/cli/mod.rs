@@ -326,7 +326,10 @@ fn stop_on_signal() -> StopFlag {
 /// `janus figures`: every figure, with a progress line per figure on a terminal.
 fn figures(out: &Path, jobs: Option<usize>, with_rig: bool) -> Result<u8, CliError> {
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let bar = indicatif::ProgressBar::with_draw_target(Some(5), indicatif::ProgressDrawTarget::stderr());
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(crate::figures::NAMES.len() as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
     bar.set_style(
         indicatif::ProgressStyle::with_template("figures [{bar:20}] {pos}/{len} {msg} ({elapsed})")
             .expect("the template is valid")

@@ -1,7 +1,9 @@
-//! `janus figures`: the paper's Figs. 3, 4 and 5, the regime map and the variability study, each
+//! `janus figures`: the paper's Figs. 3, 4 and 5, the regime map, the variability study and N pads
+//! on one platen (`arrays`), each
 //! as SVG and PNG with its data as CSV beside it. Every number comes from the models and studies
 //! of this crate (the map, the closed forms, sweeps); nothing is drawn that was not computed.
 
+mod arrays;
 mod chart;
 
 use crate::analytic::constrained;
@@ -26,7 +28,7 @@ pub struct Made {
 }
 
 /// The figures by name, in the order `make_all` makes them.
-pub const NAMES: [&str; 5] = ["fig3", "fig4", "fig5", "regime_map", "variability"];
+pub const NAMES: [&str; 6] = ["fig3", "fig4", "fig5", "regime_map", "variability", "arrays"];
 
 /// What the figures run on.
 pub struct Inputs<'a> {
@@ -65,6 +67,7 @@ fn maker(name: &str) -> Option<Maker> {
         "fig5" => fig5,
         "regime_map" => regime_map,
         "variability" => variability,
+        "arrays" => arrays::arrays,
         _ => return None,
     })
 }
