@@ -27,17 +27,18 @@ pub struct PairTolerance {
 }
 
 impl PairTolerance {
-    /// Every tolerance as (field name, value), in the order of `ToleranceOverrides::values`.
+    /// Every tolerance as (field name, value), named and ordered by `ToleranceOverrides::FIELDS`.
     pub fn values(&self) -> [(&'static str, f64); 7] {
-        [
-            ("load_fraction", self.load_fraction),
-            ("height_difference", self.height_difference),
-            ("time_constant", self.time_constant),
-            ("trajectory_height_difference", self.trajectory_height_difference),
-            ("first_stroke_wear", self.first_stroke_wear),
-            ("runaway_cycles", self.runaway_cycles),
-            ("height_difference_signal_fraction", self.height_difference_signal_fraction),
-        ]
+        let values = [
+            self.load_fraction,
+            self.height_difference,
+            self.time_constant,
+            self.trajectory_height_difference,
+            self.first_stroke_wear,
+            self.runaway_cycles,
+            self.height_difference_signal_fraction,
+        ];
+        std::array::from_fn(|i| (ToleranceOverrides::FIELDS[i], values[i]))
     }
 
     /// The absolute dH tolerance for a run of a model with a trajectory: the smaller of the
@@ -220,8 +221,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_default_and_override_field_pairs_up_by_name() {
-        let names = |t: &PairTolerance| t.values().map(|(name, _)| name);
-        assert_eq!(names(&RAPIER), ToleranceOverrides::default().values().map(|(name, _)| name));
+    fn an_override_set_by_its_name_changes_that_tolerance_and_no_other() {
+        // Ties the field names (FIELDS), the file's keys (serde) and both positional lists.
+        for (i, name) in ToleranceOverrides::FIELDS.iter().enumerate() {
+            let o: ToleranceOverrides = crate::scenario::ron_options().from_str(&format!("({name}: 1e-9)")).unwrap();
+            let applied = apply(RAPIER, &o).values();
+            for (j, (field, value)) in applied.iter().enumerate() {
+                let expected = if i == j { 1e-9 } else { RAPIER.values()[j].1 };
+                assert_eq!((*field, *value), (ToleranceOverrides::FIELDS[j], expected), "setting {name}");
+            }
+        }
     }
 }

@@ -356,18 +356,31 @@ pub struct ToleranceOverrides {
 }
 
 impl ToleranceOverrides {
+    /// The overridable tolerances' field names, in the one order every list of them follows
+    /// (`values` here, `compare::tolerance::PairTolerance`).
+    pub const FIELDS: [&'static str; 7] = [
+        "load_fraction",
+        "height_difference",
+        "time_constant",
+        "trajectory_height_difference",
+        "first_stroke_wear",
+        "runaway_cycles",
+        "height_difference_signal_fraction",
+    ];
+
     /// Every overridable tolerance as (field name, value if set): the one list the range rules,
     /// the loosening rule and the comparator read.
     pub fn values(&self) -> [(&'static str, Option<f64>); 7] {
-        [
-            ("load_fraction", self.load_fraction),
-            ("height_difference", self.height_difference),
-            ("time_constant", self.time_constant),
-            ("trajectory_height_difference", self.trajectory_height_difference),
-            ("first_stroke_wear", self.first_stroke_wear),
-            ("runaway_cycles", self.runaway_cycles),
-            ("height_difference_signal_fraction", self.height_difference_signal_fraction),
-        ]
+        let values = [
+            self.load_fraction,
+            self.height_difference,
+            self.time_constant,
+            self.trajectory_height_difference,
+            self.first_stroke_wear,
+            self.runaway_cycles,
+            self.height_difference_signal_fraction,
+        ];
+        std::array::from_fn(|i| (Self::FIELDS[i], values[i]))
     }
 }
 
