@@ -100,11 +100,11 @@ fn a_settling_run_stops_once_the_map_has_decided_and_the_other_models_run_as_lon
     assert_eq!(fixed(needed / 10), janus::outcome::Regime::Undecided);
     assert!(needed < 200_000, "it stops within twice what deciding needs: {needed}");
     assert_eq!(runs.runs[1].outcome.regime, janus::outcome::Regime::ZeroWear);
+    assert!(map.macro_steps.is_some(), "a settling map takes macro steps");
 
     // On the criterion nothing settles: the map runs to the limit and stays undecided.
     let mut on = common::table1(0.49, 0.50, 1);
-    (on.cycles, on.exact) =
-        (janus::scenario::Cycles::Settle(janus::scenario::Settle { max: 3_000_000 }), false);
+    on.cycles = janus::scenario::Cycles::Settle(janus::scenario::Settle { max: 3_000_000 });
     let run = common::run(ModelId::Map, &on);
     assert_eq!(
         (run.outcome.regime, run.outcome.cycles),

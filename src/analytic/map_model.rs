@@ -75,7 +75,9 @@ impl MapRun {
             },
             settle_max: scenario.cycles.settles().then(|| scenario.cycles.count()),
             sampled: Vec::new(),
-            macro_steps: (!scenario.exact).then(|| MacroStepper::new(scenario.cycles.count())),
+            // A settling run may go on to its limit, so it takes macro steps, as `exact: false`.
+            macro_steps: (!scenario.exact || scenario.cycles.settles())
+                .then(|| MacroStepper::new(scenario.cycles.count())),
             precomputed: precomputed.map(Vec::into_iter),
         }
     }

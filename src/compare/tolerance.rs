@@ -224,7 +224,8 @@ mod tests {
     fn an_override_set_by_its_name_changes_that_tolerance_and_no_other() {
         // Ties the field names (FIELDS), the file's keys (serde) and both positional lists.
         for (i, name) in ToleranceOverrides::FIELDS.iter().enumerate() {
-            let o: ToleranceOverrides = crate::scenario::ron_options().from_str(&format!("({name}: 1e-9)")).unwrap();
+            let o: ToleranceOverrides =
+                crate::scenario::ron_options().from_str(&format!("({name}: 1e-9)")).unwrap();
             let applied = apply(RAPIER, &o).values();
             for (j, (field, value)) in applied.iter().enumerate() {
                 let expected = if i == j { 1e-9 } else { RAPIER.values()[j].1 };

@@ -212,8 +212,9 @@ impl Scenario {
 }
 
 /// How long a run is: a fixed number of cycles (`cycles: 100000`), or `cycles: Settle(max: N)`:
-/// the map runs until its regime is decided or N cycles pass, and the other models then run for
-/// the cycles the map needed (`execute::run_models`).
+/// the map runs, in its macro steps (as with `exact: false`), until its regime is decided or N
+/// cycles pass, and the other models then run for the cycles the map needed
+/// (`execute::run_models`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Cycles {
