@@ -104,16 +104,20 @@ pub(super) fn run_sweep(
     bar.set_position((taken.len() - to_run.len()) as u64);
     bar.reset_eta();
     let journal_failed = std::sync::atomic::AtomicBool::new(false);
-    let results = run::run(&sweep, &to_run, &models, jobs, stop, |member| {
+    // Each member's report line, made once as it finishes: journalled, then reported.
+    let lines = std::sync::Mutex::new(previous.lines);
+    run::run(&sweep, &to_run, &models, jobs, stop, |member| {
         if let Some(recorder) = &recorder {
             recorder.member(member.member.index, &member.member.parameters, &member.result);
         }
+        let line = report::member_line(member);
         if let Some(journal) = &journal {
             let finished = member.result.verdict != Verdict::Interrupted;
-            if finished && journal.record(&report::member_line(member)).is_err() {
+            if finished && journal.record(&line).is_err() {
                 journal_failed.store(true, std::sync::atomic::Ordering::Relaxed);
             }
         }
+        lines.lock().expect("no member panics holding the lines").insert(member.member.index, line);
         bar.inc(1);
     });
     bar.finish_and_clear();
@@ -125,8 +129,7 @@ pub(super) fn run_sweep(
         _ => true,
     };
 
-    let mut lines = previous.lines;
-    lines.extend(results.iter().map(|r| (r.member.index, report::member_line(r))));
+    let lines = lines.into_inner().expect("the members have finished");
     let shard_report =
         ShardReport { origin: path.display().to_string(), header, members: lines.into_iter().collect() };
     // The CSV and the summary are read back from the lines, as `merge` reads them.
