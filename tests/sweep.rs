@@ -210,6 +210,8 @@ fn members_whose_map_has_not_settled_are_unsettled_apart_from_disagreements_and_
     let out = janus(&["sweep", file.to_str().unwrap(), "--csv", csv.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1), "an unsettled member fails the gate: {}", text(&out.stdout));
     assert!(text(&out.stdout).contains("verdict:        agree 1, unsettled 1"), "{}", text(&out.stdout));
+    // The worst check is a settled member's: an unsettled one's compare against an unfinished map.
+    assert!(text(&out.stdout).contains("worst check:    member 0:"), "{}", text(&out.stdout));
     let csv = text(&read(&csv));
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     assert_eq!(header.last(), Some(&"cycles_needed"));

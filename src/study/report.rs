@@ -162,7 +162,8 @@ pub fn write_csv(
 }
 
 /// Members per regime (of the map) and per verdict, the range of the map's time constants and
-/// runaway cycles, and the check that came closest to (or furthest past) its tolerance.
+/// runaway cycles, and the check that came closest to (or furthest past) its tolerance among the
+/// members that settled.
 pub fn summary(header: &Header, rows: &[MemberRecord]) -> String {
     let mut out = format!("sweep {} ({} of {} members)\n", header.sweep, rows.len(), header.member_count);
     let mut regimes: BTreeMap<String, usize> = BTreeMap::new();
@@ -200,8 +201,11 @@ pub fn summary(header: &Header, rows: &[MemberRecord]) -> String {
     out += &format!("  verdict:        {}\n", list(&verdicts));
     out += &format!("  time constant:  {}\n", range(&mut tau));
     out += &format!("  runaway:        {}\n", range(&mut runaway));
+    // An unsettled member's checks compare against a reference that had not finished: they say
+    // nothing about how close the models came.
     let worst = rows
         .iter()
+        .filter(|r| r.verdict != Verdict::Unsettled)
         .flat_map(|r| r.checks.iter().map(move |c| (r.index, c)))
         .filter_map(|(i, c)| Some((c.tolerance_used().filter(|u| !u.is_nan())?, i, c)))
         .max_by(|a, b| a.0.total_cmp(&b.0));
