@@ -277,3 +277,36 @@ fn members_run_in_lanes_give_the_report_lines_of_members_run_alone() {
         }
     }
 }
+
+#[test]
+fn sweeps_reach_every_block_drawn_independently_in_samples_and_alike_in_a_grid() {
+    let base = r#"base: Scenario(
+        name: "pads",
+        rig: Rig(total_load: 1600.0, normal_stiffness: 100.0, lateral_stiffness: 10.0, stroke: 50.0,
+                 contact_area: 100.0, wear_rate: 1.0e-5),
+        blocks: [Block(friction: 0.90), Block(friction: 0.92), Block(friction: 0.94)],
+        cycles: 1000,
+    )"#;
+    let samples = format!(
+        "Sweep(name: \"s\", {base}, samples: Samples(count: 4, seed: 7, vary: [Vary(parameter: \"blocks[*].friction\", distribution: Normal(mean: 0.9, sd: 0.01))]))"
+    );
+    let s = Sweep::from_ron(&samples, "s.ron").unwrap();
+    assert_eq!(s.parameter_paths, ["blocks[0].friction", "blocks[1].friction", "blocks[2].friction"]);
+    let mu: Vec<f64> = s.members[0].scenario.blocks.iter().map(|b| b.friction).collect();
+    assert!(mu[0] != mu[1] && mu[1] != mu[2], "each block drawn: {mu:?}");
+    assert_eq!(
+        Sweep::from_ron(&samples, "again").unwrap().members[3].scenario,
+        s.members[3].scenario,
+        "by seed"
+    );
+    let grid = format!(
+        "Sweep(name: \"g\", {base}, grid: [Axis(parameter: \"block_count\", values: List([2, 8])), Axis(parameter: \"blocks[*].friction\", values: List([0.5]))])"
+    );
+    let g = Sweep::from_ron(&grid, "g.ron").unwrap();
+    let shape: Vec<(usize, bool)> = g
+        .members
+        .iter()
+        .map(|m| (m.scenario.blocks.len(), m.scenario.blocks.iter().all(|b| b.friction == 0.5)))
+        .collect();
+    assert_eq!(shape, [(2, true), (8, true)]);
+}

@@ -159,19 +159,24 @@ impl Sweep {
         }
         let assignments = match (&file.grid, &file.samples) {
             (Some(axes), None) => grid(axes).map_err(|(needle, m)| invalid(&needle, m))?,
-            (None, Some(samples)) => sampled(samples).map_err(|(needle, m)| invalid(&needle, m))?,
+            (None, Some(samples)) => {
+                sampled(samples, file.base.blocks.len()).map_err(|(needle, m)| invalid(&needle, m))?
+            }
             _ => return Err(invalid("Sweep", "a sweep needs exactly one of `grid` and `samples`".into())),
         };
-        let parameter_paths: Vec<String> = match (&file.grid, &file.samples) {
+        // In member order and in draw order: `blocks[*]` of samples is one column per block.
+        let parameter_paths: Vec<String> = match (&file.grid, assignments.first()) {
             (Some(axes), _) => axes.iter().map(|a| a.parameter.clone()).collect(),
-            (_, Some(s)) => s.vary.iter().map(|v| v.parameter.clone()).collect(),
-            _ => unreachable!("checked above"),
+            (None, Some(first)) => first.iter().map(|(p, _)| p.clone()).collect(),
+            (None, None) => unreachable!("samples have count >= 1"),
         };
         let mut members = Vec::with_capacity(assignments.len());
         for (index, parameters) in assignments.into_iter().enumerate() {
             let scenario = parameters::apply(&file.base, &parameters).map_err(|e| {
                 let path = match &e {
-                    PathError::Unknown(p, _) | PathError::NotWhole { path: p, .. } => p.clone(),
+                    PathError::Unknown(p, _)
+                    | PathError::NotWhole { path: p, .. }
+                    | PathError::NotTilting { path: p } => p.clone(),
                 };
                 invalid(&format!("{path:?}"), format!("member {index}: {e}"))
             })?;
@@ -287,12 +292,21 @@ fn grid(axes: &[Axis]) -> Result<Vec<Vec<(String, f64)>>, Failure> {
 /// Draws one value of a parameter from the sweep's random stream.
 type Draw = Box<dyn Fn(&mut rand_chacha::ChaCha8Rng) -> f64>;
 
-fn sampled(samples: &Samples) -> Result<Vec<Vec<(String, f64)>>, Failure> {
+/// The members' draws; `blocks[*].x` is drawn for each of the base's `blocks` blocks
+/// independently, as `blocks[0].x`, `blocks[1].x`, ...
+fn sampled(samples: &Samples, blocks: usize) -> Result<Vec<Vec<(String, f64)>>, Failure> {
     if samples.count == 0 || samples.vary.is_empty() {
         return Err(("samples".into(), "samples need count >= 1 and at least one Vary".into()));
     }
     let mut draws: Vec<(String, Draw)> = Vec::new();
-    for vary in &samples.vary {
+    let each_block = |vary: &Vary| -> Vec<String> {
+        match vary.parameter.split_once("[*]") {
+            Some((list, rest)) => (0..blocks).map(|i| format!("{list}[{i}]{rest}")).collect(),
+            None => vec![vary.parameter.clone()],
+        }
+    };
+    for (vary, parameter) in samples.vary.iter().flat_map(|v| each_block(v).into_iter().map(move |p| (v, p)))
+    {
         let here = |m: String| (format!("{:?}", vary.parameter), format!("{}: {m}", vary.parameter));
         let draw: Draw = match vary.distribution {
             Distribution::Normal { mean, sd } => {
@@ -316,7 +330,7 @@ fn sampled(samples: &Samples) -> Result<Vec<Vec<(String, f64)>>, Failure> {
                 Box::new(move |rng| uniform.sample(rng).exp())
             }
         };
-        draws.push((vary.parameter.clone(), draw));
+        draws.push((parameter, draw));
     }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(samples.seed);
     Ok((0..samples.count)

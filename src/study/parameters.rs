@@ -3,31 +3,46 @@
 //! `friction_difference`, which sets `a.friction = b.friction - value` after the other paths.
 //!
 //! Paths are resolved through the scenario's serde form, so every numeric field is reachable
-//! and a new one needs no code here.
+//! and a new one needs no code here. A block list is reached by index, `blocks[3].friction`
+//! (0-based; `blocks[0]` and `blocks[1]` are `a` and `b` of a pair), or all at once,
+//! `blocks[*].friction`; `block_count` sets how many blocks there are (copies of the last, their
+//! positions re-spaced) before any other path; `coupling.rotational_stiffness` reaches a tilting
+//! platen's spring and `chain.stiffness` a chain's (adding one if the base has none).
 
 use crate::scenario::Scenario;
 use serde_json::Value;
 
 /// The one path that is not a field: dmu = mu_b - mu_a (paper notation).
 pub const FRICTION_DIFFERENCE: &str = "friction_difference";
+/// How many blocks: the last block copied (or the list cut), positions re-spaced.
+pub const BLOCK_COUNT: &str = "block_count";
 
 /// Every settable path of `scenario`, in file order.
 pub fn paths(scenario: &Scenario) -> Vec<String> {
     fn walk(prefix: &str, value: &Value, out: &mut Vec<String>) {
-        if let Value::Object(fields) = value {
-            for (key, v) in fields {
-                let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
-                match v {
-                    Value::Number(_) | Value::Null => out.push(path),
-                    Value::Object(_) => walk(&path, v, out),
-                    _ => {}
+        let mut visit = |path: String, v: &Value| match v {
+            Value::Number(_) | Value::Null => out.push(path),
+            Value::Object(_) | Value::Array(_) => walk(&path, v, out),
+            _ => {}
+        };
+        match value {
+            Value::Object(fields) => {
+                for (key, v) in fields {
+                    visit(if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") }, v);
                 }
             }
+            Value::Array(items) => {
+                for (i, v) in items.iter().enumerate() {
+                    visit(format!("{prefix}[{i}]"), v);
+                }
+            }
+            _ => {}
         }
     }
     let mut out = Vec::new();
     walk("", &serde_json::to_value(scenario).expect("a scenario serialises"), &mut out);
     out.push(FRICTION_DIFFERENCE.into());
+    out.push(BLOCK_COUNT.into());
     out
 }
 
@@ -38,19 +53,38 @@ pub enum PathError {
     Unknown(String, String),
     #[error("{path} takes a whole number >= 0, got {value}")]
     NotWhole { path: String, value: f64 },
+    #[error("{path} needs coupling: Tilting(rotational_stiffness: ...) in the base scenario")]
+    NotTilting { path: String },
 }
 
 /// The scenario with every (path, value) applied, `friction_difference` last.
 pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario, PathError> {
-    let mut tree = serde_json::to_value(base).expect("a scenario serialises");
+    let mut resized = base.clone();
+    if let Some((path, count)) = assignments.iter().find(|(p, _)| p == BLOCK_COUNT) {
+        if *count < 1.0 || count.fract() != 0.0 {
+            return Err(PathError::NotWhole { path: path.clone(), value: *count });
+        }
+        let last = resized.blocks.last().cloned().expect("a scenario has blocks");
+        resized.blocks.resize(*count as usize, unnamed_copy(last));
+        for b in &mut resized.blocks {
+            b.position_mm = None;
+        }
+    }
+    let mut tree = serde_json::to_value(&resized).expect("a scenario serialises");
     let mut difference = None;
     for (path, value) in assignments {
-        if path == FRICTION_DIFFERENCE {
-            difference = Some(*value);
-            continue;
+        match path.as_str() {
+            FRICTION_DIFFERENCE => difference = Some(*value),
+            BLOCK_COUNT => {}
+            "chain.stiffness" if tree.get("chain").is_none_or(Value::is_null) => {
+                tree["chain"] = serde_json::json!({ "stiffness": value });
+            }
+            "coupling.rotational_stiffness" if tree.get("coupling").is_none_or(|c| !c.is_object()) => {
+                return Err(PathError::NotTilting { path: path.clone() });
+            }
+            _ => set(&mut tree, path, *value)
+                .ok_or_else(|| PathError::Unknown(path.clone(), paths(base).join(", ")))??,
         }
-        set(&mut tree, path, *value)
-            .ok_or_else(|| PathError::Unknown(path.clone(), paths(base).join(", ")))??;
     }
     let mut scenario: Scenario =
         serde_json::from_value(tree).expect("numbers set on numeric fields deserialise");
@@ -60,12 +94,44 @@ pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario,
     Ok(scenario)
 }
 
+/// A copy of the last block for `block_count`: unnamed (named by its index).
+fn unnamed_copy(mut last: crate::scenario::Block) -> crate::scenario::Block {
+    last.name = None;
+    last
+}
+
 /// Sets the numeric leaf at `path`; `None` if there is none, `Some(Err)` for a fraction given
-/// to an integer field.
+/// to an integer field. `blocks[i]` and `blocks[*]` reach into the list (or `a`/`b` of a pair);
+/// a key not found under an enum variant's object (`coupling: {"Tilting": {...}}`) is looked for
+/// inside it.
 fn set(tree: &mut Value, path: &str, value: f64) -> Option<Result<(), PathError>> {
+    if let Some((head, rest)) = path.split_once("[*]") {
+        let count = list_len(tree, head)?;
+        for i in 0..count {
+            if let Err(e) = set(tree, &format!("{head}[{i}]{rest}"), value)? {
+                return Some(Err(e));
+            }
+        }
+        return Some(Ok(()));
+    }
     let mut node = tree;
     for key in path.split('.') {
-        node = node.as_object_mut()?.get_mut(key)?;
+        node = match key.split_once('[') {
+            Some((list, index)) => {
+                let i: usize = index.strip_suffix(']')?.parse().ok()?;
+                element(node, list, i)?
+            }
+            None => {
+                let object = node.as_object_mut()?;
+                if object.contains_key(key) {
+                    object.get_mut(key)?
+                } else if object.len() == 1 {
+                    object.values_mut().next()?.as_object_mut()?.get_mut(key)?
+                } else {
+                    return None;
+                }
+            }
+        };
     }
     let integer = node.as_u64().is_some() || is_integer_field(path);
     let new = if integer {
@@ -84,6 +150,23 @@ fn set(tree: &mut Value, path: &str, value: f64) -> Option<Result<(), PathError>
     }
     *node = new;
     Some(Ok(()))
+}
+
+/// The number of blocks under `list` (`blocks`, or the pair's `a` and `b`).
+fn list_len(tree: &Value, list: &str) -> Option<usize> {
+    match tree.get(list) {
+        Some(Value::Array(items)) => Some(items.len()),
+        None if list == "blocks" && tree.get("a").is_some() => Some(2),
+        _ => None,
+    }
+}
+
+/// Element `i` of `list`, the pair's `a` and `b` standing for `blocks[0]` and `blocks[1]`.
+fn element<'a>(node: &'a mut Value, list: &str, i: usize) -> Option<&'a mut Value> {
+    if list == "blocks" && node.get("blocks").is_none() {
+        return node.get_mut(["a", "b"].get(i)?);
+    }
+    node.get_mut(list)?.get_mut(i)
 }
 
 /// Integer fields that are unset (null) in a base scenario still take whole numbers only.
@@ -135,6 +218,69 @@ mod tests {
             (0.4, Some(120.0), 5000)
         );
         assert!((s.blocks[0].friction - 0.3).abs() < 1e-15, "{}", s.blocks[0].friction);
+    }
+
+    /// Four unnamed pads on a tilting platen.
+    fn pads() -> Scenario {
+        let mut s = table1();
+        s.blocks = vec![s.blocks[0].clone(); 4];
+        s.coupling = crate::scenario::Coupling::Tilting { rotational_stiffness_n_mm_per_rad: 1e5 };
+        s
+    }
+
+    #[test]
+    fn paths_reach_every_block_by_index_or_all_at_once_and_the_couplings() {
+        let assign = |pairs: &[(&str, f64)]| -> Vec<(String, f64)> {
+            pairs.iter().map(|(p, v)| (p.to_string(), *v)).collect()
+        };
+        let s =
+            apply(&pads(), &assign(&[("blocks[3].friction", 0.5), ("coupling.rotational_stiffness", 7.0)]))
+                .unwrap();
+        let mu: Vec<f64> = s.blocks.iter().map(|b| b.friction).collect();
+        assert_eq!(mu, [0.9, 0.9, 0.9, 0.5]);
+        assert_eq!(s.coupling, crate::scenario::Coupling::Tilting { rotational_stiffness_n_mm_per_rad: 7.0 });
+        let s = apply(&pads(), &assign(&[("blocks[*].wear_rate", 2e-5), ("chain.stiffness", 3.0)])).unwrap();
+        assert!(s.blocks.iter().all(|b| b.wear_rate_mm3_per_n_mm == Some(2e-5)));
+        assert_eq!(
+            s.chain.map(|c| c.stiffness_n_per_mm),
+            Some(3.0),
+            "a chain is added where the base has none"
+        );
+        // On a pair, blocks[0] and blocks[1] are a and b.
+        let s = apply(&table1(), &assign(&[("blocks[1].friction", 0.4), ("blocks[*].height_offset", 0.1)]))
+            .unwrap();
+        assert_eq!(
+            (s.blocks[1].friction, s.blocks[0].height_offset_mm, s.blocks[1].height_offset_mm),
+            (0.4, 0.1, 0.1)
+        );
+        assert!(matches!(
+            apply(&table1(), &assign(&[("coupling.rotational_stiffness", 1.0)])),
+            Err(PathError::NotTilting { .. })
+        ));
+        assert!(matches!(
+            apply(&pads(), &assign(&[("blocks[4].friction", 0.5)])),
+            Err(PathError::Unknown(..))
+        ));
+        assert!(paths(&pads()).iter().any(|p| p == "blocks[2].friction"), "{:?}", paths(&pads()));
+    }
+
+    #[test]
+    fn block_count_copies_the_last_block_and_re_spaces_the_positions() {
+        let mut base = pads();
+        base.blocks[3].name = Some("last".into());
+        base.blocks[3].friction = 0.7;
+        base.blocks[0].position_mm = Some(-99.0);
+        let s = apply(&base, &[(BLOCK_COUNT.into(), 6.0), ("blocks[5].friction".into(), 0.8)]).unwrap();
+        let mu: Vec<f64> = s.blocks.iter().map(|b| b.friction).collect();
+        assert_eq!(mu, [0.9, 0.9, 0.9, 0.7, 0.7, 0.8], "block_count applies before the other paths");
+        assert!(s.blocks.iter().all(|b| b.position_mm.is_none()), "positions re-spaced");
+        assert_eq!(
+            (s.block_name(3), s.block_name(4)),
+            ("last".to_string(), "e".to_string()),
+            "copies are unnamed"
+        );
+        assert_eq!(apply(&base, &[(BLOCK_COUNT.into(), 2.0)]).unwrap().blocks.len(), 2);
+        assert!(matches!(apply(&base, &[(BLOCK_COUNT.into(), 2.5)]), Err(PathError::NotWhole { .. })));
     }
 
     #[test]
