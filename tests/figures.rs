@@ -58,12 +58,18 @@ fn an_output_folder_that_cannot_be_made_is_a_write_failure_exit_4() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
 }
 
-#[test]
-fn the_variability_figure_shows_the_steady_splits_where_no_rig_runs_away() {
+/// Figure `name` made with the map and the closed forms (no rig) into a fresh folder.
+fn made_without_rig(name: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
     let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: None };
-    janus::figures::make("variability", dir.path(), &inputs).unwrap();
+    janus::figures::make(name, dir.path(), &inputs).unwrap();
+    dir
+}
+
+#[test]
+fn the_variability_figure_shows_the_steady_splits_where_no_rig_runs_away() {
+    let dir = made_without_rig("variability");
     let svg = std::fs::read_to_string(dir.path().join("variability.svg")).unwrap();
     assert!(svg.contains("runaway cycles, mu = 0.95"), "the panel above the criterion");
     assert!(svg.contains("steady splits, mu = 0.4") && svg.contains("final FN_a/FT"), "the panel below it");
@@ -102,10 +108,7 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
 
 #[test]
 fn the_arrays_figure_counts_carrying_pads_within_the_sticking_bound_and_the_four_pad_cascade_ends_on_one() {
-    let dir = tempfile::tempdir().unwrap();
-    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
-    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: None };
-    janus::figures::make("arrays", dir.path(), &inputs).unwrap();
+    let dir = made_without_rig("arrays");
     let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
     let mut rows = 0;
     for line in read("arrays.csv").lines().skip(1) {

@@ -195,17 +195,24 @@ fn a_recorded_sweep_holds_every_members_trajectory_ending_at_its_reported_value(
     assert_eq!(members, 12);
 }
 
+/// small_sweep.ron on the Table 1 rig (Xs = 5e-4) with these mu_b values and dmu = 0.01, written
+/// into `dir`.
+fn near_criterion_sweep(dir: &Path, friction_b: &str) -> PathBuf {
+    let file = dir.join("near.ron");
+    let near = std::fs::read_to_string("tests/fixtures/small_sweep.ron")
+        .unwrap()
+        .replace("Range(from: 0.30, to: 0.75, steps: 4)", &format!("List({friction_b})"))
+        .replace("List([0.02, 0.05, 0.10])", "List([0.01])")
+        .replace("wear_rate: 1.0e-4", "wear_rate: 1.0e-5");
+    std::fs::write(&file, near).unwrap();
+    file
+}
+
 #[test]
 fn members_whose_map_has_not_settled_are_unsettled_apart_from_disagreements_and_fail_the_gate() {
     // On the criterion (mu_b = 1/2) the approach is algebraic and 1e5 cycles settle nothing.
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("near.ron");
-    let text_of_small = std::fs::read_to_string("tests/fixtures/small_sweep.ron").unwrap();
-    let near = text_of_small
-        .replace("Range(from: 0.30, to: 0.75, steps: 4)", "List([0.30, 0.50])")
-        .replace("List([0.02, 0.05, 0.10])", "List([0.01])")
-        .replace("wear_rate: 1.0e-4", "wear_rate: 1.0e-5");
-    std::fs::write(&file, near).unwrap();
+    let file = near_criterion_sweep(dir.path(), "[0.30, 0.50]");
     let csv = dir.path().join("near.csv");
     let out = janus(&["sweep", file.to_str().unwrap(), "--csv", csv.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1), "an unsettled member fails the gate: {}", text(&out.stdout));
@@ -228,13 +235,7 @@ fn settle_runs_an_unsettled_member_until_it_is_decided() {
     // mu_b = 0.48, dmu = 0.01 has not settled after 1e5 cycles; with --settle it is decided and
     // agrees. The fingerprint includes --settle: a report of the plain run cannot be resumed with it.
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("near.ron");
-    let near = std::fs::read_to_string("tests/fixtures/small_sweep.ron")
-        .unwrap()
-        .replace("Range(from: 0.30, to: 0.75, steps: 4)", "List([0.48])")
-        .replace("List([0.02, 0.05, 0.10])", "List([0.01])")
-        .replace("wear_rate: 1.0e-4", "wear_rate: 1.0e-5");
-    std::fs::write(&file, near).unwrap();
+    let file = near_criterion_sweep(dir.path(), "[0.48]");
     let report = dir.path().join("near.json");
     let plain = janus(&["sweep", file.to_str().unwrap(), "--report", report.to_str().unwrap()]);
     assert!(text(&plain.stdout).contains("unsettled 1"), "{}", text(&plain.stdout));
