@@ -154,8 +154,8 @@ proptest! {
             scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES).into();
             let map = common::run(ModelId::Map, &scenario);
             for s in map.trajectory.as_ref().unwrap().samples() {
-                let values = [s.height_a, s.height_b, s.height_difference, s.load_fraction_a,
-                              s.slip_fraction[0], s.slip_fraction[1], s.wear_per_cycle[0], s.wear_per_cycle[1]];
+                let values = [s.blocks[0].height, s.blocks[1].height, s.height_difference, s.load_fraction_a(),
+                              s.blocks[0].slip_fraction, s.blocks[1].slip_fraction, s.blocks[0].wear_per_cycle, s.blocks[1].wear_per_cycle];
                 prop_assert!(values.iter().all(|v| v.is_finite()), "cycle {}: {values:?}\n{text}", s.cycle);
             }
             assert_finite(&map.outcome, &text);

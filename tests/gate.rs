@@ -127,7 +127,10 @@ fn a_ten_percent_dh_error_on_a_small_signal_fails_though_within_the_absolute_tol
         rig.outcome.final_height_difference = rig.outcome.final_height_difference.map(|y| by * y);
         let mut scaled = janus::trajectory::Trajectory::new(1e-10);
         for s in rig.trajectory.as_ref().unwrap().samples() {
-            scaled.insert(janus::trajectory::Sample { height_difference: by * s.height_difference, ..*s });
+            scaled.insert(janus::trajectory::Sample {
+                height_difference: by * s.height_difference,
+                ..s.clone()
+            });
         }
         rig.trajectory = Some(scaled);
     };

@@ -153,19 +153,24 @@ fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
     let map = run(ModelId::Map, &s).trajectory.unwrap();
     for (r, m) in samples.samples().iter().zip(map.samples()) {
         assert!(
-            r.slip_fraction[1].abs() <= 1e-3,
+            r.blocks[1].slip_fraction.abs() <= 1e-3,
             "cycle {}: held slip fraction {}",
             r.cycle,
-            r.slip_fraction[1]
+            r.blocks[1].slip_fraction
         );
-        assert!(r.slip_fraction[0] > 0.05, "cycle {}: block a slips ({})", r.cycle, r.slip_fraction[0]);
         assert!(
-            r.wear_per_cycle[1] <= 1e-3 * r.wear_per_cycle[0],
+            r.blocks[0].slip_fraction > 0.05,
+            "cycle {}: block a slips ({})",
+            r.cycle,
+            r.blocks[0].slip_fraction
+        );
+        assert!(
+            r.blocks[1].wear_per_cycle <= 1e-3 * r.blocks[0].wear_per_cycle,
             "cycle {}: {:?}",
             r.cycle,
-            r.wear_per_cycle
+            r.blocks
         );
-        assert_eq!(m.wear_per_cycle[1], 0.0, "the map never wears a constrained block");
+        assert_eq!(m.blocks[1].wear_per_cycle, 0.0, "the map never wears a constrained block");
     }
 }
 

@@ -8,7 +8,7 @@ use crate::analytic::macro_steps::{self, MacroStepper};
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
 use crate::outcome::{Check, ModelFailure, ModelId, Regime, ToleranceSpec};
 use crate::scenario::{Cycles, Params, Scenario, Settle};
-use crate::trajectory::{self, Sample, SampleSchedule, Trajectory};
+use crate::trajectory::{self, BlockSample, Sample, SampleSchedule, Trajectory};
 
 /// The map's wear imbalance is a difference of two wear terms computed in f64 from heights that
 /// grow without bound in steady wear; its rounding noise was measured at ~1e-12 of the wear per
@@ -183,12 +183,15 @@ fn sample_of(p: &Params, state: &MapState) -> Sample {
     let stroke = dimensional::stroke(p, state.heights().map(|h| h * scale_mm));
     Sample {
         cycle: state.cycle,
-        height_a: state.heights()[0],
-        height_b: state.heights()[1],
         height_difference: state.height_difference(),
-        load_fraction_a: stroke.load_n[0] / p.total_load_n,
-        slip_fraction: stroke.slip_mm.map(|s| s / p.stroke_mm),
-        wear_per_cycle: stroke.wear_mm.map(|w| w / scale_mm),
+        blocks: (0..2)
+            .map(|i| BlockSample {
+                height: state.heights()[i],
+                load_fraction: stroke.load_n[i] / p.total_load_n,
+                slip_fraction: stroke.slip_mm[i] / p.stroke_mm,
+                wear_per_cycle: stroke.wear_mm[i] / scale_mm,
+            })
+            .collect(),
     }
 }
 

@@ -181,9 +181,9 @@ pub(super) fn trajectory_checks(
     if let (Some(first), Some(map_first)) = (samples.first(), reference_trajectory.first()) {
         // A block the map does not wear (constrained, or lifted off) has no scale of its own:
         // its wear is measured against the larger of the two blocks' first-stroke wear.
-        let larger_wear = map_first.wear_per_cycle[0].max(map_first.wear_per_cycle[1]);
+        let larger_wear = map_first.blocks[0].wear_per_cycle.max(map_first.blocks[1].wear_per_cycle);
         for (i, side) in ["a", "b"].into_iter().enumerate() {
-            let expected = map_first.wear_per_cycle[i];
+            let expected = map_first.blocks[i].wear_per_cycle;
             let tolerance = if expected == 0.0 {
                 ToleranceSpec::Absolute(t.first_stroke_wear * larger_wear)
             } else {
@@ -192,7 +192,7 @@ pub(super) fn trajectory_checks(
             let check = Check::number(
                 format!("{prefix}.first_stroke_wear_{side}"),
                 expected,
-                first.wear_per_cycle[i],
+                first.blocks[i].wear_per_cycle,
                 tolerance,
             );
             checks.push(marked(check, "first_stroke_wear", why_loosened));

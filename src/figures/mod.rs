@@ -165,8 +165,13 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
         String::from("friction_b,friction_difference,cycle,height_a,height_b,load_fraction_a\n");
     for (k, ((mu_b, dmu), strokes)) in cases.iter().zip(&rig_runs).enumerate() {
         for s in strokes {
-            rig_csv +=
-                &format!("{mu_b},{dmu},{},{},{},{}\n", s.cycle, s.height_a, s.height_b, s.load_fraction_a);
+            rig_csv += &format!(
+                "{mu_b},{dmu},{},{},{},{}\n",
+                s.cycle,
+                s.blocks[0].height,
+                s.blocks[1].height,
+                s.load_fraction_a()
+            );
         }
         let label = if k == 0 { "rapier strokes to 3e5 cycles (crosses)".to_string() } else { String::new() };
         let crosses = |label: String, f: &dyn Fn(&Sample) -> f64| Series {
@@ -175,10 +180,10 @@ fn fig3(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
             color: PALETTE[k],
             mark: Mark::Crosses,
         };
-        heights.series.push(crosses(label.clone(), &|s| s.height_a));
-        heights.series.push(crosses(String::new(), &|s| s.height_b));
-        loads.series.push(crosses(label, &|s| s.load_fraction_a));
-        loads.series.push(crosses(String::new(), &|s| 1.0 - s.load_fraction_a));
+        heights.series.push(crosses(label.clone(), &|s| s.blocks[0].height));
+        heights.series.push(crosses(String::new(), &|s| s.blocks[1].height));
+        loads.series.push(crosses(label, &|s| s.load_fraction_a()));
+        loads.series.push(crosses(String::new(), &|s| 1.0 - s.load_fraction_a()));
     }
     let mut files = save(&[heights, loads], dir, "fig3")?;
     files.push(write(dir, "fig3.csv", csv)?);
@@ -245,7 +250,7 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     );
     wear.series.push(Series {
         label: "map".into(),
-        points: samples.iter().map(|p| (p.cycle as f64, p.wear_per_cycle[0])).collect(),
+        points: samples.iter().map(|p| (p.cycle as f64, p.blocks[0].wear_per_cycle)).collect(),
         color: PALETTE[0],
         mark: Mark::Line,
     });
@@ -256,7 +261,7 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     );
     height.series.push(Series {
         label: "map".into(),
-        points: samples.iter().map(|p| (p.cycle as f64, p.height_a)).collect(),
+        points: samples.iter().map(|p| (p.cycle as f64, p.blocks[0].height)).collect(),
         color: PALETTE[0],
         mark: Mark::Line,
     });
@@ -270,7 +275,7 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     });
     let mut rig_csv = String::from("cycle,wear_per_cycle_a,height_a\n");
     for p in &rig_strokes {
-        rig_csv += &format!("{},{},{}\n", p.cycle, p.wear_per_cycle[0], p.height_a);
+        rig_csv += &format!("{},{},{}\n", p.cycle, p.blocks[0].wear_per_cycle, p.blocks[0].height);
     }
     if !rig_strokes.is_empty() {
         let crosses = |f: fn(&Sample) -> f64| Series {
@@ -279,8 +284,8 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
             color: PALETTE[2],
             mark: Mark::Crosses,
         };
-        wear.series.push(crosses(|p| p.wear_per_cycle[0]));
-        height.series.push(crosses(|p| p.height_a));
+        wear.series.push(crosses(|p| p.blocks[0].wear_per_cycle));
+        height.series.push(crosses(|p| p.blocks[0].height));
     }
     let mut csv = String::from("so_star,xs,time_constant_cycles_eq24,time_constant_cycles_map\n");
     let mut ns = Panel::new(

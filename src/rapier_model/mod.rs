@@ -21,7 +21,7 @@ use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
 use crate::observe::RigFrame;
 use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics, ToleranceSpec};
 use crate::scenario::{Params, Scenario, Side};
-use crate::trajectory::{Sample, Trajectory};
+use crate::trajectory::{BlockSample, Sample, Trajectory};
 use jump::CycleJumper;
 use rig::{EngineRig, RigFailure, StrokeMeasurement};
 use self_check::HeldBlockSlip;
@@ -243,11 +243,14 @@ fn sample_of(p: &Params, cycle: u64, worn_mm: [f64; 2], s: &StrokeMeasurement, w
     let scale = p.height_scale_mm();
     Sample {
         cycle,
-        height_a: worn_mm[0] / scale,
-        height_b: worn_mm[1] / scale,
         height_difference: (worn_mm[0] - worn_mm[1]) / scale,
-        load_fraction_a: s.load_n[0] / p.total_load_n,
-        slip_fraction: s.slip_mm.map(|x| x / p.stroke_mm),
-        wear_per_cycle: wear_mm.map(|w| w / scale),
+        blocks: (0..2)
+            .map(|i| BlockSample {
+                height: worn_mm[i] / scale,
+                load_fraction: s.load_n[i] / p.total_load_n,
+                slip_fraction: s.slip_mm[i] / p.stroke_mm,
+                wear_per_cycle: wear_mm[i] / scale,
+            })
+            .collect(),
     }
 }

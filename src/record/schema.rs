@@ -2,7 +2,7 @@
 //! reader, so the two cannot drift apart.
 
 use crate::outcome::{Check, ModelFailure, ModelId, Outcome, RunStatistics, Termination};
-use crate::trajectory::{ModelRun, Sample};
+use crate::trajectory::{BlockSample, ModelRun, Sample};
 use serde::{Deserialize, Serialize};
 
 /// Rerun application id of every janus recording.
@@ -49,14 +49,14 @@ pub struct Series {
 
 /// Every sample field, so a trajectory can be rebuilt exactly from the plots.
 pub const SERIES: [Series; 8] = [
-    Series { name: "height_a", get: |s| s.height_a },
-    Series { name: "height_b", get: |s| s.height_b },
+    Series { name: "height_a", get: |s| s.blocks[0].height },
+    Series { name: "height_b", get: |s| s.blocks[1].height },
     Series { name: "height_difference", get: |s| s.height_difference },
-    Series { name: "load_fraction_a", get: |s| s.load_fraction_a },
-    Series { name: "slip_fraction_a", get: |s| s.slip_fraction[0] },
-    Series { name: "slip_fraction_b", get: |s| s.slip_fraction[1] },
-    Series { name: "wear_per_cycle_a", get: |s| s.wear_per_cycle[0] },
-    Series { name: "wear_per_cycle_b", get: |s| s.wear_per_cycle[1] },
+    Series { name: "load_fraction_a", get: |s| s.blocks[0].load_fraction },
+    Series { name: "slip_fraction_a", get: |s| s.blocks[0].slip_fraction },
+    Series { name: "slip_fraction_b", get: |s| s.blocks[1].slip_fraction },
+    Series { name: "wear_per_cycle_a", get: |s| s.blocks[0].wear_per_cycle },
+    Series { name: "wear_per_cycle_b", get: |s| s.blocks[1].wear_per_cycle },
 ];
 
 /// `plots/<series>/<model>`: the models of one series overlay in one view.
@@ -121,14 +121,17 @@ impl RecordedModel {
 
 /// The sample whose fields are `values` in [`SERIES`] order.
 pub fn sample_from(cycle: u64, v: [f64; 8]) -> Sample {
+    // A pair's recording holds FN_a/FT only; FN_b/FT is read back as the rest of the load.
+    let block = |height, load_fraction, slip_fraction, wear_per_cycle| BlockSample {
+        height,
+        load_fraction,
+        slip_fraction,
+        wear_per_cycle,
+    };
     Sample {
         cycle,
-        height_a: v[0],
-        height_b: v[1],
         height_difference: v[2],
-        load_fraction_a: v[3],
-        slip_fraction: [v[4], v[5]],
-        wear_per_cycle: [v[6], v[7]],
+        blocks: vec![block(v[0], v[3], v[4], v[6]), block(v[1], 1.0 - v[3], v[5], v[7])],
     }
 }
 

@@ -42,7 +42,7 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
     };
     Outcome {
         final_height_difference: Some(last.height_difference),
-        final_load_fraction_a: Some(last.load_fraction_a),
+        final_load_fraction_a: Some(last.load_fraction_a()),
         time_constant_cycles,
         runaway_cycles: runaway_cycles(trajectory),
         cycles: Some(last.cycle),
@@ -74,7 +74,7 @@ pub fn resolved_change(trajectory: &Trajectory) -> f64 {
 }
 
 fn largest_wear_per_cycle(trajectory: &Trajectory) -> f64 {
-    trajectory.samples().iter().flat_map(|s| s.wear_per_cycle).map(f64::abs).fold(0.0, f64::max)
+    trajectory.samples().iter().flat_map(|s| &s.blocks).map(|b| b.wear_per_cycle.abs()).fold(0.0, f64::max)
 }
 
 enum Settling {
@@ -84,7 +84,7 @@ enum Settling {
 
 fn settling(trajectory: &Trajectory) -> Settling {
     let samples = trajectory.samples();
-    let last = samples[samples.len() - 1];
+    let last = &samples[samples.len() - 1];
     let rate_last = last.height_difference_rate();
     if rate_last.abs() <= trajectory.relative_rate_resolution * largest_wear_per_cycle(trajectory) {
         return Settling::Settled;
@@ -120,19 +120,19 @@ fn settling(trajectory: &Trajectory) -> Settling {
 /// |FN_a/FT - 1/2| between the two samples and rounded up.
 fn runaway_cycles(trajectory: &Trajectory) -> Option<u64> {
     let samples = trajectory.samples();
-    let k = samples.iter().position(|s| has_run_away(s.load_fraction_a))?;
+    let k = samples.iter().position(|s| has_run_away(s.load_fraction_a()))?;
     if k == 0 {
         return Some(samples[0].cycle);
     }
     let (before, after) = (&samples[k - 1], &samples[k]);
-    let excess = |s: &Sample| (s.load_fraction_a - 0.5).abs();
+    let excess = |s: &Sample| (s.load_fraction_a() - 0.5).abs();
     let fraction = ((RUNAWAY_LOAD_FRACTION - 0.5) - excess(before)) / (excess(after) - excess(before));
     let cycle = before.cycle as f64 + fraction.clamp(0.0, 1.0) * (after.cycle - before.cycle) as f64;
     Some((cycle.ceil() as u64).clamp(before.cycle + 1, after.cycle))
 }
 
 fn regime_of(last: &Sample) -> Regime {
-    let [a, b] = last.wear_per_cycle;
+    let (a, b) = (last.blocks[0].wear_per_cycle, last.blocks[1].wear_per_cycle);
     let (small, large) = (a.min(b), a.max(b));
     if large > 0.0 && small >= STEADY_WEAR_RATIO * large {
         Regime::SteadyWear
@@ -155,18 +155,17 @@ fn time_constant(trajectory: &Trajectory) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::BlockSample;
 
     /// A sample with only the fields the analysis reads set.
     fn sample(cycle: u64, height_difference: f64, wear_per_cycle: [f64; 2]) -> Sample {
-        Sample {
-            cycle,
-            height_a: 0.0,
-            height_b: 0.0,
-            height_difference,
-            load_fraction_a: 0.5,
-            slip_fraction: [1.0, 1.0],
+        let block = |wear_per_cycle| BlockSample {
+            height: 0.0,
+            load_fraction: 0.5,
+            slip_fraction: 1.0,
             wear_per_cycle,
-        }
+        };
+        Sample { cycle, height_difference, blocks: wear_per_cycle.map(block).to_vec() }
     }
 
     /// dH(n) = 1 - exp(-k n) sampled every `every` cycles up to `cycles`; block a wears at the

@@ -25,28 +25,58 @@ pub struct ModelRun {
     pub wall_time_s: Option<f64>,
 }
 
-/// The state after `cycle` cycles and the stroke that starts from it. Heights are dimensionless
-/// (H = kN h / FT, Eq. 9); per-cycle quantities belong to stroke `cycle + 1`.
+/// One block's part of a [`Sample`]. Heights are dimensionless (H = kN h / FT, Eq. 9, the rig's
+/// kN); per-cycle quantities belong to the stroke that starts from the sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockSample {
+    pub height: f64,
+    /// FN / FT.
+    pub load_fraction: f64,
+    /// S / L.
+    pub slip_fraction: f64,
+    /// dH in this stroke.
+    pub wear_per_cycle: f64,
+}
+
+/// The state after `cycle` cycles and the stroke that starts from it, per block in the
+/// scenario's order; a pair is the N = 2 case (block a first).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
     pub cycle: u64,
-    pub height_a: f64,
-    pub height_b: f64,
-    /// H_a - H_b as the model carries it (not recomputed from the two heights).
+    /// The height coordinate the outcome is read from: for the paper's pair H_a - H_b as the
+    /// model carries it (not recomputed from the two heights); for N blocks or another coupling
+    /// the spread max H - min H ([`spread`]).
     pub height_difference: f64,
-    /// FN_a / FT.
-    pub load_fraction_a: f64,
-    /// S / L per block.
-    pub slip_fraction: [f64; 2],
-    /// dH per block in this stroke.
-    pub wear_per_cycle: [f64; 2],
+    pub blocks: Vec<BlockSample>,
 }
 
 impl Sample {
-    /// d(H_a - H_b)/dn in this stroke.
+    /// The rate of change of [`Sample::height_difference`] in this stroke: d(H_a - H_b)/dn for a
+    /// pair, for N blocks the wear of the highest block minus that of the lowest (the spread's
+    /// rate, ties broken by the first in order).
     pub fn height_difference_rate(&self) -> f64 {
-        self.wear_per_cycle[0] - self.wear_per_cycle[1]
+        if self.blocks.len() == 2 {
+            return self.blocks[0].wear_per_cycle - self.blocks[1].wear_per_cycle;
+        }
+        let by_height = |a: &&BlockSample, b: &&BlockSample| a.height.total_cmp(&b.height);
+        let (Some(high), Some(low)) =
+            (self.blocks.iter().max_by(by_height), self.blocks.iter().min_by(by_height))
+        else {
+            return 0.0;
+        };
+        high.wear_per_cycle - low.wear_per_cycle
     }
+
+    /// FN_a / FT: the first block's load fraction.
+    pub fn load_fraction_a(&self) -> f64 {
+        self.blocks[0].load_fraction
+    }
+}
+
+/// max H - min H over the blocks: the N-block height coordinate (for two blocks |H_a - H_b|).
+pub fn spread(blocks: &[BlockSample]) -> f64 {
+    let heights = blocks.iter().map(|b| b.height);
+    heights.clone().fold(f64::NEG_INFINITY, f64::max) - heights.fold(f64::INFINITY, f64::min)
 }
 
 /// Samples in increasing cycle order, the first at cycle 0 and the last at the end of the run.
