@@ -1,9 +1,11 @@
 //! One physics step of the rig (spring forces, slider target, health check, engine step) against
 //! a bare engine step of the same bodies, in the same run, for both engine precisions; and one
-//! whole stroke, whose rate is the rig's strokes per second.
+//! whole stroke, whose rate is the rig's strokes per second, for N = 2 (Table 1), 4 and 16 blocks
+//! on the rigid platen.
 //! Run: `cargo bench --profile dev --bench rig`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use janus::analytic::array::BlockArray;
 use janus::rapier_model::rig::EngineRig;
 use janus::rapier_model::settings::RapierSettings;
 use janus::rapier_model::{engine_f32, engine_f64};
@@ -11,19 +13,26 @@ use janus::scenario::Scenario;
 
 const STEPS: u64 = 1000;
 
+/// Table 1's rig, filled up to `blocks` with copies of block a (at the default positions).
+fn array_of(blocks: usize) -> BlockArray {
+    let mut s = Scenario::table1();
+    s.blocks.resize(blocks, s.blocks[0].clone());
+    BlockArray::from_scenario(&s)
+}
+
 fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
-    let params = Scenario::table1().params();
+    let array = array_of(2);
     let settings = RapierSettings::default();
-    let settled = || {
-        let mut rig = R::new(&params, &settings);
-        rig.set_worn_heights([0.0, 0.0]).expect("the rig settles");
+    let settled = |array: &BlockArray| {
+        let mut rig = R::new(array, &settings);
+        rig.set_worn_heights(&vec![0.0; array.len()]).expect("the rig settles");
         rig
     };
     let mut group = c.benchmark_group(format!("table1_rig_{precision}_1000_steps"));
     group.throughput(Throughput::Elements(STEPS));
-    let mut with_rig = settled();
+    let mut with_rig = settled(&array);
     group.bench_function("rig_step", |b| b.iter(|| with_rig.settle(STEPS).expect("the rig stays sound")));
-    let mut bare = settled();
+    let mut bare = settled(&array);
     group.bench_function("bare_engine_step", |b| {
         b.iter(|| {
             for _ in 0..STEPS {
@@ -35,8 +44,14 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
 
     let mut group = c.benchmark_group(format!("table1_rig_{precision}_stroke"));
     group.throughput(Throughput::Elements(1));
-    let mut stroking = settled();
+    let mut stroking = settled(&array);
     group.bench_function("stroke", |b| b.iter(|| stroking.stroke(None).expect("the rig stays sound")));
+    for blocks in [4, 16] {
+        let mut stroking = settled(&array_of(blocks));
+        group.bench_function(format!("stroke_{blocks}_blocks"), |b| {
+            b.iter(|| stroking.stroke(None).expect("the rig stays sound"))
+        });
+    }
     group.finish();
 }
 

@@ -105,21 +105,41 @@ fn bad_lists_and_couplings_are_refused_naming_the_field_and_the_rule() {
 }
 
 #[test]
-fn validate_refuses_what_no_model_runs_yet_before_running_anything() {
+fn validate_runs_an_n_block_scenario_and_reports_every_block_in_the_json() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pads.ron");
     std::fs::write(
         &path,
-        scenario_text("blocks: [Block(friction: 0.9), Block(friction: 0.92), Block(friction: 0.94)]", ""),
+        // Long enough for the map to settle (a cascade to one carrier).
+        scenario_text(
+            "blocks: [Block(name: \"p1\", friction: 0.9), Block(friction: 0.92), Block(friction: 0.94)]",
+            "",
+        )
+        .replace("cycles: 1000,", "cycles: 300000,"),
     )
     .unwrap();
     let report = dir.path().join("r.json");
-    let out = janus(&["validate", path.to_str().unwrap(), "--report", report.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = text(&out.stderr);
+    let out = janus(&[
+        "validate",
+        path.to_str().unwrap(),
+        "--models",
+        "map,closed-form",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let map = &json["scenarios"][0]["models"]["map"];
+    let names: Vec<&str> =
+        map["blocks"].as_array().unwrap().iter().map(|b| b["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["p1", "b", "c"]);
+    let loads: f64 =
+        map["blocks"].as_array().unwrap().iter().map(|b| b["final_load_fraction"].as_f64().unwrap()).sum();
+    assert!((loads - 1.0).abs() < 1e-9, "the blocks carry the whole load: {loads}");
+    assert!(map["carrying_blocks"].as_u64().is_some() && map["wearing_blocks"].as_u64().is_some(), "{map}");
     assert!(
-        stderr.contains("3 blocks: the models run two blocks on the paper's rigid platen so far"),
-        "{stderr}"
+        stdout.contains("closed-form.carrying_bound") || stdout.contains("closed-form.carrying_blocks"),
+        "{stdout}"
     );
-    assert!(!report.exists(), "nothing was written");
 }

@@ -22,11 +22,11 @@ impl Model for PrintedEq18 {
         let (a, b, c) = (2.0 * mu_b - dmu, 1.0 - 2.0 * mu_b, mu_b - 0.5);
         let f = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
         let f = if (0.0..=0.5).contains(&f) { f } else { (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a) };
-        Ok(Start::Closed(Outcome {
+        Ok(Start::Closed(Box::new(Outcome {
             final_height_difference: Some(1.0 - 2.0 * f),
             final_load_fraction_a: Some(f),
             ..Outcome::new(Regime::SteadyWear)
-        }))
+        })))
     }
 }
 
@@ -96,7 +96,15 @@ fn map_as_rig(
     let mut rig = map.clone();
     rig.model = ModelId::Rapier;
     alter(&mut rig);
-    judge(scenario, janus::execute::Runs { runs: vec![map, rig], failure: None, stopped: false })
+    judge(
+        scenario,
+        janus::execute::Runs {
+            runs: vec![map, rig],
+            failure: None,
+            stopped: false,
+            not_applicable: Vec::new(),
+        },
+    )
 }
 
 #[test]

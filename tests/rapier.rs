@@ -200,8 +200,9 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
     use janus::rapier_model::engine_f32::RapierRig;
     use janus::rapier_model::rig::EngineRig;
     let p = janus::scenario::Scenario::table1().params();
-    let mut rig = RapierRig::new(&p, &janus::rapier_model::settings::RapierSettings::default());
-    rig.set_worn_heights([p.height_scale_mm() + 2.0, 0.0]).unwrap();
+    let array = janus::analytic::array::BlockArray::of_pair(&p);
+    let mut rig = RapierRig::new(&array, &janus::rapier_model::settings::RapierSettings::default());
+    rig.set_worn_heights(&[p.height_scale_mm() + 2.0, 0.0]).unwrap();
     let limit_mm = janus::rapier_model::self_check::CREEP_TOLERANCE * p.stroke_mm;
     for stroke in 1..=250 {
         let slip = rig.stroke(None).unwrap().slip_mm[1];

@@ -2,7 +2,7 @@
 //! state of Sect. 2.3 (criterion and steady split), which holds as n goes to infinity.
 
 use crate::analytic::dimensionless::DimensionlessMap;
-use crate::analytic::{constrained, terminal};
+use crate::analytic::{array, constrained, terminal};
 use crate::execute::{Model, Start};
 use crate::outcome::{ModelFailure, ModelId, Outcome};
 use crate::scenario::Scenario;
@@ -15,7 +15,16 @@ impl Model for ClosedForm {
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
-        Ok(Start::Closed(outcome(scenario)))
+        if scenario.is_paper_pair() {
+            return Ok(Start::Closed(Box::new(outcome(scenario))));
+        }
+        array::run::closed_form(scenario)
+            .map(|outcome| Start::Closed(Box::new(outcome)))
+            .map_err(|reason| ModelFailure { model: ModelId::ClosedForm, cycle: 0, reason })
+    }
+
+    fn not_applicable(&self, scenario: &Scenario) -> Option<String> {
+        (!scenario.is_paper_pair()).then(|| array::run::no_closed_form(scenario)).flatten()
     }
 }
 

@@ -2,18 +2,19 @@
 //! a [`SampleSchedule`] and at every clamp change, then replays the stretches that hold the
 //! time-constant crossing and the runaway cycle by cycle so that both are exact.
 
+use crate::analytic::array::run::ArrayMapRun;
 use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
 use crate::analytic::macro_steps::{self, MacroStepper};
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
-use crate::outcome::{Check, ModelFailure, ModelId, Regime, ToleranceSpec};
+use crate::outcome::{Check, ModelFailure, ModelId, Outcome, Regime, ToleranceSpec};
 use crate::scenario::{Cycles, Params, Scenario, Settle};
 use crate::trajectory::{self, BlockSample, Sample, SampleSchedule, Trajectory};
 
 /// The map's wear imbalance is a difference of two wear terms computed in f64 from heights that
 /// grow without bound in steady wear; its rounding noise was measured at ~1e-12 of the wear per
 /// cycle (steady_wear.ron after 2e5 cycles). 1e-10 leaves a factor of 100 above that floor.
-const MAP_RATE_RESOLUTION: f64 = 1e-10;
+pub const MAP_RATE_RESOLUTION: f64 = 1e-10;
 
 /// The map's dH error bound after `cycles` exact cycles: one rounding of at most an ulp of 1 per
 /// cycle (|dH| stays below 2), all of the same sign. A worst case: measured against the same
@@ -36,7 +37,12 @@ impl Model for IteratedMap {
         ModelId::Map
     }
 
+    /// The paper's pair runs the two-block fast path; N blocks and other couplings the general
+    /// one (`array::run`).
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        if !scenario.is_paper_pair() {
+            return Ok(Start::Iterating(Box::new(ArrayMapRun::new(scenario))));
+        }
         Ok(Start::Iterating(Box::new(MapRun::new(scenario, None))))
     }
 }
@@ -159,8 +165,8 @@ impl Stepper for MapRun {
         })
     }
 
-    fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {
-        self.map.growth_rate_per_cycle(height_difference)
+    fn fixed_point_growth_rate(&self, outcome: &Outcome) -> Option<f64> {
+        Some(self.map.growth_rate_per_cycle(outcome.final_height_difference.unwrap_or(0.0)))
     }
 
     fn extend(&mut self, trajectory: &Trajectory) -> bool {

@@ -6,7 +6,6 @@ use crate::analytic::map_model::IteratedMap;
 use crate::execute::Model;
 use crate::outcome::ModelId;
 use crate::rapier_model::{Precision, RapierModel};
-use crate::scenario::{Coupling, Scenario};
 
 pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
@@ -15,23 +14,6 @@ pub fn model(id: ModelId) -> Box<dyn Model> {
         ModelId::Rapier => Box::new(RapierModel::default()),
         ModelId::RapierF32 => Box::new(RapierModel { precision: Precision::F32, ..RapierModel::default() }),
     }
-}
-
-/// Refuses, before anything runs, a scenario the models cannot run yet: they run two blocks on
-/// the paper's rigid platen. N blocks and the other couplings are read and checked (the scenario
-/// contract) and solved by `analytic::array`, but no model runs them yet (issue 14).
-pub fn runnable(scenario: &Scenario, origin: &str) -> Result<(), CliError> {
-    if scenario.is_paper_pair() {
-        return Ok(());
-    }
-    Err(CliError::Usage(format!(
-        "{origin}: {} blocks{}{}: the models run two blocks on the paper's rigid platen so far; N \
-         blocks and the other couplings are being built (their load and slip solves are in \
-         src/analytic/array, docs/couplings.md). Nothing was run.",
-        scenario.blocks.len(),
-        if scenario.coupling == Coupling::Rigid { "" } else { " on a tilting platen" },
-        if scenario.chain.is_some() { " in a lateral chain" } else { "" },
-    )))
 }
 
 /// The models named by `--models`, in a fixed order, the map first: it is the reference.

@@ -45,9 +45,6 @@ pub(super) fn run_sweep(
     let Running { jobs, shard, settle } = running;
     let models = models::selection(model_ids)?;
     let mut sweep = study::load(path)?;
-    if let Some(member) = sweep.members.first() {
-        models::runnable(&member.scenario, &sweep.origin)?;
-    }
     if let Some(max) = settle {
         sweep.settle(max)?;
     }

@@ -85,9 +85,6 @@ fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, CliError> {
         return Err(CliError::Scenarios(errors.into_iter().filter_map(Result::err).collect()));
     }
     let loaded: Vec<LoadedScenario> = loaded.into_iter().filter_map(Result::ok).collect();
-    for l in &loaded {
-        models::runnable(&l.scenario, &l.origin)?;
-    }
     let mut names: Vec<&str> = loaded.iter().map(|l| l.scenario.name.as_str()).collect();
     names.sort();
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {

@@ -11,7 +11,7 @@ use crate::trajectory::{self, ModelRun};
 pub(super) type WhyLoosened<'a> = &'a dyn Fn(&str) -> Option<String>;
 
 /// Marks `check` as loosened if its tolerance `field` was.
-fn marked(mut check: Check, field: &str, why_loosened: WhyLoosened) -> Check {
+pub(super) fn marked(mut check: Check, field: &str, why_loosened: WhyLoosened) -> Check {
     if let Some(reason) = why_loosened(field) {
         (check.loosened, check.reason) = (true, Some(reason));
     }
@@ -101,7 +101,7 @@ fn height_difference_tolerance(reference: &ModelRun, run: &ModelRun, t: PairTole
 
 /// Why `run` has no value of `quantity` where the map has one. Its stated limits: a closed form
 /// that does not exist for the scenario, and a change of dH within the model's measured error.
-fn unresolved(run: &ModelRun, quantity: &str) -> Unresolved {
+pub(super) fn unresolved(run: &ModelRun, quantity: &str) -> Unresolved {
     match (&run.trajectory, quantity) {
         (None, "time_constant_cycles") => Unresolved {
             reason: "no closed form: Eq. 24 gives the time constant only with one block constrained \

@@ -4,14 +4,14 @@
 //! job (`crate::execute`); this step only compares.
 
 mod against_map;
+mod blocks;
 pub mod tolerance;
 
 use crate::analytic::dimensionless::DimensionlessMap;
 use crate::analytic::terminal;
 use crate::execute::Runs;
 use crate::outcome::{Check, ModelFailure, ModelId, Outcome, Regime};
-use crate::scenario::Params;
-use crate::scenario::{LoadedScenario, Side};
+use crate::scenario::{LoadedScenario, Scenario, Side};
 use crate::trajectory::ModelRun;
 use crate::trajectory::SETTLE_HEIGHT_DIFFERENCE;
 use serde::{Deserialize, Serialize};
@@ -71,14 +71,25 @@ pub struct ScenarioResult {
 
 /// The checks and the verdict for finished runs (also used to re-check a recording).
 pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
-    let Runs { runs, failure, stopped } = runs;
+    let Runs { runs, failure, stopped, not_applicable } = runs;
     let tolerances = &scenario.scenario.tolerances;
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
-    let mut notes = Vec::new();
+    let mut notes: Vec<String> =
+        not_applicable.iter().map(|(model, reason)| format!("{model} does not apply: {reason}")).collect();
     if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
         for run in &runs {
             if let Some(tolerance) = tolerance::for_model(run.model, tolerances) {
                 let why_loosened = |field: &str| tolerance::loosened(run.model, field, tolerances);
+                if !scenario.scenario.is_paper_pair() {
+                    checks.extend(blocks::checks(
+                        &scenario.scenario,
+                        reference,
+                        run,
+                        tolerance,
+                        &why_loosened,
+                    ));
+                    continue;
+                }
                 checks.extend(against_map::checks(reference, run, tolerance, &why_loosened));
                 let params = scenario.scenario.params();
                 checks.extend(against_map::trajectory_checks(
@@ -100,7 +111,7 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     let unsettled = runs
         .iter()
         .find(|r| r.model == ModelId::Map && r.outcome.regime == Regime::Undecided)
-        .map(|map| settle_estimate(&scenario.scenario.params(), &map.outcome));
+        .map(|map| settle_estimate(&scenario.scenario, &map.outcome));
     let verdict = match &failure {
         _ if stopped => Verdict::Interrupted,
         Some(_) => Verdict::SimulationFailed,
@@ -115,8 +126,9 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
 /// The cycles an undecided map run would need: the observed decay of its imbalance if it has one,
 /// else the linearised rate g at the terminal state the closed forms name (taken one settling
 /// threshold from it): the distance still to go, |dH - dH_terminal|, shrinks by (1 + g) per cycle, so it falls to the settling threshold
-/// after ln(distance / threshold) / -ln(1 + g) cycles.
-fn settle_estimate(params: &Params, map: &Outcome) -> Unsettled {
+/// after ln(distance / threshold) / -ln(1 + g) cycles. N blocks have the observed decay only (the
+/// pair's terminal state and linearisation do not apply).
+fn settle_estimate(scenario: &Scenario, map: &Outcome) -> Unsettled {
     let cycles_run = map.cycles.unwrap_or(0);
     if let Some(more) = map.more_cycles_needed {
         return Unsettled {
@@ -125,6 +137,10 @@ fn settle_estimate(params: &Params, map: &Outcome) -> Unsettled {
             estimate: SettleEstimate::ObservedDecay,
         };
     }
+    if !scenario.is_paper_pair() {
+        return Unsettled { cycles_run, cycles_needed: None, estimate: SettleEstimate::None };
+    }
+    let params = &scenario.params();
     let terminal = terminal::terminal_state(params).height_difference;
     let now = map.final_height_difference.unwrap_or(f64::NAN);
     let distance = (now - terminal).abs();

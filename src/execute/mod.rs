@@ -23,12 +23,17 @@ pub trait Model: Send + Sync {
     fn id(&self) -> ModelId;
     /// Prepares a run. A failure here (a rig that cannot be built) is reported at cycle 0.
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure>;
+    /// Why the model has nothing to say about `scenario` (a coupling without a closed form), if
+    /// so: the executor then leaves it out and the reason is reported as a note.
+    fn not_applicable(&self, _scenario: &Scenario) -> Option<String> {
+        None
+    }
 }
 
 /// How a model runs.
 pub enum Start {
     /// The outcome is known without iterating (closed forms).
-    Closed(Outcome),
+    Closed(Box<Outcome>),
     /// The model iterates cycles; the executor drives it sample by sample.
     Iterating(Box<dyn Stepper>),
 }
@@ -48,9 +53,10 @@ pub trait Stepper {
     /// to the trajectory (the map resolves its time-constant crossing) and reports its costs and
     /// self-checks.
     fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure>;
-    /// d(dH_{n+1})/d(dH_n) - 1 of the reduced map at height difference `y`: how a perturbation
-    /// of a steady-wear fixed point there grows per cycle.
-    fn fixed_point_growth_rate(&self, height_difference: f64) -> f64;
+    /// For a steady-wear end: how a perturbation of the fixed point the run ended on grows per
+    /// cycle (the pair: d(dH_{n+1})/d(dH_n) - 1 of the reduced map there; N blocks: the largest
+    /// of the N - 1 growth rates, docs/couplings.md). `None` where there is no such rate.
+    fn fixed_point_growth_rate(&self, outcome: &Outcome) -> Option<f64>;
     /// Asked when the last sample is in: whether the run goes on (a settling map that has not
     /// settled, `cycles: Settle(max)`); `next_sample` then continues from where it stopped.
     fn extend(&mut self, _trajectory: &Trajectory) -> bool {
@@ -101,10 +107,12 @@ pub fn execute(
     observer.init(id, scenario);
     let mut run = match model.start(scenario)? {
         Start::Closed(outcome) => {
+            let outcome = *outcome;
             ModelRun { model: id, outcome, trajectory: None, self_checks: Vec::new(), wall_time_s: None }
         }
         Start::Iterating(mut stepper) => {
             let mut trajectory = Trajectory::new(stepper.relative_rate_resolution());
+            trajectory.block_names = scenario.block_names();
             let mut watch =
                 BoundWatch { observer: &mut *observer, model: id, total_cycles: scenario.cycles.count() };
             let mut termination = Termination::Completed;
@@ -128,9 +136,8 @@ pub fn execute(
             outcome.statistics = finished.statistics;
             outcome.macro_steps = finished.macro_steps;
             outcome.termination = termination;
-            let final_height_difference = outcome.final_height_difference.unwrap_or(0.0);
-            outcome
-                .set_fixed_point_growth_rate(Some(stepper.fixed_point_growth_rate(final_height_difference)));
+            let growth = stepper.fixed_point_growth_rate(&outcome);
+            outcome.set_fixed_point_growth_rate(growth);
             ModelRun {
                 model: id,
                 outcome,
@@ -152,6 +159,8 @@ pub struct Runs {
     pub failure: Option<ModelFailure>,
     /// A stop request cut this scenario short: a run was interrupted or a model did not start.
     pub stopped: bool,
+    /// The models that do not apply to the scenario, each with why ([`Start::NotApplicable`]).
+    pub not_applicable: Vec<(ModelId, String)>,
 }
 
 /// Runs `models` one after another on the scenario. A failed model does not stop the others; a
@@ -167,9 +176,14 @@ pub fn run_models<M: std::borrow::Borrow<dyn Model>>(
     let mut runs = Vec::with_capacity(models.len());
     let mut failure = None;
     let mut settled: Option<Scenario> = None;
+    let mut not_applicable = Vec::new();
     for model in models {
         if stop.requested() {
             break;
+        }
+        if let Some(reason) = model.borrow().not_applicable(scenario) {
+            not_applicable.push((model.borrow().id(), reason));
+            continue;
         }
         match execute(model.borrow(), settled.as_ref().unwrap_or(scenario), observer, stop) {
             Ok(run) => {
@@ -182,7 +196,7 @@ pub fn run_models<M: std::borrow::Borrow<dyn Model>>(
             Err(e) => failure = failure.or(Some(e)),
         }
     }
-    let stopped = runs.len() + usize::from(failure.is_some()) < models.len()
+    let stopped = runs.len() + usize::from(failure.is_some()) + not_applicable.len() < models.len()
         || runs.iter().any(|r| r.outcome.termination == Termination::Interrupted);
-    Runs { runs, failure, stopped }
+    Runs { runs, failure, stopped, not_applicable }
 }

@@ -370,8 +370,8 @@ fn sweep(
     Ok((records, String::from_utf8(csv).expect("CSV is UTF-8")))
 }
 
-/// Blue for steady wear, orange for zero wear, darker the longer the time constant; grey when the
-/// map had not settled.
+/// Blue for steady wear, orange for zero wear, green for unbounded wear, darker the longer the
+/// time constant; grey when the map had not settled.
 fn regime_color(r: &report::MemberRecord) -> RGBColor {
     let Some(map) = r.models.get("map") else { return RGBColor(200, 200, 200) };
     let shade = map.time_constant_cycles.map_or(0.5, |t| ((t.log10() - 3.0) / 3.0).clamp(0.0, 1.0));
@@ -379,6 +379,9 @@ fn regime_color(r: &report::MemberRecord) -> RGBColor {
     match map.regime {
         crate::outcome::Regime::SteadyWear => RGBColor(mix(180.0, 20.0), mix(205.0, 70.0), mix(250.0, 170.0)),
         crate::outcome::Regime::ZeroWear => RGBColor(mix(255.0, 170.0), mix(215.0, 90.0), mix(160.0, 0.0)),
+        crate::outcome::Regime::UnboundedWear => {
+            RGBColor(mix(170.0, 20.0), mix(230.0, 120.0), mix(170.0, 40.0))
+        }
         crate::outcome::Regime::Undecided => RGBColor(200, 200, 200),
     }
 }

@@ -1,12 +1,17 @@
 /// A simulated rig's geometry at one moment [mm], as a model hands it to observers (the recorder
 /// draws it in 3D).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RigFrame {
     /// Physics steps taken so far.
     pub step: u64,
     pub slider_x_mm: f64,
     pub platen_y_mm: f64,
-    pub blocks: [BlockFrame; 2],
+    /// The platen's tilt about the sliding axis [rad] (0 for the rigid platen).
+    pub platen_tilt_rad: f64,
+    /// In the scenario's order; neighbours in it are joined by the chain springs, if any.
+    pub blocks: Vec<BlockFrame>,
+    /// Whether lateral chain springs join neighbouring blocks.
+    pub chained: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

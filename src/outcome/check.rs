@@ -58,6 +58,9 @@ pub enum ToleranceSpec {
     Absolute(f64),
     /// Relative to `expected`.
     Relative(f64),
+    /// `actual` is a bound the reference must not exceed (a closed form's most blocks that can
+    /// stick together against the map's carrying blocks): passes when expected <= actual.
+    UpperBound,
 }
 
 impl ToleranceSpec {
@@ -67,16 +70,17 @@ impl ToleranceSpec {
             ToleranceSpec::Equal => expected == actual,
             ToleranceSpec::Absolute(t) => (actual - expected).abs() <= t,
             ToleranceSpec::Relative(t) => (actual - expected).abs() <= t * expected.abs(),
+            ToleranceSpec::UpperBound => expected <= actual,
         }
     }
 }
 
 impl Check {
     /// How much of its tolerance the check used: |actual - expected| over what the tolerance
-    /// allows (above 1: failed). For `Equal`, 0 if equal and infinity otherwise; `None` when a
+    /// allows (above 1: failed). For `Equal` and `UpperBound`, 0 if it holds and infinity otherwise; `None` when a
     /// value is not a number.
     pub fn tolerance_used(&self) -> Option<f64> {
-        if self.tolerance == ToleranceSpec::Equal {
+        if matches!(self.tolerance, ToleranceSpec::Equal | ToleranceSpec::UpperBound) {
             return Some(if self.pass { 0.0 } else { f64::INFINITY });
         }
         let (CheckValue::Number(expected), CheckValue::Number(actual)) = (self.expected, self.actual) else {
@@ -85,7 +89,7 @@ impl Check {
         let allowed = match self.tolerance {
             ToleranceSpec::Absolute(t) => t,
             ToleranceSpec::Relative(t) => t * expected.abs(),
-            ToleranceSpec::Equal => unreachable!("handled above"),
+            ToleranceSpec::Equal | ToleranceSpec::UpperBound => unreachable!("handled above"),
         };
         Some((actual - expected).abs() / allowed)
     }
@@ -123,6 +127,7 @@ impl fmt::Display for ToleranceSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ToleranceSpec::Equal => f.write_str("equal"),
+            ToleranceSpec::UpperBound => f.write_str("bound"),
             ToleranceSpec::Absolute(t) => write!(f, "±{}", three_significant_digits(*t)),
             ToleranceSpec::Relative(t) => write!(f, "±{:.3} %", t * 100.0),
         }

@@ -17,8 +17,12 @@ use std::fmt;
 pub enum Regime {
     /// Both blocks keep wearing at a fixed load split.
     SteadyWear,
-    /// Wear has stopped: one block sticks under the load, the other carries none.
+    /// Wear has stopped: one block sticks under the load, the other carries none (N blocks:
+    /// every carrying block sticks, every other carries nothing).
     ZeroWear,
+    /// The load split is fixed and the blocks wear at different rates for ever, so their heights
+    /// part without bound (a free-hinged pair: COUPLINGS.md, coupling 2).
+    UnboundedWear,
     /// The run had not settled when it ended; it names no terminal state.
     Undecided,
 }
@@ -28,6 +32,7 @@ impl fmt::Display for Regime {
         f.write_str(match self {
             Regime::SteadyWear => "steady_wear",
             Regime::ZeroWear => "zero_wear",
+            Regime::UnboundedWear => "unbounded_wear",
             Regime::Undecided => "undecided",
         })
     }
@@ -117,6 +122,43 @@ pub struct Outcome {
     pub macro_steps: Option<MacroStepStatistics>,
     #[serde(default, skip_serializing_if = "Termination::is_completed")]
     pub termination: Termination,
+    /// N blocks or another coupling than the paper's: each block's end state, in the scenario's
+    /// order (empty for the paper's pair, whose fields above say it all).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub blocks: Vec<BlockOutcome>,
+    /// N blocks: how many carry at least [`LIFT_OFF_LOAD_FRACTION`] of the load at the end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrying_blocks: Option<usize>,
+    /// N blocks: how many still wear at the end (at least [`LIFT_OFF_LOAD_FRACTION`] of the run's
+    /// largest wear per cycle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wearing_blocks: Option<usize>,
+    /// N blocks, closed form of a zero-wear end: the most blocks that can stick together under
+    /// the load (sum over C of kL L / mu <= FT, docs/couplings.md); which set the wear picks is
+    /// not a closed form.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carrying_bound: Option<usize>,
+}
+
+/// A block carries no load once FN / FT is below this (the lift-off threshold of issue 14).
+pub const LIFT_OFF_LOAD_FRACTION: f64 = 1e-6;
+
+/// One block's end state in an N-block outcome. Heights dimensionless (H = kN h / FT, the rig's
+/// kN, Eq. 9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BlockOutcome {
+    pub name: String,
+    /// FN / FT at the end.
+    pub final_load_fraction: Option<f64>,
+    /// H at the end; `None` for a closed form (only differences of heights are fixed there).
+    pub final_height: Option<f64>,
+    /// dH per cycle in the last stroke.
+    pub final_wear_per_cycle: Option<f64>,
+    /// Carries load and does not slip in the last stroke.
+    pub sticking: Option<bool>,
+    /// First cycle from which the block carries less than [`LIFT_OFF_LOAD_FRACTION`] of the load
+    /// (the first such sample of the run's last stretch below it); `None` if it never does.
+    pub lift_off_cycle: Option<u64>,
 }
 
 impl Outcome {
@@ -135,6 +177,10 @@ impl Outcome {
             statistics: None,
             macro_steps: None,
             termination: Termination::Completed,
+            blocks: Vec::new(),
+            carrying_blocks: None,
+            wearing_blocks: None,
+            carrying_bound: None,
         }
     }
 

@@ -5,28 +5,34 @@
 //!
 //! - a kinematic slider (a half-space, so it never runs out) driven along +x by position, one
 //!   stroke of L per cycle on a smooth profile that starts and ends at rest;
-//! - two blocks, cuboids with the scenario's footprint (side sqrt(A)), rotations locked and all
-//!   three translations free (locking z as well meets a rapier defect: docs/engine-findings.md);
+//! - N blocks (two for the paper's pair) at their positions across the sliding direction (z),
+//!   cuboids with the scenario's footprint (side sqrt(A)), rotations locked and all three
+//!   translations free (locking z as well meets a rapier defect: docs/engine-findings.md);
 //!   each block's body origin is its top face, where the normal spring acts, and its collider
 //!   hangs below it, so wear (a shorter collider) lowers the contact face;
-//! - a load platen free to translate vertically only, pushed down by FT;
+//! - a load platen free to translate vertically only, pushed down by FT at the load point; on a
+//!   tilting platen also free to rotate about the sliding axis through it (a real degree of
+//!   freedom of the body), against a torsional spring applied as a torque (none on a free hinge),
+//!   each normal spring then acting at its block's point of the tilted platen;
 //! - a constrained block (Sect. 2.4) held to the slider along x by a joint, so it is carried, not
 //!   special-cased: its slip is measured like the other block's;
-//! - normal springs (platen to block top) and lateral springs (block to a ground anchor) applied
-//!   as explicit spring-damper forces every step, critically damped.
+//! - normal springs (platen to block top), lateral springs (block to a ground anchor) and, in a
+//!   lateral chain, springs between neighbouring blocks, applied as explicit spring-damper forces
+//!   every step, critically damped.
 //!
 //! Nothing here computes a load or a slip from the paper's formulas: loads come from the contact
 //! solver's impulses, slips from body positions.
 
 use super::rapier::prelude::*;
 use super::Real;
+use crate::analytic::array::{BlockArray, Platen};
 use crate::observe::{BlockFrame, RigFrame};
 use crate::rapier_model::faults::EngineFaults;
 use crate::rapier_model::rig::{
     nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure, StrokeMeasurement,
 };
 use crate::rapier_model::settings::RapierSettings;
-use crate::scenario::{Params, Side};
+use crate::scenario::default_block_name;
 
 /// A janus number (f64) as the engine's float.
 #[allow(clippy::unnecessary_cast)] // a no-op in the f64 build
@@ -48,15 +54,15 @@ fn vector(x: f64, y: f64, z: f64) -> Vector {
 pub struct RapierRig {
     world: PhysicsWorld,
     settings: RapierSettings,
-    params: Params,
+    array: BlockArray,
     slider: RigidBodyHandle,
     slider_collider: ColliderHandle,
     platen: RigidBodyHandle,
-    blocks: [RigidBodyHandle; 2],
-    block_colliders: [ColliderHandle; 2],
+    blocks: Vec<RigidBodyHandle>,
+    block_colliders: Vec<ColliderHandle>,
     /// Current collider height of each block [mm].
-    block_heights_mm: [f64; 2],
-    lateral_anchor_mm: [f64; 2],
+    block_heights_mm: Vec<f64>,
+    lateral_anchor_mm: Vec<f64>,
     /// The slider's position in the engine [mm]: 0 at the start of every stroke ([`RapierRig::recentre`]).
     slider_x_mm: f64,
     /// How far the rig has been moved back along x so far [mm]: engine x plus this is the slider's
@@ -66,7 +72,7 @@ pub struct RapierRig {
 }
 
 impl EngineRig for RapierRig {
-    fn new(params: &Params, settings: &RapierSettings) -> RapierRig {
+    fn new(array: &BlockArray, settings: &RapierSettings) -> RapierRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         apply_settings(settings, &mut world.integration_parameters);
@@ -80,59 +86,61 @@ impl EngineRig for RapierRig {
             Some(slider),
         );
 
-        let height = nominal_block_height_mm(params);
-        let half_side = 0.5 * params.contact_area_mm2.sqrt();
-        let spacing = 4.0 * half_side;
-        let mut blocks = [RigidBodyHandle::invalid(); 2];
-        let mut block_colliders = [ColliderHandle::invalid(); 2];
-        for side in Side::BOTH {
-            let z = if side == Side::A { -spacing } else { spacing };
+        let height = nominal_block_height_mm(array);
+        let (mut blocks, mut block_colliders) = (Vec::new(), Vec::new());
+        for (i, (block, &z)) in array.blocks.iter().zip(&array.positions_mm).enumerate() {
             let body = RigidBodyBuilder::dynamic()
                 .translation(vector(0.0, height, z))
                 .lock_rotations()
                 .additional_mass(real(settings.block_mass_t))
                 .can_sleep(false)
                 .build();
-            blocks[side.index()] = world.insert_body(body);
-            block_colliders[side.index()] = world.insert_collider(
-                block_collider(params, &settings.faults, side, height),
-                Some(blocks[side.index()]),
-            );
-            if params.block(side).constrained {
+            let body = world.insert_body(body);
+            blocks.push(body);
+            block_colliders
+                .push(world.insert_collider(block_collider(array, &settings.faults, i, height), Some(body)));
+            if block.constrained {
                 // Sect. 2.4's constrained block moves with the slider: a joint locks its x to the
                 // slider's and leaves it free to carry load vertically (contacts stay on).
                 let hold = GenericJointBuilder::new(JointAxesMask::LIN_X)
                     .local_anchor1(vector(0.0, height, z))
                     .contacts_enabled(true);
-                world.insert_impulse_joint(slider, blocks[side.index()], hold);
+                world.insert_impulse_joint(slider, body, hold);
             }
         }
 
-        let spring_length = spring_free_length_mm(params);
-        let mean_k =
-            0.5 * (params.blocks[0].normal_stiffness_n_per_mm + params.blocks[1].normal_stiffness_n_per_mm);
-        let platen_y = height + spring_length - 0.5 * params.total_load_n / mean_k;
-        let platen = world.insert_body(
-            RigidBodyBuilder::dynamic()
-                .translation(vector(0.0, platen_y, 0.0))
-                .enabled_translations(false, true, false)
-                .lock_rotations()
-                .additional_mass(real(settings.platen_mass_t))
-                .can_sleep(false)
-                .build(),
-        );
+        let spring_length = spring_free_length_mm(array);
+        let total_k: f64 = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).sum();
+        let platen_y = height + spring_length - array.total_load_n / total_k;
+        let platen = RigidBodyBuilder::dynamic()
+            .translation(vector(0.0, platen_y, 0.0))
+            .enabled_translations(false, true, false)
+            .can_sleep(false);
+        let platen = match array.platen {
+            Platen::Rigid => platen.lock_rotations().additional_mass(real(settings.platen_mass_t)),
+            // Free to tilt about the sliding axis (x) through the load point, its centre of mass.
+            Platen::Tilting { .. } => {
+                platen.enabled_rotations(true, false, false).additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    real(settings.platen_mass_t),
+                    Vector::splat(real(platen_inertia_t_mm2(array, settings))),
+                ))
+            }
+        };
+        let platen = world.insert_body(platen.build());
 
+        let n = array.len();
         RapierRig {
             world,
             settings: *settings,
-            params: *params,
+            array: array.clone(),
             slider,
             slider_collider,
             platen,
             blocks,
             block_colliders,
-            block_heights_mm: [height; 2],
-            lateral_anchor_mm: [0.0; 2],
+            block_heights_mm: vec![height; n],
+            lateral_anchor_mm: vec![0.0; n],
             slider_x_mm: 0.0,
             origin_x_mm: 0.0,
             steps: 0,
@@ -143,17 +151,16 @@ impl EngineRig for RapierRig {
         self.steps
     }
 
-    fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure> {
-        let common = worn_mm[0].min(worn_mm[1]);
-        let nominal = nominal_block_height_mm(&self.params);
-        for side in Side::BOTH {
-            let i = side.index();
-            let height = nominal - (worn_mm[i] - common);
+    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure> {
+        let common = worn_mm.iter().copied().fold(f64::INFINITY, f64::min);
+        let nominal = nominal_block_height_mm(&self.array);
+        for (i, &worn) in worn_mm.iter().enumerate() {
+            let height = nominal - (worn - common);
             if height == self.block_heights_mm[i] {
                 continue;
             }
             if self.settings.faults.wear_through_set_shape {
-                let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
+                let half_side = 0.5 * self.array.contact_area_mm2.sqrt();
                 let collider = &mut self.world.colliders[self.block_colliders[i]];
                 collider.set_shape(SharedShape::cuboid(real(half_side), real(0.5 * height), real(half_side)));
                 collider.set_translation_wrt_parent(vector(0.0, -0.5 * height, 0.0));
@@ -162,7 +169,7 @@ impl EngineRig for RapierRig {
                 // applies only half a `set_shape` height change to the contact
                 // (docs/engine-findings.md).
                 self.world.remove_collider(self.block_colliders[i]);
-                let collider = block_collider(&self.params, &self.settings.faults, side, height);
+                let collider = block_collider(&self.array, &self.settings.faults, i, height);
                 self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
             }
             self.block_heights_mm[i] = height;
@@ -177,32 +184,43 @@ impl EngineRig for RapierRig {
         Ok(())
     }
 
-    fn contact_load_n(&self) -> [f64; 2] {
+    fn contact_load_n(&self) -> Vec<f64> {
+        if self.settings.faults.uniform_load_split {
+            return vec![self.array.total_load_n / self.array.len() as f64; self.array.len()];
+        }
         let dt = wide(self.world.integration_parameters.dt);
-        self.block_colliders.map(|c| {
-            self.world
-                .narrow_phase
-                .contact_pair(c, self.slider_collider)
-                .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
-        })
+        self.block_colliders
+            .iter()
+            .map(|&c| {
+                self.world
+                    .narrow_phase
+                    .contact_pair(c, self.slider_collider)
+                    .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
+            })
+            .collect()
     }
 
     fn frame(&self) -> RigFrame {
-        let half_side = 0.5 * self.params.contact_area_mm2.sqrt();
-        let block = |i: usize| {
-            let t = self.world.bodies[self.blocks[i]].translation();
-            BlockFrame {
-                top_mm: [wide(t.x) + self.origin_x_mm, wide(t.y), wide(t.z)],
-                height_mm: self.block_heights_mm[i],
-                half_side_mm: half_side,
-                anchor_x_mm: self.lateral_anchor_mm[i] + self.origin_x_mm,
-            }
-        };
+        let half_side = 0.5 * self.array.contact_area_mm2.sqrt();
+        let blocks = (0..self.blocks.len())
+            .map(|i| {
+                let t = self.world.bodies[self.blocks[i]].translation();
+                BlockFrame {
+                    top_mm: [wide(t.x) + self.origin_x_mm, wide(t.y), wide(t.z)],
+                    height_mm: self.block_heights_mm[i],
+                    half_side_mm: half_side,
+                    anchor_x_mm: self.lateral_anchor_mm[i] + self.origin_x_mm,
+                }
+            })
+            .collect();
+        let platen = &self.world.bodies[self.platen];
         RigFrame {
             step: self.steps,
             slider_x_mm: wide(self.world.bodies[self.slider].translation().x) + self.origin_x_mm,
-            platen_y_mm: wide(self.world.bodies[self.platen].translation().y),
-            blocks: [block(0), block(1)],
+            platen_y_mm: wide(platen.translation().y),
+            platen_tilt_rad: wide(platen.rotation().to_scaled_axis().x),
+            blocks,
+            chained: self.array.chain_stiffness_n_per_mm.is_some(),
         }
     }
 
@@ -212,11 +230,11 @@ impl EngineRig for RapierRig {
     ) -> Result<StrokeMeasurement, RigFailure> {
         self.recentre();
         let x0 = self.block_x_mm();
-        self.lateral_anchor_mm = x0;
+        self.lateral_anchor_mm = x0.clone();
         let slider_start = self.slider_x_mm;
-        let stroke = self.params.stroke_mm;
+        let stroke = self.array.stroke_mm;
         let steps = self.settings.stroke_steps();
-        let mut impulse_sum = [0.0; 2];
+        let mut impulse_sum = vec![0.0; self.blocks.len()];
         let mut peak_speed = 0.0f64;
         for k in 1..=steps {
             let tau = k as f64 / steps as f64;
@@ -226,10 +244,10 @@ impl EngineRig for RapierRig {
             if let Some(watch) = watch.as_mut() {
                 watch(&self.frame());
             }
-            let load = self.contact_load_n();
-            impulse_sum[0] += load[0];
-            impulse_sum[1] += load[1];
-            for body in self.blocks {
+            for (sum, load) in impulse_sum.iter_mut().zip(self.contact_load_n()) {
+                *sum += load;
+            }
+            for &body in &self.blocks {
                 peak_speed = peak_speed.max(wide(self.world.bodies[body].linvel().length()));
             }
         }
@@ -237,8 +255,8 @@ impl EngineRig for RapierRig {
         self.settle(self.settings.settle_steps)?;
         let x1 = self.block_x_mm();
         Ok(StrokeMeasurement {
-            load_n: impulse_sum.map(|s| s / steps as f64),
-            slip_mm: [stroke - (x1[0] - x0[0]), stroke - (x1[1] - x0[1])],
+            load_n: impulse_sum.iter().map(|s| s / steps as f64).collect(),
+            slip_mm: x0.iter().zip(&x1).map(|(a, b)| stroke - (b - a)).collect(),
             peak_speed_mm_per_s: peak_speed,
         })
     }
@@ -246,6 +264,14 @@ impl EngineRig for RapierRig {
     fn step_engine_only(&mut self) {
         self.world.step();
     }
+}
+
+/// The tilting platen's moment of inertia about the sliding axis [t mm^2]: its mass at the
+/// outermost block's distance, so that it tilts on the time scale it translates on.
+fn platen_inertia_t_mm2(array: &BlockArray, settings: &RapierSettings) -> f64 {
+    let reach =
+        array.positions_mm.iter().map(|d| d.abs()).fold(0.0, f64::max) + 0.5 * array.contact_area_mm2.sqrt();
+    settings.platen_mass_t * reach * reach
 }
 
 impl RapierRig {
@@ -259,7 +285,7 @@ impl RapierRig {
         if shift == 0.0 {
             return;
         }
-        for body in [self.slider, self.blocks[0], self.blocks[1]] {
+        for &body in std::iter::once(&self.slider).chain(&self.blocks) {
             let body = &mut self.world.bodies[body];
             let t = body.translation();
             body.set_translation(Vector::new(t.x - real(shift), t.y, t.z), false);
@@ -268,8 +294,8 @@ impl RapierRig {
         self.slider_x_mm = 0.0;
     }
 
-    fn block_x_mm(&self) -> [f64; 2] {
-        self.blocks.map(|b| wide(self.world.bodies[b].translation().x))
+    fn block_x_mm(&self) -> Vec<f64> {
+        self.blocks.iter().map(|&b| wide(self.world.bodies[b].translation().x)).collect()
     }
 
     fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
@@ -280,62 +306,98 @@ impl RapierRig {
         self.check_health()
     }
 
+    /// Each normal spring pushes its block down and the platen up where it is attached: at the
+    /// platen's centre on the rigid platen (which cannot tilt), at the block's point of the
+    /// tilted platen otherwise. Lateral springs tie each block to its anchor, chain springs each
+    /// block to its neighbours.
     fn apply_spring_forces(&mut self) {
-        let free_length = spring_free_length_mm(&self.params);
-        let (platen_y, platen_vy) = {
-            let p = &self.world.bodies[self.platen];
-            (wide(p.translation().y), wide(p.linvel().y))
-        };
-        let mut platen_force = -self.params.total_load_n;
-        for side in Side::BOTH {
-            let i = side.index();
-            let block = *self.params.block(side);
+        let free_length = spring_free_length_mm(&self.array);
+        let tilting = !matches!(self.array.platen, Platen::Rigid);
+        let platen_body = &self.world.bodies[self.platen];
+        let platen_pose = *platen_body.position();
+        let (platen_y, platen_vy) = (wide(platen_body.translation().y), wide(platen_body.linvel().y));
+        let chain = self.array.chain_stiffness_n_per_mm.unwrap_or(0.0);
+        let state: Vec<(f64, f64)> = self
+            .blocks
+            .iter()
+            .map(|&b| (wide(self.world.bodies[b].translation().x), wide(self.world.bodies[b].linvel().x)))
+            .collect();
+        let mut platen_force = -self.array.total_load_n;
+        let mut platen_forces_at = Vec::new();
+        for i in 0..self.blocks.len() {
+            let block = self.array.blocks[i];
+            // Where the spring meets the platen, and how fast that point moves vertically.
+            let (attach_y, attach_vy, attach) = if tilting {
+                let point = platen_pose.transform_point(vector(0.0, 0.0, self.array.positions_mm[i]));
+                let velocity = self.world.bodies[self.platen].velocity_at_point(point);
+                (wide(point.y), wide(velocity.y), Some(point))
+            } else {
+                (platen_y, platen_vy, None)
+            };
             let body = &mut self.world.bodies[self.blocks[i]];
             let (pos, vel) = (body.translation(), body.linvel());
             let (x, y, vx, vy) = (wide(pos.x), wide(pos.y), wide(vel.x), wide(vel.y));
-            let compression = free_length + block.height_offset_mm - (platen_y - y);
+            let compression = free_length + block.height_offset_mm - (attach_y - y);
             let stiffness =
                 block.normal_stiffness_n_per_mm * (1.0 + self.settings.faults.normal_stiffness_error);
-            let normal = stiffness * compression + self.settings.damping(stiffness) * (vy - platen_vy);
-            let lateral = -block.lateral_stiffness_n_per_mm * (x - self.lateral_anchor_mm[i])
+            let normal = stiffness * compression + self.settings.damping(stiffness) * (vy - attach_vy);
+            let mut lateral = -block.lateral_stiffness_n_per_mm * (x - self.lateral_anchor_mm[i])
                 - self.settings.damping(block.lateral_stiffness_n_per_mm) * vx;
+            if chain > 0.0 {
+                for j in [i.wrapping_sub(1), i + 1].into_iter().filter(|&j| j < state.len()) {
+                    let stretch = (x - state[j].0) - (self.lateral_anchor_mm[i] - self.lateral_anchor_mm[j]);
+                    lateral -= chain * stretch + self.settings.damping(chain) * (vx - state[j].1);
+                }
+            }
             body.reset_forces(false);
             body.add_force(vector(lateral, -normal, 0.0), true);
-            platen_force += normal;
+            match attach {
+                Some(point) => platen_forces_at.push((normal, point)),
+                None => platen_force += normal,
+            }
         }
         let platen = &mut self.world.bodies[self.platen];
         platen.reset_forces(false);
+        platen.reset_torques(false);
         platen.add_force(vector(0.0, platen_force, 0.0), true);
+        for (normal, point) in platen_forces_at {
+            platen.add_force_at_point(vector(0.0, normal, 0.0), point, true);
+        }
+        if let Platen::Tilting { rotational_stiffness_n_mm_per_rad: k } = self.array.platen {
+            let (tilt, spin) = (wide(platen.rotation().to_scaled_axis().x), wide(platen.angvel().x));
+            let inertia = platen_inertia_t_mm2(&self.array, &self.settings);
+            let torque = -k * tilt - 2.0 * (k * inertia).sqrt() * spin;
+            platen.add_torque(vector(torque, 0.0, 0.0), true);
+        }
     }
 
     fn check_health(&self) -> Result<(), RigFailure> {
-        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.params.stroke_mm).max(1.0);
-        for side in Side::BOTH {
-            let i = side.index();
-            let body = &self.world.bodies[self.blocks[i]];
+        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.array.stroke_mm).max(1.0);
+        for (i, &handle) in self.blocks.iter().enumerate() {
+            let body = &self.world.bodies[handle];
             let (pos, vel) = (body.translation(), body.linvel());
             if !(pos.is_finite() && vel.is_finite()) {
                 return Err(RigFailure::NotFinite);
             }
             let speed = wide(vel.length());
             if speed > speed_limit {
-                return Err(RigFailure::RunawayVelocity(side.label(), speed));
+                return Err(RigFailure::RunawayVelocity(default_block_name(i), speed));
             }
             let face = wide(pos.y) - self.block_heights_mm[i];
             if face < -0.5 * self.block_heights_mm[i] {
-                return Err(RigFailure::FellThrough(side.label(), -face));
+                return Err(RigFailure::FellThrough(default_block_name(i), -face));
             }
         }
         Ok(())
     }
 }
 
-fn block_collider(p: &Params, faults: &EngineFaults, side: Side, height_mm: f64) -> Collider {
-    let half_side = 0.5 * p.contact_area_mm2.sqrt();
+fn block_collider(array: &BlockArray, faults: &EngineFaults, i: usize, height_mm: f64) -> Collider {
+    let half_side = 0.5 * array.contact_area_mm2.sqrt();
     ColliderBuilder::cuboid(real(half_side), real(0.5 * height_mm), real(half_side))
         .translation(vector(0.0, -0.5 * height_mm, 0.0))
         .density(0.0)
-        .friction(real(p.block(side).friction * (1.0 + faults.friction_error)))
+        .friction(real(array.blocks[i].friction * (1.0 + faults.friction_error)))
         .friction_combine_rule(friction_rule(faults))
         .build()
 }

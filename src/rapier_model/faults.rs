@@ -13,8 +13,13 @@ pub struct EngineFaults {
     /// Wear applied through `set_shape` under contact recycling instead of re-inserting the
     /// collider (docs/engine-findings.md, finding 2).
     pub wear_through_set_shape: bool,
-    /// Each block's wear computed from the other block's load (a faulty wear hook).
+    /// Each block's wear computed from the other block's load (a faulty wear hook; N blocks:
+    /// the next block's in list order).
     pub wear_from_other_load: bool,
+    /// Every contact reported as carrying FT/N, whatever the heights: a contact solver that
+    /// splits the load evenly instead of solving for it (issue 14's wrong split). Not in
+    /// [`named`]: the N-block gate's own test (`tests/arrays.rs`).
+    pub uniform_load_split: bool,
     /// Relative error in the friction coefficients the engine is given.
     pub friction_error: f64,
     /// Relative error in the normal springs' stiffness.

@@ -12,15 +12,19 @@
 //! cycle; each batch at most doubles the previous one. A budget of zero simulates every stroke.
 //! Every batch is estimated, the last included ([`CycleJumper::finish`]); one whose estimate
 //! exceeds its share is taken again at half the length (the rig model rewinds for it).
+//!
+//! The rate watched is that of the heights' differences, which is all a platen sees: dH for the
+//! pair, each block's height less the first block's ([`watched_rates`]); the
+//! estimate is the largest over them.
 
 /// Picks batch sizes, advances worn heights, and adds up the estimated error.
 #[derive(Debug, Clone)]
 pub struct CycleJumper {
     budget: f64,
     total_cycles: u64,
-    /// (cycles, rate at its start in dH per cycle, wear per cycle at its start [mm]) of the last
-    /// two batches, newest first.
-    history: Vec<(u64, f64, [f64; 2])>,
+    /// (cycles, watched rates at its start in H per cycle, wear per cycle at its start [mm]) of
+    /// the last two batches, newest first.
+    history: Vec<(u64, Vec<f64>, Vec<f64>)>,
     estimated_error: f64,
 }
 
@@ -33,58 +37,62 @@ impl CycleJumper {
     /// most `remaining`) and the worn heights at its end. `height_scale_mm` is FT/kN (Eq. 9).
     pub fn advance(
         &mut self,
-        worn_mm: [f64; 2],
-        wear_mm: [f64; 2],
+        worn_mm: &[f64],
+        wear_mm: &[f64],
         height_scale_mm: f64,
         remaining: u64,
-    ) -> (u64, [f64; 2]) {
-        let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
-        let batch = match self.last_batch_error(rate) {
+    ) -> (u64, Vec<f64>) {
+        let rate = watched_rates(wear_mm, height_scale_mm);
+        let batch = match self.last_batch_error(&rate) {
             None => 1,
             Some((last, error, order)) => self.next_length(last, error, order),
         }
         .min(remaining)
         .max(1);
 
-        let increment: [f64; 2] = match self.history.first() {
+        let increment: Vec<f64> = match self.history.first() {
             // Wear cannot run backwards: an extrapolated rate below zero (a block that just began
             // to stick) counts as zero.
             Some((n_prev, _, previous)) => {
                 let n = batch as f64;
                 let slope = 0.5 * (n - 1.0) / *n_prev as f64;
-                [0, 1].map(|i| n * (wear_mm[i] + slope * (wear_mm[i] - previous[i])).max(0.0))
+                wear_mm.iter().zip(previous).map(|(w, p)| n * (w + slope * (w - p)).max(0.0)).collect()
             }
-            None => wear_mm.map(|w| batch as f64 * w),
+            None => wear_mm.iter().map(|w| batch as f64 * w).collect(),
         };
-        self.history.insert(0, (batch, rate, wear_mm));
+        self.history.insert(0, (batch, rate, wear_mm.to_vec()));
         self.history.truncate(2);
-        (batch, [worn_mm[0] + increment[0], worn_mm[1] + increment[1]])
+        (batch, worn_mm.iter().zip(&increment).map(|(h, dh)| h + dh).collect())
     }
 
     /// The local error estimate of the batch just taken, now that the stroke at its end measured
     /// `rate` (dH per cycle): (its length, the estimate, the order of the error in its length).
     /// `None` before the first batch.
-    fn last_batch_error(&self, rate: f64) -> Option<(u64, f64, f64)> {
+    fn last_batch_error(&self, rate: &[f64]) -> Option<(u64, f64, f64)> {
+        let largest = |error: &dyn Fn(usize) -> f64| (0..rate.len()).map(error).fold(0.0, f64::max);
         match self.history.as_slice() {
             [] => None,
             [(n, r0, _)] => {
                 // A constant-rate batch errs by (N - 1)/2 times the rate change over it.
-                Some((*n, 0.5 * (*n as f64 - 1.0) * (rate - r0).abs(), 2.0))
+                Some((*n, largest(&|i| 0.5 * (*n as f64 - 1.0) * (rate[i] - r0[i]).abs()), 2.0))
             }
             [(n, r1, _), (n_prev, r0, _), ..] => {
                 let (length, n, n_prev) = (*n, *n as f64, *n_prev as f64);
-                let extrapolated = 0.5 * (n - 1.0) * n / n_prev * (r1 - r0);
-                let interpolated = 0.5 * (n - 1.0) * (rate - r1);
-                Some((length, 5.0 / 6.0 * (extrapolated - interpolated).abs(), 3.0))
+                let error = |i: usize| {
+                    let extrapolated = 0.5 * (n - 1.0) * n / n_prev * (r1[i] - r0[i]);
+                    let interpolated = 0.5 * (n - 1.0) * (rate[i] - r1[i]);
+                    5.0 / 6.0 * (extrapolated - interpolated).abs()
+                };
+                Some((length, largest(&error), 3.0))
             }
         }
     }
 
     /// Adds the last batch's estimate once the stroke at the run's final cycle has measured
     /// `wear_mm`, so that every batch is estimated, the last included.
-    pub fn finish(&mut self, wear_mm: [f64; 2], height_scale_mm: f64) {
-        let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
-        if let Some((_, error, _)) = self.last_batch_error(rate) {
+    pub fn finish(&mut self, wear_mm: &[f64], height_scale_mm: f64) {
+        let rate = watched_rates(wear_mm, height_scale_mm);
+        if let Some((_, error, _)) = self.last_batch_error(&rate) {
             self.estimated_error += error;
         }
     }
@@ -97,9 +105,9 @@ impl CycleJumper {
     /// Whether the batch just taken, now that the stroke at its end measured `wear_mm`, stayed
     /// within its share of the budget (budget x N / cycles). A batch of one cycle always does:
     /// it is exactly one step of the map (module docs).
-    pub fn batch_within_share(&self, wear_mm: [f64; 2], height_scale_mm: f64) -> bool {
-        let rate = (wear_mm[0] - wear_mm[1]) / height_scale_mm;
-        match self.last_batch_error(rate) {
+    pub fn batch_within_share(&self, wear_mm: &[f64], height_scale_mm: f64) -> bool {
+        let rate = watched_rates(wear_mm, height_scale_mm);
+        match self.last_batch_error(&rate) {
             Some((n, error, _)) if n > 1 && self.budget > 0.0 => error <= self.share(n),
             _ => true,
         }
@@ -127,17 +135,23 @@ impl CycleJumper {
     }
 }
 
+/// The rates of the heights' differences in H per cycle: each later block's wear less the first
+/// block's, over FT/kN (for a pair -dH's rate, whose size is all the estimate uses).
+fn watched_rates(wear_mm: &[f64], height_scale_mm: f64) -> Vec<f64> {
+    wear_mm[1..].iter().map(|w| (w - wear_mm[0]) / height_scale_mm).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::CycleJumper;
 
     /// Worn heights after running the jumper on exactly known per-cycle wear `wear(n)` [mm]
     /// (height scale 1 mm), as (cycles covered, worn heights, strokes taken).
-    fn jump_through(budget: f64, cycles: u64, wear: impl Fn(u64) -> [f64; 2]) -> (u64, [f64; 2], u64) {
+    fn jump_through(budget: f64, cycles: u64, wear: impl Fn(u64) -> [f64; 2]) -> (u64, Vec<f64>, u64) {
         let mut jumper = CycleJumper::new(budget, cycles);
-        let (mut cycle, mut worn, mut strokes) = (0, [0.0; 2], 0);
+        let (mut cycle, mut worn, mut strokes) = (0, vec![0.0; 2], 0);
         while cycle < cycles {
-            let (batch, next) = jumper.advance(worn, wear(cycle), 1.0, cycles - cycle);
+            let (batch, next) = jumper.advance(&worn, &wear(cycle), 1.0, cycles - cycle);
             assert!(batch >= 1 && batch <= cycles - cycle);
             (cycle, worn, strokes) = (cycle + batch, next, strokes + 1);
         }
@@ -175,9 +189,9 @@ mod tests {
     fn the_error_estimate_stays_within_the_budget_on_curved_wear() {
         let mut jumper = CycleJumper::new(1e-4, 20_000);
         let wear = |n: u64| [1e-5 * (-(n as f64) / 3000.0).exp(), 0.0];
-        let (mut cycle, mut worn) = (0, [0.0; 2]);
+        let (mut cycle, mut worn) = (0, vec![0.0; 2]);
         while cycle < 20_000 {
-            let (batch, next) = jumper.advance(worn, wear(cycle), 1.0, 20_000 - cycle);
+            let (batch, next) = jumper.advance(&worn, &wear(cycle), 1.0, 20_000 - cycle);
             (cycle, worn) = (cycle + batch, next);
         }
         let exact: f64 = (0..20_000).map(|n| wear(n)[0]).sum();

@@ -3,7 +3,7 @@
 //! `engine_f32`), the wear hook (`wear`), cycle jumping (`jump`), the engine self-checks
 //! (`self_check`) and the run settings (`settings`).
 //!
-//! Each sample is one simulated stroke: the rig measures both blocks' loads and slips, the wear
+//! Each sample is one simulated stroke: the rig measures every block's load and slip, the wear
 //! hook turns them into wear per cycle, and cycle jumping carries the worn heights over the batch
 //! of cycles that stroke stands for before the next stroke is simulated.
 
@@ -16,12 +16,13 @@ pub mod self_check;
 pub mod settings;
 pub mod wear;
 
+use crate::analytic::array::BlockArray;
 use crate::analytic::dimensionless::DimensionlessMap;
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
 use crate::observe::RigFrame;
-use crate::outcome::{Check, ModelFailure, ModelId, RunStatistics, ToleranceSpec};
-use crate::scenario::{Params, Scenario, Side};
-use crate::trajectory::{BlockSample, Sample, Trajectory};
+use crate::outcome::{Check, ModelFailure, ModelId, Outcome, RunStatistics, ToleranceSpec};
+use crate::scenario::Scenario;
+use crate::trajectory::{spread, BlockSample, Sample, Trajectory};
 use jump::CycleJumper;
 use rig::{EngineRig, RigFailure, StrokeMeasurement};
 use self_check::HeldBlockSlip;
@@ -75,25 +76,25 @@ impl RapierModel {
     fn start_with<R: EngineRig + 'static>(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
         let model = self.id();
         let failure = |e| failure(model, 0, e);
-        let params = scenario.params();
+        let array = BlockArray::from_scenario(scenario);
         let settings =
             RapierSettings { faults: self.faults, ..RapierSettings::from_overrides(&scenario.rapier) };
         let mut self_checks = self_check::run::<R>(model, &settings).map_err(failure)?;
-        self_checks.extend(self_check::run_on_scenario::<R>(model, &params, &settings).map_err(failure)?);
-        let mut rig = R::new(&params, &settings);
-        rig.set_worn_heights([0.0; 2]).map_err(failure)?;
+        self_checks.extend(self_check::run_on_scenario::<R>(model, scenario, &settings).map_err(failure)?);
+        let mut rig = R::new(&array, &settings);
+        rig.set_worn_heights(&vec![0.0; array.len()]).map_err(failure)?;
         Ok(Start::Iterating(Box::new(RapierRun {
             model,
-            hook: Archard::new(&params, &settings.faults),
+            hook: Archard::new(&array, &settings.faults),
             jumper: CycleJumper::new(settings.jump_error_budget, scenario.cycles.count()),
-            map: DimensionlessMap::new(&params),
-            params,
+            map: scenario.is_paper_pair().then(|| DimensionlessMap::new(&scenario.params())),
+            worn_mm: vec![0.0; array.len()],
+            array,
             rig,
             self_checks,
-            held_slip: HeldBlockSlip::default(),
+            held_slip: HeldBlockSlip::new(scenario),
             cycle: 0,
             last_cycle: scenario.cycles.count(),
-            worn_mm: [0.0; 2],
             pending_jump: None,
             last_jump: None,
             strokes: 0,
@@ -108,18 +109,19 @@ fn failure(model: ModelId, cycle: u64, e: RigFailure) -> ModelFailure {
 
 struct RapierRun<R> {
     model: ModelId,
-    params: Params,
+    array: BlockArray,
     rig: R,
     hook: Archard,
     jumper: CycleJumper,
-    /// The reduced map of the same scenario, for the stability of a steady-wear end state.
-    map: DimensionlessMap,
+    /// The paper pair's reduced map, for the stability of a steady-wear end state (N blocks: the
+    /// rigid platen's growth rates, `array::steady`).
+    map: Option<DimensionlessMap>,
     self_checks: Vec<Check>,
     held_slip: HeldBlockSlip,
     /// The cycle the next stroke starts at.
     cycle: u64,
     last_cycle: u64,
-    worn_mm: [f64; 2],
+    worn_mm: Vec<f64>,
     /// The batch the last stroke stands for, to be applied before the next stroke.
     pending_jump: Option<Jump>,
     /// The batch just applied, until the stroke at its end has accepted it.
@@ -135,10 +137,10 @@ struct Jump {
     start_cycle: u64,
     cycles: u64,
     /// Worn heights at its end.
-    worn_mm: [f64; 2],
+    worn_mm: Vec<f64>,
     jumper_before: CycleJumper,
-    worn_before: [f64; 2],
-    wear_before: [f64; 2],
+    worn_before: Vec<f64>,
+    wear_before: Vec<f64>,
 }
 
 impl<R: EngineRig> Stepper for RapierRun<R> {
@@ -158,12 +160,12 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
         if self.done {
             return Ok(None);
         }
-        let scale = self.params.height_scale_mm();
+        let scale = self.array.height_scale_mm();
         loop {
             if let Some(jump) = self.pending_jump.take() {
                 self.cycle = jump.start_cycle + jump.cycles;
-                self.worn_mm = jump.worn_mm;
-                self.rig.set_worn_heights(jump.worn_mm).map_err(|e| failure(self.model, self.cycle, e))?;
+                self.worn_mm.clone_from(&jump.worn_mm);
+                self.rig.set_worn_heights(&jump.worn_mm).map_err(|e| failure(self.model, self.cycle, e))?;
                 self.last_jump = Some(jump);
             }
             let cycle = self.cycle;
@@ -174,35 +176,36 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
             }
             .map_err(|e| failure(self.model, cycle, e))?;
             self.strokes += 1;
-            self.held_slip.observe(&self.params, stroke.slip_mm);
+            self.held_slip.observe(&self.array, &stroke.slip_mm);
             watch.frame(cycle, &self.rig.frame());
-            let wear_mm = Side::BOTH.map(|side| self.hook.wear_per_cycle_mm(side, &stroke));
+            let wear_mm: Vec<f64> =
+                (0..self.array.len()).map(|i| self.hook.wear_per_cycle_mm(i, &stroke)).collect();
             // A batch over its share of the error budget is taken again, shorter, before its
             // end state becomes a sample.
             if let Some(jump) = self.last_jump.take() {
-                if !self.jumper.batch_within_share(wear_mm, scale) {
+                if !self.jumper.batch_within_share(&wear_mm, scale) {
                     self.jumper = jump.jumper_before.clone();
                     let shorter = (jump.cycles / 2).max(1);
                     let (cycles, worn_mm) =
-                        self.jumper.advance(jump.worn_before, jump.wear_before, scale, shorter);
+                        self.jumper.advance(&jump.worn_before, &jump.wear_before, scale, shorter);
                     self.pending_jump = Some(Jump { cycles, worn_mm, ..jump });
                     continue;
                 }
             }
-            let sample = sample_of(&self.params, cycle, self.worn_mm, &stroke, wear_mm);
+            let sample = sample_of(&self.array, self.map.is_some(), cycle, &self.worn_mm, &stroke, &wear_mm);
             if cycle >= self.last_cycle {
-                self.jumper.finish(wear_mm, scale);
+                self.jumper.finish(&wear_mm, scale);
                 self.done = true;
             } else {
                 let jumper_before = self.jumper.clone();
                 let (cycles, worn_mm) =
-                    self.jumper.advance(self.worn_mm, wear_mm, scale, self.last_cycle - cycle);
+                    self.jumper.advance(&self.worn_mm, &wear_mm, scale, self.last_cycle - cycle);
                 self.pending_jump = Some(Jump {
                     start_cycle: cycle,
                     cycles,
                     worn_mm,
                     jumper_before,
-                    worn_before: self.worn_mm,
+                    worn_before: self.worn_mm.clone(),
                     wear_before: wear_mm,
                 });
             }
@@ -221,7 +224,7 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
                 // Cycle jumping's total estimated dH error against its budget.
                 let budget = ToleranceSpec::Absolute(self.jumper.budget());
                 let mut checks = std::mem::take(&mut self.self_checks);
-                checks.extend(self.held_slip.checks(self.model, &self.params));
+                checks.extend(self.held_slip.checks(self.model, &self.array));
                 checks.push(Check::number(
                     format!("{}.jump_error", self.model),
                     0.0,
@@ -234,23 +237,32 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
         })
     }
 
-    fn fixed_point_growth_rate(&self, height_difference: f64) -> f64 {
-        self.map.growth_rate_per_cycle(height_difference)
+    fn fixed_point_growth_rate(&self, outcome: &Outcome) -> Option<f64> {
+        match &self.map {
+            Some(map) => Some(map.growth_rate_per_cycle(outcome.final_height_difference.unwrap_or(0.0))),
+            None => crate::analytic::array::run::growth_rate_at_end(&self.array, outcome),
+        }
     }
 }
 
-fn sample_of(p: &Params, cycle: u64, worn_mm: [f64; 2], s: &StrokeMeasurement, wear_mm: [f64; 2]) -> Sample {
-    let scale = p.height_scale_mm();
-    Sample {
-        cycle,
-        height_difference: (worn_mm[0] - worn_mm[1]) / scale,
-        blocks: (0..2)
-            .map(|i| BlockSample {
-                height: worn_mm[i] / scale,
-                load_fraction: s.load_n[i] / p.total_load_n,
-                slip_fraction: s.slip_mm[i] / p.stroke_mm,
-                wear_per_cycle: wear_mm[i] / scale,
-            })
-            .collect(),
-    }
+/// The sample of one stroke; its height coordinate is dH for the paper's pair, else the spread.
+fn sample_of(
+    array: &BlockArray,
+    pair: bool,
+    cycle: u64,
+    worn_mm: &[f64],
+    s: &StrokeMeasurement,
+    wear_mm: &[f64],
+) -> Sample {
+    let scale = array.height_scale_mm();
+    let blocks: Vec<BlockSample> = (0..array.len())
+        .map(|i| BlockSample {
+            height: worn_mm[i] / scale,
+            load_fraction: s.load_n[i] / array.total_load_n,
+            slip_fraction: s.slip_mm[i] / array.stroke_mm,
+            wear_per_cycle: wear_mm[i] / scale,
+        })
+        .collect();
+    let height_difference = if pair { (worn_mm[0] - worn_mm[1]) / scale } else { spread(&blocks) };
+    Sample { cycle, height_difference, blocks }
 }

@@ -3,16 +3,16 @@
 //! stroke measures, and why a simulation stops. The rig itself is in `engine.rs`.
 
 use super::settings::RapierSettings;
+use crate::analytic::array::BlockArray;
 use crate::observe::RigFrame;
-use crate::scenario::Params;
 
-/// What one stroke measured, per block.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What one stroke measured, per block in the scenario's order.
+#[derive(Debug, Clone, PartialEq)]
 pub struct StrokeMeasurement {
     /// Mean contact normal force against the slider over the stroke [N].
-    pub load_n: [f64; 2],
+    pub load_n: Vec<f64>,
     /// Slider travel minus block travel over the stroke [mm].
-    pub slip_mm: [f64; 2],
+    pub slip_mm: Vec<f64>,
     /// Largest block speed seen [mm/s] (to notice a blow-up).
     pub peak_speed_mm_per_s: f64,
 }
@@ -23,15 +23,17 @@ pub enum RigFailure {
     #[error("a body position or velocity became NaN or infinite")]
     NotFinite,
     #[error("block {0} moved at {1:.3e} mm/s, far beyond the slider speed: the simulation blew up")]
-    RunawayVelocity(&'static str, f64),
+    RunawayVelocity(String, f64),
     #[error("block {0} fell through the slider (its contact face is {1:.3} mm below the slider surface)")]
-    FellThrough(&'static str, f64),
+    FellThrough(String, f64),
 }
 
-/// The Janus rig in an engine: built from a scenario's parameters and the rapier settings, worn
-/// by setting block heights, driven one stroke at a time.
+/// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral
+/// chain), built from the scenario's blocks and couplings ([`BlockArray`], the pair being N = 2)
+/// and the rapier settings, worn by setting block heights, driven one stroke at a time. Nothing in
+/// it is rapier's: a second engine implements the same calls.
 pub trait EngineRig: Send + Sized {
-    fn new(params: &Params, settings: &RapierSettings) -> Self;
+    fn new(array: &BlockArray, settings: &RapierSettings) -> Self;
 
     /// Physics steps taken so far.
     fn steps(&self) -> u64;
@@ -39,13 +41,13 @@ pub trait EngineRig: Send + Sized {
     /// Sets each block's collider height to nominal minus its wear beyond the common part, then
     /// lets the rig settle. Only the difference matters to the load split; dropping the common
     /// part keeps blocks from wearing away however long the run.
-    fn set_worn_heights(&mut self, worn_mm: [f64; 2]) -> Result<(), RigFailure>;
+    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure>;
 
     /// Steps with the slider at rest.
     fn settle(&mut self, steps: u64) -> Result<(), RigFailure>;
 
     /// Normal force of each block on the slider now [N], from the last step's contact impulses.
-    fn contact_load_n(&self) -> [f64; 2];
+    fn contact_load_n(&self) -> Vec<f64>;
 
     /// The geometry now.
     fn frame(&self) -> RigFrame;
@@ -61,13 +63,13 @@ pub trait EngineRig: Send + Sized {
 
 /// Height of an unworn block's collider: room for the largest height difference the rig can
 /// reach (the whole load moved over, plus the offsets) three times over.
-pub(super) fn nominal_block_height_mm(p: &Params) -> f64 {
-    let k_min = p.blocks[0].normal_stiffness_n_per_mm.min(p.blocks[1].normal_stiffness_n_per_mm);
-    let offsets = p.blocks[0].height_offset_mm.abs() + p.blocks[1].height_offset_mm.abs();
-    3.0 * (p.total_load_n / k_min + offsets)
+pub(super) fn nominal_block_height_mm(array: &BlockArray) -> f64 {
+    let k_min = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).fold(f64::INFINITY, f64::min);
+    let offsets: f64 = array.blocks.iter().map(|b| b.height_offset_mm.abs()).sum();
+    3.0 * (array.total_load_n / k_min + offsets)
 }
 
 /// Free length of each normal spring [mm], long enough to stay compressed.
-pub(super) fn spring_free_length_mm(p: &Params) -> f64 {
-    nominal_block_height_mm(p)
+pub(super) fn spring_free_length_mm(array: &BlockArray) -> f64 {
+    nominal_block_height_mm(array)
 }

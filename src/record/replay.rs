@@ -134,8 +134,10 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
         });
     }
     let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
-    let mut result =
-        compare::judge(&loaded, Runs { runs, failure: recorded.failure, stopped: recorded.stopped });
+    let mut result = compare::judge(
+        &loaded,
+        Runs { runs, failure: recorded.failure, stopped: recorded.stopped, not_applicable: Vec::new() },
+    );
     result.notes.extend(notes);
     Ok(result)
 }

@@ -87,6 +87,18 @@ pub fn recording_path(base: &Path, scenario_name: &str, several: bool) -> PathBu
 /// Block a blue, block b orange, the rest grey.
 const RGB_A: [u8; 3] = [66, 133, 244];
 const RGB_B: [u8; 3] = [244, 160, 0];
+/// Blocks after the pair's two colours.
+const RGB_MORE: [[u8; 3]; 6] =
+    [[52, 168, 83], [234, 67, 53], [171, 71, 188], [0, 172, 193], [255, 112, 67], [124, 179, 66]];
+
+/// Block `i`'s colour: the pair's a and b, then a palette.
+fn block_rgb(i: usize) -> [u8; 3] {
+    match i {
+        0 => RGB_A,
+        1 => RGB_B,
+        _ => RGB_MORE[(i - 2) % RGB_MORE.len()],
+    }
+}
 const RGB_RIG: [u8; 3] = [150, 150, 150];
 
 fn color([r, g, b]: [u8; 3]) -> Color {
@@ -240,20 +252,31 @@ impl Recorder {
             .collect();
         let (mut centers, mut halves, mut strips) = (Vec::new(), Vec::new(), Vec::new());
         let mut platens = Vec::new();
+        let blocks = self.frames[0].1.blocks.len();
+        let chained = self.frames[0].1.chained;
         for (_, f) in &self.frames {
             let mut blocks_x_sum = 0.0;
+            let mut mids = Vec::with_capacity(blocks);
             for b in &f.blocks {
                 let [x, y, z] = b.top_mm;
                 let x = x - b.anchor_x_mm;
                 blocks_x_sum += x;
                 centers.push(mm([x, y - 0.5 * b.height_mm, z]));
                 halves.push([b.half_side_mm, 0.5 * b.height_mm, b.half_side_mm].map(|v| v as f32));
-                // Normal spring: block top to platen; lateral spring: anchor to block side.
-                strips.push(vec![mm([x, y, z]), mm([x, f.platen_y_mm, z])]);
+                // Normal spring: block top to where it meets the (tilted) platen; lateral spring:
+                // anchor to block side.
+                let platen_y = f.platen_y_mm - z * f.platen_tilt_rad.sin();
+                strips.push(vec![mm([x, y, z]), mm([x, platen_y, z])]);
                 let mid = y - 0.5 * b.height_mm;
                 strips.push(vec![mm([-40.0, mid, z]), mm([x - b.half_side_mm, mid, z])]);
+                mids.push(mm([x, mid, z]));
             }
-            platens.push(mm([0.5 * blocks_x_sum, f.platen_y_mm + 2.0, 0.0]));
+            // Chain springs between neighbours, at mid height.
+            if chained {
+                strips.extend(mids.windows(2).map(|w| w.to_vec()));
+            }
+            let mean_x = blocks_x_sum / blocks as f64;
+            platens.push(mm([mean_x, f.platen_y_mm + 2.0, 0.0]));
         }
         let sliders: Vec<[f32; 3]> = self
             .frames
@@ -261,20 +284,26 @@ impl Recorder {
             .zip(&stroke_starts)
             .map(|((_, f), start)| mm([f.slider_x_mm - start, -2.5, 0.0]))
             .collect();
-        let (a, b) = (color(RGB_A), color(RGB_B));
-        let colors: Vec<Color> = (0..rows).flat_map(|_| [a, b]).collect();
-        let strip_colors: Vec<Color> = (0..rows).flat_map(|_| [a, a, b, b]).collect();
+        let block_colors: Vec<Color> = (0..blocks).map(|i| color(block_rgb(i))).collect();
+        let mut row_strip_colors: Vec<Color> = block_colors.iter().flat_map(|&c| [c, c]).collect();
+        let chain_springs = if chained { blocks - 1 } else { 0 };
+        row_strip_colors.extend(std::iter::repeat_n(color(RGB_RIG), chain_springs));
+        let strips_per_row = row_strip_colors.len();
+        let colors: Vec<Color> = (0..rows).flat_map(|_| block_colors.iter().copied()).collect();
+        let strip_colors: Vec<Color> = (0..rows).flat_map(|_| row_strip_colors.iter().copied()).collect();
         self.stream.send_columns(
             format!("{root}/blocks"),
             index(),
             Boxes3D::from_centers_and_half_sizes(centers, halves)
                 .with_colors(colors)
-                .columns(std::iter::repeat_n(2, rows))?,
+                .columns(std::iter::repeat_n(blocks, rows))?,
         )?;
         self.stream.send_columns(
             format!("{root}/springs"),
             index(),
-            LineStrips3D::new(strips).with_colors(strip_colors).columns(std::iter::repeat_n(4, rows))?,
+            LineStrips3D::new(strips)
+                .with_colors(strip_colors)
+                .columns(std::iter::repeat_n(strips_per_row, rows))?,
         )?;
         // The platen and a stretch of the slider: one grey box each.
         let grey_boxes = |name: &str, half_size: [f32; 3], centers: Vec<[f32; 3]>| {
@@ -286,7 +315,10 @@ impl Recorder {
                     .columns_of_unit_batches()?,
             )
         };
-        grey_boxes("platen", [20.0, 2.0, 30.0], platens)?;
+        // The platen reaches 5 mm past the outermost block (30 mm for the pair).
+        let first = &self.frames[0].1;
+        let reach = first.blocks.iter().map(|b| b.top_mm[2].abs() + b.half_side_mm).fold(0.0, f64::max) + 5.0;
+        grey_boxes("platen", [20.0, 2.0, reach as f32], platens)?;
         grey_boxes("slider", [60.0, 2.5, 40.0], sliders)
     }
 }
@@ -326,7 +358,7 @@ impl Observe for Recorder {
     }
 
     fn rig_frame(&mut self, _model: ModelId, cycle: u64, frame: &RigFrame) {
-        self.frames.push((cycle, *frame));
+        self.frames.push((cycle, frame.clone()));
     }
 
     fn finish(&mut self, run: &ModelRun) {

@@ -20,30 +20,84 @@ fn number(x: Option<f64>, decimals: usize) -> String {
     x.map_or("-".into(), |v| format!("{v:.decimals$}"))
 }
 
+fn count(c: Option<usize>) -> String {
+    c.map_or("-".into(), |c| c.to_string())
+}
+
+/// An N-block model's row, then one row per block.
+fn blocks(o: &Outcome, model: &str, out: &mut dyn Write) -> io::Result<()> {
+    writeln!(
+        out,
+        "  {:<12} {:<14} {:>9} {:>9} {:>9} {:>16} {:>12}",
+        model,
+        o.regime.to_string(),
+        count(o.carrying_blocks),
+        count(o.wearing_blocks),
+        count(o.carrying_bound),
+        number(o.time_constant_cycles, 1),
+        o.cycles.map_or("n->inf".into(), |c| c.to_string()),
+    )?;
+    if o.blocks.is_empty() {
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "  {:<12} {:<10} {:>10} {:>12} {:>14} {:>9} {:>10}",
+        "", "block", "FN/FT", "H", "dH per cycle", "sticking", "lift-off"
+    )?;
+    for b in &o.blocks {
+        writeln!(
+            out,
+            "  {:<12} {:<10} {:>10} {:>12} {:>14} {:>9} {:>10}",
+            "",
+            b.name,
+            number(b.final_load_fraction, 6),
+            number(b.final_height, 6),
+            b.final_wear_per_cycle.map_or("-".into(), |w| format!("{w:.3e}")),
+            b.sticking.map_or("-", |s| if s { "yes" } else { "no" }),
+            b.lift_off_cycle.map_or("-".into(), |c| c.to_string()),
+        )?;
+    }
+    Ok(())
+}
+
 fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
     let s = &r.scenario.scenario;
     writeln!(out, "{} ({})", s.name, r.scenario.origin)?;
     if !s.description.is_empty() {
         writeln!(out, "  {}", s.description)?;
     }
-    writeln!(
-        out,
-        "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>10} {:>12}",
-        "model", "regime", "final dH", "final FN_a/FT", "time constant", "runaway", "cycles"
-    )?;
-    for run in &r.runs {
-        let o: &Outcome = &run.outcome;
+    let pair = s.is_paper_pair();
+    if pair {
         writeln!(
             out,
             "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>10} {:>12}",
-            run.model.name(),
-            o.regime.to_string(),
-            number(o.final_height_difference, 6),
-            number(o.final_load_fraction_a, 6),
-            number(o.time_constant_cycles, 1),
-            o.runaway_cycles.map_or("-".into(), |c| c.to_string()),
-            o.cycles.map_or("n->inf".into(), |c| c.to_string()),
+            "model", "regime", "final dH", "final FN_a/FT", "time constant", "runaway", "cycles"
         )?;
+    } else {
+        writeln!(
+            out,
+            "  {:<12} {:<14} {:>9} {:>9} {:>9} {:>16} {:>12}",
+            "model", "regime", "carrying", "wearing", "bound", "time constant", "cycles"
+        )?;
+    }
+    for run in &r.runs {
+        let o: &Outcome = &run.outcome;
+        if !pair {
+            blocks(o, run.model.name(), out)?;
+        } else {
+            writeln!(
+                out,
+                "  {:<12} {:<12} {:>12} {:>14} {:>16} {:>10} {:>12}",
+                run.model.name(),
+                o.regime.to_string(),
+                number(o.final_height_difference, 6),
+                number(o.final_load_fraction_a, 6),
+                number(o.time_constant_cycles, 1),
+                o.runaway_cycles.map_or("-".into(), |c| c.to_string()),
+                o.cycles.map_or("n->inf".into(), |c| c.to_string()),
+            )?;
+        }
         if o.termination == Termination::Interrupted {
             writeln!(
                 out,

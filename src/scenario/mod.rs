@@ -188,6 +188,12 @@ impl Scenario {
             && self.chain.is_none()
     }
 
+    /// Every block's name when the scenario is not the paper's pair (its runs are read as N
+    /// blocks); `None` for the pair.
+    pub fn block_names(&self) -> Option<Vec<String>> {
+        (!self.is_paper_pair()).then(|| (0..self.blocks.len()).map(|i| self.block_name(i)).collect())
+    }
+
     /// Block `index`'s name: its own, or a, b, c, ... by index.
     pub fn block_name(&self, index: usize) -> String {
         self.blocks[index].name.clone().unwrap_or_else(|| default_block_name(index))

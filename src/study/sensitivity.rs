@@ -72,8 +72,18 @@ fn judge_with(
     let model = RapierModel { faults, ..RapierModel::default() };
     let stop = StopFlag::new();
     let runs = match execute(&model, &scenario.scenario, &mut Unobserved, &stop) {
-        Ok(rig) => Runs { runs: vec![map_run.clone(), rig], failure: None, stopped: false },
-        Err(failure) => Runs { runs: vec![map_run.clone()], failure: Some(failure), stopped: false },
+        Ok(rig) => Runs {
+            runs: vec![map_run.clone(), rig],
+            failure: None,
+            stopped: false,
+            not_applicable: Vec::new(),
+        },
+        Err(failure) => Runs {
+            runs: vec![map_run.clone()],
+            failure: Some(failure),
+            stopped: false,
+            not_applicable: Vec::new(),
+        },
     };
     let result = compare::judge(scenario, runs);
     let failed = result.checks.iter().filter(|c| !c.pass).map(|c| c.name.clone()).collect::<Vec<_>>();
@@ -107,7 +117,7 @@ fn effect(faulty: &[Check], clean: &[Check]) -> f64 {
                 let allowed = match f.tolerance {
                     ToleranceSpec::Absolute(t) => t,
                     ToleranceSpec::Relative(t) => t * expected.abs(),
-                    ToleranceSpec::Equal => 0.0,
+                    ToleranceSpec::Equal | ToleranceSpec::UpperBound => 0.0,
                 };
                 if a == b {
                     0.0

@@ -15,7 +15,15 @@
 //!   be told from the model's own error).
 
 use super::{Sample, Trajectory};
-use crate::outcome::{Outcome, Regime};
+use crate::outcome::{BlockOutcome, Outcome, Regime, LIFT_OFF_LOAD_FRACTION};
+
+/// The load split counts as fixed over the last tenth of an N-block run when no block's FN/FT
+/// moved by more than this: ten times below the tightest load-fraction tolerance (1e-3).
+pub const STATIONARY_LOAD_FRACTION: f64 = 1e-4;
+
+/// A wear imbalance that shrank by less than this factor over the last tenth of the run is not
+/// dying out: with a fixed split, the heights part for ever (unbounded wear).
+const PERSISTENT_IMBALANCE_RATIO: f64 = 0.9;
 
 /// One block carries the load when max(FN_a, FN_b)/FT reaches this: the run has run away.
 pub const RUNAWAY_LOAD_FRACTION: f64 = 0.9;
@@ -32,8 +40,13 @@ pub const SETTLE_HEIGHT_DIFFERENCE: f64 = 1e-4;
 /// Smaller-to-larger per-cycle wear ratio above which both blocks count as still wearing.
 const STEADY_WEAR_RATIO: f64 = 0.5;
 
-/// The outcome a trajectory shows. Panics on an empty trajectory (models always record cycle 0).
+/// The outcome a trajectory shows: of the paper's pair, or of N blocks when the trajectory
+/// names its blocks ([`array_outcome`]). Panics on an empty trajectory (models always record
+/// cycle 0).
 pub fn outcome(trajectory: &Trajectory) -> Outcome {
+    if let Some(names) = &trajectory.block_names {
+        return array_outcome(trajectory, names);
+    }
     let last = trajectory.last().expect("a trajectory holds at least its first sample");
     let settling = settling(trajectory);
     let (regime, time_constant_cycles, more_cycles_needed) = match settling {
@@ -49,6 +62,108 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
         more_cycles_needed,
         ..Outcome::new(regime)
     }
+}
+
+/// The outcome of an N-block run (or of a pair under another coupling than the paper's):
+/// the same settling rule on the height spread (max H - min H, [`super::spread`]), each block's
+/// end state, and the unbounded-wear regime, which a pair on the paper's platen cannot reach.
+/// - Unbounded wear: not settled by the rule above, yet over the last tenth of the run the split
+///   moved by at most [`STATIONARY_LOAD_FRACTION`] and the imbalance shrank by less than
+///   [`PERSISTENT_IMBALANCE_RATIO`].
+/// - Steady wear: every carrying block wears, the least at least half the most, and the most
+///   more than the model resolves of the run's largest wear per cycle (below it a sticking
+///   block's creep, not wear). Here a block carries when its FN/FT is above what the model
+///   resolves: [`LIFT_OFF_LOAD_FRACTION`] or the trajectory's relative rate resolution, the
+///   larger (the rig's loads are good to ~1e-3, its 2e-3 resolution).
+/// - Zero wear otherwise (the carrying blocks stick, or the wear is dying out).
+/// - The time constant is read off the spread as off |dH| for a pair.
+pub fn array_outcome(trajectory: &Trajectory, names: &[String]) -> Outcome {
+    let last = trajectory.last().expect("a trajectory holds at least its first sample");
+    // What the model resolves: it cannot tell a load or a wear below its resolution from none.
+    let resolved = LIFT_OFF_LOAD_FRACTION.max(trajectory.relative_rate_resolution);
+    let wear_floor = resolved * largest_wear_per_cycle(trajectory);
+    let (regime, time_constant_cycles, more_cycles_needed) = match settling(trajectory) {
+        Settling::Settled => (array_regime_of(last, resolved, wear_floor), time_constant(trajectory), None),
+        Settling::Unsettled { .. } if has_fixed_split_and_persistent_imbalance(trajectory) => {
+            (Regime::UnboundedWear, time_constant(trajectory), None)
+        }
+        Settling::Unsettled { more_cycles } => (Regime::Undecided, None, more_cycles),
+    };
+    let largest_wear = largest_wear_per_cycle(trajectory);
+    let blocks: Vec<BlockOutcome> = last
+        .blocks
+        .iter()
+        .enumerate()
+        .map(|(i, b)| BlockOutcome {
+            name: names.get(i).cloned().unwrap_or_else(|| i.to_string()),
+            final_load_fraction: Some(b.load_fraction),
+            final_height: Some(b.height),
+            final_wear_per_cycle: Some(b.wear_per_cycle),
+            sticking: Some(
+                b.load_fraction >= LIFT_OFF_LOAD_FRACTION && b.slip_fraction <= STICKING_SLIP_FRACTION,
+            ),
+            lift_off_cycle: lift_off_cycle(trajectory, i),
+        })
+        .collect();
+    Outcome {
+        time_constant_cycles,
+        cycles: Some(last.cycle),
+        more_cycles_needed,
+        carrying_blocks: Some(
+            last.blocks.iter().filter(|b| b.load_fraction >= LIFT_OFF_LOAD_FRACTION).count(),
+        ),
+        wearing_blocks: Some(
+            last.blocks.iter().filter(|b| b.wear_per_cycle > LIFT_OFF_LOAD_FRACTION * largest_wear).count(),
+        ),
+        blocks,
+        ..Outcome::new(regime)
+    }
+}
+
+/// A block whose slip is at most this fraction of the stroke sticks: the rig's held-block
+/// self-check allows 1e-3 L of creep; the map's sticking blocks slip exactly 0.
+pub const STICKING_SLIP_FRACTION: f64 = 1e-3;
+
+fn array_regime_of(last: &Sample, resolved_load_fraction: f64, wear_floor: f64) -> Regime {
+    let carrying = last.blocks.iter().filter(|b| b.load_fraction >= resolved_load_fraction);
+    let (least, most) = carrying
+        .map(|b| b.wear_per_cycle)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), w| (lo.min(w), hi.max(w)));
+    if most > wear_floor && least >= STEADY_WEAR_RATIO * most {
+        Regime::SteadyWear
+    } else {
+        Regime::ZeroWear
+    }
+}
+
+fn has_fixed_split_and_persistent_imbalance(trajectory: &Trajectory) -> bool {
+    let samples = trajectory.samples();
+    let last = &samples[samples.len() - 1];
+    let Some(earlier) = samples.iter().rev().find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64) else {
+        return false;
+    };
+    let split_moved = earlier
+        .blocks
+        .iter()
+        .zip(&last.blocks)
+        .map(|(a, b)| (a.load_fraction - b.load_fraction).abs())
+        .fold(0.0, f64::max);
+    let (now, before) = (last.height_difference_rate().abs(), earlier.height_difference_rate().abs());
+    earlier.cycle < last.cycle
+        && split_moved <= STATIONARY_LOAD_FRACTION
+        && now >= PERSISTENT_IMBALANCE_RATIO * before
+}
+
+/// The cycle of the first sample of the run's last stretch in which block `i` carries less than
+/// [`LIFT_OFF_LOAD_FRACTION`]; `None` when it carries more at the end.
+fn lift_off_cycle(trajectory: &Trajectory, i: usize) -> Option<u64> {
+    let samples = trajectory.samples();
+    let carrying = |s: &Sample| s.blocks[i].load_fraction >= LIFT_OFF_LOAD_FRACTION;
+    if carrying(samples.last()?) {
+        return None;
+    }
+    let from = samples.iter().rposition(carrying).map_or(0, |k| k + 1);
+    Some(samples[from].cycle)
 }
 
 /// A change of dH counts as resolved when it is this many times the model's dH error bound over

@@ -5,7 +5,7 @@
 mod analysis;
 
 pub use analysis::{
-    has_run_away, height_difference_change, outcome, resolved_change, time_constant_threshold,
+    array_outcome, has_run_away, height_difference_change, outcome, resolved_change, time_constant_threshold,
     RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE,
 };
 
@@ -90,11 +90,19 @@ pub struct Trajectory {
     /// it cannot be told from the model's own error. Set when the last sample is in
     /// (`execute::Stepper::height_difference_resolution`): a simulated run's error is known only then.
     pub height_difference_resolution: f64,
+    /// The blocks' names for an N-block run (or a pair under another coupling than the paper's):
+    /// its outcome is then read as one of N blocks ([`array_outcome`]); `None` for the paper's pair.
+    pub block_names: Option<Vec<String>>,
 }
 
 impl Trajectory {
     pub fn new(relative_rate_resolution: f64) -> Trajectory {
-        Trajectory { samples: Vec::new(), relative_rate_resolution, height_difference_resolution: 0.0 }
+        Trajectory {
+            samples: Vec::new(),
+            relative_rate_resolution,
+            height_difference_resolution: 0.0,
+            block_names: None,
+        }
     }
 
     pub fn samples(&self) -> &[Sample] {

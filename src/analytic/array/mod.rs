@@ -6,6 +6,7 @@
 
 pub mod load;
 pub mod map;
+pub mod run;
 pub mod slip;
 pub mod steady;
 
