@@ -143,6 +143,11 @@ fn assert_finite(outcome: &Outcome, what: &str) {
             assert!(v.is_finite(), "{what}: {name} = {v}");
         }
     }
+    for b in &outcome.blocks {
+        for v in [b.final_load_fraction, b.final_height, b.final_wear_per_cycle].into_iter().flatten() {
+            assert!(v.is_finite(), "{what}: block {} has {v}", b.name);
+        }
+    }
 }
 
 proptest! {
@@ -154,12 +159,16 @@ proptest! {
             scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES).into();
             let map = common::run(ModelId::Map, &scenario);
             for s in map.trajectory.as_ref().unwrap().samples() {
-                let values = [s.blocks[0].height, s.blocks[1].height, s.height_difference, s.load_fraction_a(),
-                              s.blocks[0].slip_fraction, s.blocks[1].slip_fraction, s.blocks[0].wear_per_cycle, s.blocks[1].wear_per_cycle];
+                let blocks = s.blocks.iter().flat_map(|b| [b.height, b.load_fraction, b.slip_fraction, b.wear_per_cycle]);
+                let values: Vec<f64> = std::iter::once(s.height_difference).chain(blocks).collect();
                 prop_assert!(values.iter().all(|v| v.is_finite()), "cycle {}: {values:?}\n{text}", s.cycle);
             }
             assert_finite(&map.outcome, &text);
-            assert_finite(&common::run(ModelId::ClosedForm, &scenario).outcome, &text);
+            // The closed forms, where they apply (not to every coupling: `Model::not_applicable`).
+            let closed_form = janus::cli::models::model(ModelId::ClosedForm);
+            if closed_form.not_applicable(&scenario).is_none() {
+                assert_finite(&common::run(ModelId::ClosedForm, &scenario).outcome, &text);
+            }
         }
     }
 }

@@ -19,6 +19,8 @@ pub enum RecordingError {
     Write { path: String, message: String },
     #[error("cannot reach or start a Rerun viewer: {message} (--view spawns `rerun` from PATH, or streams to one already listening on port 9876: install it with `pip install rerun-sdk==0.36.3` or `cargo install rerun-cli --version 0.36.3`, or record to a file with --rrd)")]
     Viewer { message: String },
+    #[error("{scenario}: not recorded: recordings hold the paper's pair so far (their plotted series are a's and b's, and a replay would read N blocks as two); the run itself goes on (drop --rrd or --view for it)")]
+    NotAPair { scenario: String },
 }
 
 /// A recording file written under `<path>.partial` and renamed to `path` once whole; on failure
@@ -123,6 +125,9 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn create(sink: &Sink, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
+        if !scenario.scenario.is_paper_pair() {
+            return Err(RecordingError::NotAPair { scenario: scenario.scenario.name.clone() });
+        }
         let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-{}", scenario.scenario.name));
         let (stream, file) = match sink {
