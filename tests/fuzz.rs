@@ -156,7 +156,10 @@ proptest! {
     #[test]
     fn accepted_scenarios_run_without_nan_or_panic(text in mutated()) {
         if let Ok(mut scenario) = Scenario::from_ron(&text, "mutated.ron") {
-            scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES).into();
+            // N blocks cost N times a pair per cycle, a chain's event-driven stroke ~100 times more:
+            // the same work per case as a pair's, whatever the mutation made.
+            let work = scenario.blocks.len() as u64 / 2 * if scenario.chain.is_some() { 100 } else { 1 };
+            scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES / work.max(1)).max(1).into();
             let map = common::run(ModelId::Map, &scenario);
             for s in map.trajectory.as_ref().unwrap().samples() {
                 let blocks = s.blocks.iter().flat_map(|b| [b.height, b.load_fraction, b.slip_fraction, b.wear_per_cycle]);
