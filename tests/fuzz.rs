@@ -132,6 +132,18 @@ fn mutated() -> impl Strategy<Value = String> {
 /// parameters are accepted.
 const MAX_FUZZ_CYCLES: u64 = 200_000;
 
+/// The cap for one accepted scenario: the pair's fast path takes ns per cycle; the general
+/// N-block path (unoptimised in the test build) about 1 us per block and cycle, a chain's
+/// event-driven stroke ~10 times more; so N blocks get 2e4 cycles over N/2, a chain a tenth of
+/// that (each case stays at a few tens of ms).
+fn fuzz_cycles(scenario: &Scenario) -> u64 {
+    if scenario.is_paper_pair() {
+        return MAX_FUZZ_CYCLES;
+    }
+    let chain = if scenario.chain.is_some() { 10 } else { 1 };
+    (20_000 / (scenario.blocks.len() as u64 / 2) / chain).max(100)
+}
+
 fn assert_finite(outcome: &Outcome, what: &str) {
     for (name, value) in [
         ("final_height_difference", outcome.final_height_difference),
@@ -156,10 +168,7 @@ proptest! {
     #[test]
     fn accepted_scenarios_run_without_nan_or_panic(text in mutated()) {
         if let Ok(mut scenario) = Scenario::from_ron(&text, "mutated.ron") {
-            // N blocks cost N times a pair per cycle, a chain's event-driven stroke ~100 times more:
-            // the same work per case as a pair's, whatever the mutation made.
-            let work = scenario.blocks.len() as u64 / 2 * if scenario.chain.is_some() { 100 } else { 1 };
-            scenario.cycles = scenario.cycles.count().min(MAX_FUZZ_CYCLES / work.max(1)).max(1).into();
+            scenario.cycles = scenario.cycles.count().min(fuzz_cycles(&scenario)).into();
             let map = common::run(ModelId::Map, &scenario);
             for s in map.trajectory.as_ref().unwrap().samples() {
                 let blocks = s.blocks.iter().flat_map(|b| [b.height, b.load_fraction, b.slip_fraction, b.wear_per_cycle]);

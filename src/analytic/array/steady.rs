@@ -102,7 +102,13 @@ pub fn steady_split(array: &BlockArray) -> Result<SteadySplit, NoClosedForm> {
     Err(NoClosedForm::NoSingleBranchSplit)
 }
 
-/// The N - 1 non-neutral eigenvalues of J = -diag(g'_i) P at the loads `load_n`, largest first.
+/// The eigen-solver's sweeps per block before it gives up: a Schur decomposition of a matrix this
+/// small converges in a few sweeps per eigenvalue; without a limit a degenerate Jacobian (found
+/// by the fuzz test) never returns.
+const SCHUR_SWEEPS_PER_BLOCK: usize = 100;
+
+/// The N - 1 non-neutral eigenvalues of J = -diag(g'_i) P at the loads `load_n`, largest first;
+/// empty when J is not finite or its eigenvalues do not converge.
 pub fn growth_rates(array: &BlockArray, load_n: &[f64]) -> Vec<f64> {
     let n = array.len();
     let (l, area) = (array.stroke_mm, array.contact_area_mm2);
@@ -120,7 +126,13 @@ pub fn growth_rates(array: &BlockArray, load_n: &[f64]) -> Vec<f64> {
         let p = if i == j { kn[i] } else { 0.0 } - kn[i] * kn[j] / total;
         -slope[i] * p
     });
-    let mut rates: Vec<f64> = jacobian.complex_eigenvalues().iter().map(|e| e.re).collect();
+    if jacobian.iter().any(|x| !x.is_finite()) {
+        return Vec::new();
+    }
+    let Some(schur) = jacobian.try_schur(f64::EPSILON, SCHUR_SWEEPS_PER_BLOCK * n) else {
+        return Vec::new();
+    };
+    let mut rates: Vec<f64> = schur.complex_eigenvalues().iter().map(|e| e.re).collect();
     // The neutral mode (every height moved together) is the eigenvalue 0.
     let neutral =
         (0..rates.len()).min_by(|&a, &b| rates[a].abs().total_cmp(&rates[b].abs())).expect("N >= 1");
