@@ -30,6 +30,15 @@ pub fn rounding_bound(cycles: u64) -> f64 {
 /// regime needed to be decided.
 const FIRST_SETTLE_CYCLES: u64 = 10_000;
 
+/// Where a run of `cycles` first stops, and for `Settle(max)` the most it may run: the pair's
+/// map and the N-block map settle alike.
+pub fn first_stretch(cycles: Cycles) -> (u64, Option<u64>) {
+    match cycles {
+        Cycles::Fixed(cycles) => (cycles, None),
+        Cycles::Settle(Settle { max }) => (max.min(FIRST_SETTLE_CYCLES), Some(max)),
+    }
+}
+
 pub struct IteratedMap;
 
 impl Model for IteratedMap {
@@ -70,16 +79,14 @@ impl MapRun {
     fn new(scenario: &Scenario, precomputed: Option<Vec<MapState>>) -> MapRun {
         let params = scenario.params();
         let map = DimensionlessMap::new(&params);
+        let (last_cycle, settle_max) = first_stretch(scenario.cycles);
         MapRun {
             params,
             state: map.start(),
             map,
             schedule: SampleSchedule::default(),
-            last_cycle: match scenario.cycles {
-                Cycles::Fixed(cycles) => cycles,
-                Cycles::Settle(Settle { max }) => max.min(FIRST_SETTLE_CYCLES),
-            },
-            settle_max: scenario.cycles.settles().then(|| scenario.cycles.count()),
+            last_cycle,
+            settle_max,
             sampled: Vec::new(),
             // A settling run may go on to its limit, so it takes macro steps, as `exact: false`.
             macro_steps: (!scenario.exact || scenario.cycles.settles())

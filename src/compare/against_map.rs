@@ -1,6 +1,6 @@
 use super::tolerance::PairTolerance;
 use crate::analytic::dimensionless::DimensionlessMap;
-use crate::outcome::{Check, CheckValue, Regime, ToleranceSpec, Unresolved};
+use crate::outcome::{Check, CheckValue, Outcome, Regime, ToleranceSpec, Unresolved};
 use crate::scenario::Params;
 use crate::trajectory::{self, ModelRun};
 
@@ -27,18 +27,7 @@ pub(super) fn checks(
     let (r, o) = (&reference.outcome, &run.outcome);
     let prefix = run.model.name();
     let height_difference = height_difference_tolerance(reference, run, t, t.height_difference);
-    let mut checks = vec![Check {
-        name: format!("{prefix}.regime"),
-        pass: r.regime == o.regime && r.regime != Regime::Undecided,
-        expected: CheckValue::Regime(r.regime),
-        actual: CheckValue::Regime(o.regime),
-        tolerance: ToleranceSpec::Equal,
-        at_cycle: None,
-        loosened: false,
-        reason: None,
-        recorded: false,
-        unresolved: None,
-    }];
+    let mut checks = vec![regime_check(prefix, r, o)];
     let numeric = [
         (
             "final_load_fraction_a",
@@ -63,36 +52,74 @@ pub(super) fn checks(
         ),
     ];
     for (quantity, field, expected, actual, tolerance) in numeric {
-        if expected.is_none() && actual.is_none() {
-            continue; // neither has one: nothing to compare
-        }
-        let unresolved = actual.is_none().then(|| unresolved(run, quantity));
-        checks.push(marked(
-            Check {
-                name: format!("{prefix}.{quantity}"),
-                pass: match (expected, actual) {
-                    (Some(e), Some(a)) => tolerance.holds(e, a),
-                    _ => unresolved.as_ref().is_some_and(|u| u.stated_limit),
-                },
-                expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
-                actual: actual.map_or(CheckValue::Missing, CheckValue::Number),
-                tolerance,
-                at_cycle: None,
-                loosened: false,
-                reason: None,
-                recorded: false,
-                unresolved,
-            },
-            field,
-            why_loosened,
-        ));
+        let values = (expected, actual, tolerance);
+        checks.extend(optional_check(run, quantity, field, values, PAIR_NO_TIME_CONSTANT, why_loosened));
     }
     checks
 }
 
+/// Why the pair's closed forms have no time constant.
+const PAIR_NO_TIME_CONSTANT: &str =
+    "no closed form: Eq. 24 gives the time constant only with one block constrained (Sect. 2.4)";
+
+/// `<model>.regime`: equal to the map's, which must have decided.
+pub(super) fn regime_check(prefix: &str, reference: &Outcome, outcome: &Outcome) -> Check {
+    Check {
+        name: format!("{prefix}.regime"),
+        pass: reference.regime == outcome.regime && reference.regime != Regime::Undecided,
+        expected: CheckValue::Regime(reference.regime),
+        actual: CheckValue::Regime(outcome.regime),
+        tolerance: ToleranceSpec::Equal,
+        at_cycle: None,
+        loosened: false,
+        reason: None,
+        recorded: false,
+        unresolved: None,
+    }
+}
+
+/// `<model>.<quantity>` for a value either side may lack: none when neither has one; where only
+/// the model lacks it, unresolved with why ([`unresolved`]; `no_time_constant`: why a closed form
+/// has no time constant here). `values`: (expected, actual, tolerance).
+pub(super) fn optional_check(
+    run: &ModelRun,
+    quantity: &str,
+    field: &str,
+    (expected, actual, tolerance): (Option<f64>, Option<f64>, ToleranceSpec),
+    no_time_constant: &str,
+    why_loosened: WhyLoosened,
+) -> Option<Check> {
+    if expected.is_none() && actual.is_none() {
+        return None; // neither has one: nothing to compare
+    }
+    let unresolved = actual.is_none().then(|| unresolved(run, quantity, no_time_constant));
+    let check = Check {
+        name: format!("{}.{quantity}", run.model.name()),
+        pass: match (expected, actual) {
+            (Some(e), Some(a)) => tolerance.holds(e, a),
+            _ => unresolved.as_ref().is_some_and(|u| u.stated_limit),
+        },
+        expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
+        actual: actual.map_or(CheckValue::Missing, CheckValue::Number),
+        tolerance,
+        at_cycle: None,
+        loosened: false,
+        reason: None,
+        recorded: false,
+        unresolved,
+    };
+    Some(marked(check, field, why_loosened))
+}
+
 /// A dH tolerance judged against the size of the signal (`PairTolerance::height_difference_for`)
-/// for a model with a trajectory; the absolute one for a model without.
-fn height_difference_tolerance(reference: &ModelRun, run: &ModelRun, t: PairTolerance, absolute: f64) -> f64 {
+/// for a model with a trajectory; the absolute one for a model without. The signal is the map's
+/// largest change of its height coordinate (dH for a pair, the spread for N blocks).
+pub(super) fn height_difference_tolerance(
+    reference: &ModelRun,
+    run: &ModelRun,
+    t: PairTolerance,
+    absolute: f64,
+) -> f64 {
     let (Some(map), Some(own)) = (&reference.trajectory, &run.trajectory) else { return absolute };
     let start = map.first().map_or(0.0, |s| s.height_difference);
     let signal = map.samples().iter().map(|s| (s.height_difference - start).abs()).fold(0.0, f64::max);
@@ -100,15 +127,11 @@ fn height_difference_tolerance(reference: &ModelRun, run: &ModelRun, t: PairTole
 }
 
 /// Why `run` has no value of `quantity` where the map has one. Its stated limits: a closed form
-/// that does not exist for the scenario, and a change of dH within the model's measured error.
-pub(super) fn unresolved(run: &ModelRun, quantity: &str) -> Unresolved {
+/// that does not exist for the scenario (`no_time_constant` says why), and a change of dH within
+/// the model's measured error.
+fn unresolved(run: &ModelRun, quantity: &str, no_time_constant: &str) -> Unresolved {
     match (&run.trajectory, quantity) {
-        (None, "time_constant_cycles") => Unresolved {
-            reason: "no closed form: Eq. 24 gives the time constant only with one block constrained \
-                     (Sect. 2.4)"
-                .into(),
-            stated_limit: true,
-        },
+        (None, "time_constant_cycles") => Unresolved { reason: no_time_constant.into(), stated_limit: true },
         (Some(t), "time_constant_cycles") => {
             let change = trajectory::height_difference_change(t).unwrap_or(0.0);
             let resolved = trajectory::resolved_change(t);

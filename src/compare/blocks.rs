@@ -4,10 +4,10 @@
 //! the first stroke, and the worst deviation of its load fraction along the whole trajectory; the
 //! time constant of the height spread.
 
-use super::against_map::{marked, unresolved, WhyLoosened};
+use super::against_map::{height_difference_tolerance, marked, optional_check, regime_check, WhyLoosened};
 use super::tolerance::PairTolerance;
 use crate::analytic::array::BlockArray;
-use crate::outcome::{Check, CheckValue, Regime, ToleranceSpec, Unresolved};
+use crate::outcome::{Check, ToleranceSpec};
 use crate::scenario::Scenario;
 use crate::trajectory::ModelRun;
 
@@ -20,13 +20,7 @@ pub(super) fn checks(
 ) -> Vec<Check> {
     let (r, o) = (&reference.outcome, &run.outcome);
     let prefix = run.model.name();
-    let mut checks = vec![Check {
-        name: format!("{prefix}.regime"),
-        pass: r.regime == o.regime && r.regime != Regime::Undecided,
-        ..Check::number(String::new(), 0.0, 0.0, ToleranceSpec::Equal)
-    }];
-    checks[0].expected = CheckValue::Regime(r.regime);
-    checks[0].actual = CheckValue::Regime(o.regime);
+    let mut checks = vec![regime_check(prefix, r, o)];
     // The carrying set is compared at what the checked model resolves, the load-fraction
     // tolerance: a block below it cannot be told from one lifted off (both outcomes still report
     // their count at 1e-6 FT).
@@ -48,7 +42,7 @@ pub(super) fn checks(
             ToleranceSpec::UpperBound,
         ));
     }
-    let height = height_tolerance(reference, run, t);
+    let height = height_difference_tolerance(reference, run, t, t.height_difference);
     for (i, (expected, actual)) in r.blocks.iter().zip(&o.blocks).enumerate() {
         let name = &expected.name;
         let numeric = [
@@ -97,40 +91,21 @@ pub(super) fn checks(
     if let Some(own) = &run.trajectory {
         checks.extend(load_fraction_trajectories(scenario, &r.blocks, own, prefix, t, why_loosened));
     }
-    let (expected, actual) = (r.time_constant_cycles, o.time_constant_cycles);
-    if expected.is_some() || actual.is_some() {
-        let unresolved = actual.is_none().then(|| match run.trajectory {
-            Some(_) => unresolved(run, "time_constant_cycles"),
-            None => Unresolved {
-                reason: "no closed form: the time constant of N blocks is not derived (docs/couplings.md)"
-                    .into(),
-                stated_limit: true,
-            },
-        });
-        let tolerance = ToleranceSpec::Relative(t.time_constant);
-        let check = Check {
-            pass: match (expected, actual) {
-                (Some(e), Some(a)) => tolerance.holds(e, a),
-                _ => unresolved.as_ref().is_some_and(|u| u.stated_limit),
-            },
-            expected: expected.map_or(CheckValue::Missing, CheckValue::Number),
-            actual: actual.map_or(CheckValue::Missing, CheckValue::Number),
-            unresolved,
-            ..Check::number(format!("{prefix}.time_constant_cycles"), 0.0, 0.0, tolerance)
-        };
-        checks.push(marked(check, "time_constant", why_loosened));
-    }
+    let values = (r.time_constant_cycles, o.time_constant_cycles, ToleranceSpec::Relative(t.time_constant));
+    checks.extend(optional_check(
+        run,
+        "time_constant_cycles",
+        "time_constant",
+        values,
+        NO_TIME_CONSTANT,
+        why_loosened,
+    ));
     checks
 }
 
-/// The final-height tolerance of a run with a trajectory: as the pair's dH tolerance, judged
-/// against the signal, the map's largest change of the height spread.
-fn height_tolerance(reference: &ModelRun, run: &ModelRun, t: PairTolerance) -> f64 {
-    let (Some(map), Some(own)) = (&reference.trajectory, &run.trajectory) else { return t.height_difference };
-    let start = map.first().map_or(0.0, |s| s.height_difference);
-    let signal = map.samples().iter().map(|s| (s.height_difference - start).abs()).fold(0.0, f64::max);
-    t.height_difference_for(t.height_difference, signal, own.height_difference_resolution)
-}
+/// Why the N-block closed forms have no time constant.
+const NO_TIME_CONSTANT: &str =
+    "no closed form: the time constant of N blocks is not derived (docs/couplings.md)";
 
 /// `<model>.<block>.trajectory_load_fraction`: the worst |FN_i/FT - map's| over the model's
 /// samples, the map iterated once more, exactly, to the model's sample cycles. The tolerance is

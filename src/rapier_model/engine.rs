@@ -185,19 +185,7 @@ impl EngineRig for RapierRig {
     }
 
     fn contact_load_n(&self) -> Vec<f64> {
-        if self.settings.faults.uniform_load_split {
-            return vec![self.array.total_load_n / self.array.len() as f64; self.array.len()];
-        }
-        let dt = wide(self.world.integration_parameters.dt);
-        self.block_colliders
-            .iter()
-            .map(|&c| {
-                self.world
-                    .narrow_phase
-                    .contact_pair(c, self.slider_collider)
-                    .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
-            })
-            .collect()
+        (0..self.blocks.len()).map(|i| self.block_contact_load_n(i)).collect()
     }
 
     fn frame(&self) -> RigFrame {
@@ -220,7 +208,7 @@ impl EngineRig for RapierRig {
             platen_y_mm: wide(platen.translation().y),
             platen_tilt_rad: wide(platen.rotation().to_scaled_axis().x),
             blocks,
-            chained: self.array.chain_stiffness_n_per_mm.is_some(),
+            chained: self.array.is_chained(),
         }
     }
 
@@ -244,8 +232,8 @@ impl EngineRig for RapierRig {
             if let Some(watch) = watch.as_mut() {
                 watch(&self.frame());
             }
-            for (sum, load) in impulse_sum.iter_mut().zip(self.contact_load_n()) {
-                *sum += load;
+            for (i, sum) in impulse_sum.iter_mut().enumerate() {
+                *sum += self.block_contact_load_n(i);
             }
             for &body in &self.blocks {
                 peak_speed = peak_speed.max(wide(self.world.bodies[body].linvel().length()));
@@ -294,6 +282,19 @@ impl RapierRig {
         self.slider_x_mm = 0.0;
     }
 
+    /// Block `i`'s normal force on the slider now [N], from the last step's contact impulse (or
+    /// FT/N under the `uniform_load_split` fault).
+    fn block_contact_load_n(&self, i: usize) -> f64 {
+        if self.settings.faults.uniform_load_split {
+            return self.array.total_load_n / self.array.len() as f64;
+        }
+        let dt = wide(self.world.integration_parameters.dt);
+        self.world
+            .narrow_phase
+            .contact_pair(self.block_colliders[i], self.slider_collider)
+            .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
+    }
+
     fn block_x_mm(&self) -> Vec<f64> {
         self.blocks.iter().map(|&b| wide(self.world.bodies[b].translation().x)).collect()
     }
@@ -317,13 +318,20 @@ impl RapierRig {
         let platen_pose = *platen_body.position();
         let (platen_y, platen_vy) = (wide(platen_body.translation().y), wide(platen_body.linvel().y));
         let chain = self.array.chain_stiffness_n_per_mm.unwrap_or(0.0);
-        let state: Vec<(f64, f64)> = self
-            .blocks
-            .iter()
-            .map(|&b| (wide(self.world.bodies[b].translation().x), wide(self.world.bodies[b].linvel().x)))
-            .collect();
+        // The neighbours' x and speed before any block is pushed (only a chain needs them; an
+        // empty Vec allocates nothing).
+        let chained: Vec<(f64, f64)> = if chain > 0.0 {
+            let x_and_speed = |&b: &RigidBodyHandle| {
+                (wide(self.world.bodies[b].translation().x), wide(self.world.bodies[b].linvel().x))
+            };
+            self.blocks.iter().map(x_and_speed).collect()
+        } else {
+            Vec::new()
+        };
+        let platen = &mut self.world.bodies[self.platen];
+        platen.reset_forces(false);
+        platen.reset_torques(false);
         let mut platen_force = -self.array.total_load_n;
-        let mut platen_forces_at = Vec::new();
         for i in 0..self.blocks.len() {
             let block = self.array.blocks[i];
             // Where the spring meets the platen, and how fast that point moves vertically.
@@ -343,26 +351,21 @@ impl RapierRig {
             let normal = stiffness * compression + self.settings.damping(stiffness) * (vy - attach_vy);
             let mut lateral = -block.lateral_stiffness_n_per_mm * (x - self.lateral_anchor_mm[i])
                 - self.settings.damping(block.lateral_stiffness_n_per_mm) * vx;
-            if chain > 0.0 {
-                for j in [i.wrapping_sub(1), i + 1].into_iter().filter(|&j| j < state.len()) {
-                    let stretch = (x - state[j].0) - (self.lateral_anchor_mm[i] - self.lateral_anchor_mm[j]);
-                    lateral -= chain * stretch + self.settings.damping(chain) * (vx - state[j].1);
-                }
+            for j in [i.wrapping_sub(1), i + 1].into_iter().filter(|&j| j < chained.len()) {
+                let stretch = (x - chained[j].0) - (self.lateral_anchor_mm[i] - self.lateral_anchor_mm[j]);
+                lateral -= chain * stretch + self.settings.damping(chain) * (vx - chained[j].1);
             }
             body.reset_forces(false);
             body.add_force(vector(lateral, -normal, 0.0), true);
             match attach {
-                Some(point) => platen_forces_at.push((normal, point)),
+                Some(point) => {
+                    self.world.bodies[self.platen].add_force_at_point(vector(0.0, normal, 0.0), point, true)
+                }
                 None => platen_force += normal,
             }
         }
         let platen = &mut self.world.bodies[self.platen];
-        platen.reset_forces(false);
-        platen.reset_torques(false);
         platen.add_force(vector(0.0, platen_force, 0.0), true);
-        for (normal, point) in platen_forces_at {
-            platen.add_force_at_point(vector(0.0, normal, 0.0), point, true);
-        }
         if let Platen::Tilting { rotational_stiffness_n_mm_per_rad: k } = self.array.platen {
             let (tilt, spin) = (wide(platen.rotation().to_scaled_axis().x), wide(platen.angvel().x));
             let inertia = platen_inertia_t_mm2(&self.array, &self.settings);

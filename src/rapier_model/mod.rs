@@ -22,7 +22,7 @@ use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
 use crate::observe::RigFrame;
 use crate::outcome::{Check, ModelFailure, ModelId, Outcome, RunStatistics, ToleranceSpec};
 use crate::scenario::Scenario;
-use crate::trajectory::{spread, BlockSample, Sample, Trajectory};
+use crate::trajectory::{block_samples, spread, Sample, Trajectory};
 use jump::CycleJumper;
 use rig::{EngineRig, RigFailure, StrokeMeasurement};
 use self_check::HeldBlockSlip;
@@ -254,15 +254,8 @@ fn sample_of(
     s: &StrokeMeasurement,
     wear_mm: &[f64],
 ) -> Sample {
-    let scale = array.height_scale_mm();
-    let blocks: Vec<BlockSample> = (0..array.len())
-        .map(|i| BlockSample {
-            height: worn_mm[i] / scale,
-            load_fraction: s.load_n[i] / array.total_load_n,
-            slip_fraction: s.slip_mm[i] / array.stroke_mm,
-            wear_per_cycle: wear_mm[i] / scale,
-        })
-        .collect();
-    let height_difference = if pair { (worn_mm[0] - worn_mm[1]) / scale } else { spread(&blocks) };
+    let blocks = block_samples(array.sample_scales(), worn_mm, &s.load_n, &s.slip_mm, wear_mm);
+    let height_difference =
+        if pair { (worn_mm[0] - worn_mm[1]) / array.height_scale_mm() } else { spread(&blocks) };
     Sample { cycle, height_difference, blocks }
 }

@@ -5,7 +5,7 @@
 
 use super::rig::{EngineRig, RigFailure};
 use super::settings::RapierSettings;
-use crate::analytic::array::{load, slip, BlockArray, Platen};
+use crate::analytic::array::{load, slip, BlockArray};
 use crate::outcome::{Check, ModelId, ToleranceSpec};
 use crate::scenario::Scenario;
 
@@ -139,7 +139,7 @@ pub fn run_on_scenario<R: EngineRig>(
     }
 
     // The others lifted well clear: twice the height difference that moves the whole load.
-    if array.platen != Platen::Rigid || array.chain_stiffness_n_per_mm.is_some() {
+    if !array.is_rigid_and_uncoupled() {
         return Ok(checks);
     }
     let k_min = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).fold(f64::INFINITY, f64::min);

@@ -73,6 +73,36 @@ impl Sample {
     }
 }
 
+/// The physical scales a stroke's values are divided by to make a [`BlockSample`].
+#[derive(Debug, Clone, Copy)]
+pub struct SampleScales {
+    /// FT/kN [mm] (Eq. 9).
+    pub height_scale_mm: f64,
+    /// FT [N].
+    pub total_load_n: f64,
+    /// L [mm].
+    pub stroke_mm: f64,
+}
+
+/// Every block's sample from one stroke in physical units: worn heights and wear [mm], loads
+/// [N], slips [mm].
+pub fn block_samples(
+    scales: SampleScales,
+    worn_mm: &[f64],
+    load_n: &[f64],
+    slip_mm: &[f64],
+    wear_mm: &[f64],
+) -> Vec<BlockSample> {
+    (0..worn_mm.len())
+        .map(|i| BlockSample {
+            height: worn_mm[i] / scales.height_scale_mm,
+            load_fraction: load_n[i] / scales.total_load_n,
+            slip_fraction: slip_mm[i] / scales.stroke_mm,
+            wear_per_cycle: wear_mm[i] / scales.height_scale_mm,
+        })
+        .collect()
+}
+
 /// max H - min H over the blocks: the N-block height coordinate (for two blocks |H_a - H_b|).
 pub fn spread(blocks: &[BlockSample]) -> f64 {
     let heights = blocks.iter().map(|b| b.height);

@@ -3,7 +3,7 @@
 //! The general path, in physical units; the two-block rigid case also has its fast path
 //! (`dimensionless`), which this reproduces (tests).
 
-use super::{load, BlockArray, Platen, Stroke};
+use super::{load, BlockArray, Stroke};
 
 /// The worn heights after `cycle` cycles.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,8 +33,7 @@ impl BlockArray {
     /// allocation per cycle); its loads, slips and wear are [`BlockArray::stroke`]'s to the bit
     /// (the same operations in the same order; tested).
     pub fn run_to(&self, state: &mut ArrayState, cycle: u64) {
-        let uncoupled = self.chain_stiffness_n_per_mm.is_none_or(|k| k <= 0.0);
-        if self.platen != Platen::Rigid || !uncoupled {
+        if !self.is_rigid_and_uncoupled() {
             while state.cycle < cycle {
                 self.step(state);
             }

@@ -89,12 +89,32 @@ impl BlockArray {
         }
     }
 
+    /// Whether lateral chain springs join the blocks (a stiffness above zero).
+    pub fn is_chained(&self) -> bool {
+        self.chain_stiffness_n_per_mm.is_some_and(|k| k > 0.0)
+    }
+
+    /// The paper's coupling: the rigid platen, no chain. Its closed forms exist (`steady`) and
+    /// its map runs in place (`map`).
+    pub fn is_rigid_and_uncoupled(&self) -> bool {
+        self.platen == Platen::Rigid && !self.is_chained()
+    }
+
     pub fn len(&self) -> usize {
         self.blocks.len()
     }
 
     pub fn is_empty(&self) -> bool {
         self.blocks.is_empty()
+    }
+
+    /// What a stroke's values are divided by in a sample.
+    pub fn sample_scales(&self) -> crate::trajectory::SampleScales {
+        crate::trajectory::SampleScales {
+            height_scale_mm: self.height_scale_mm(),
+            total_load_n: self.total_load_n,
+            stroke_mm: self.stroke_mm,
+        }
     }
 
     /// FT/kN [mm]: the height scale of H (Eq. 9).

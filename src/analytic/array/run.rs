@@ -4,16 +4,12 @@
 //! closed forms are the rigid platen's steady split and sticking bound, and the free-hinged
 //! pair's fixed split (docs/couplings.md).
 
-use super::{load, slip, steady, BlockArray, Platen};
-use crate::analytic::map_model::{rounding_bound, MAP_RATE_RESOLUTION};
+use super::{steady, BlockArray, Platen, Stroke};
+use crate::analytic::map_model::{first_stretch, rounding_bound, MAP_RATE_RESOLUTION};
 use crate::execute::{Finished, RigWatch, Stepper};
 use crate::outcome::{BlockOutcome, ModelFailure, Outcome, Regime};
-use crate::scenario::{Cycles, Scenario, Settle};
-use crate::trajectory::{self, spread, BlockSample, Sample, SampleSchedule, Trajectory};
-
-/// A settling N-block run first runs this many cycles, then as many again each time it has not
-/// settled, up to its limit.
-const FIRST_SETTLE_CYCLES: u64 = 10_000;
+use crate::scenario::Scenario;
+use crate::trajectory::{self, block_samples, spread, Sample, SampleSchedule, Trajectory};
 
 /// The N-block map's run: exact cycles ([`BlockArray::run_to`]), sampled on the
 /// [`SampleSchedule`].
@@ -30,15 +26,13 @@ pub struct ArrayMapRun {
 impl ArrayMapRun {
     pub fn new(scenario: &Scenario) -> ArrayMapRun {
         let array = BlockArray::from_scenario(scenario);
+        let (last_cycle, settle_max) = first_stretch(scenario.cycles);
         ArrayMapRun {
             state: array.start(),
             array,
             schedule: SampleSchedule::default(),
-            last_cycle: match scenario.cycles {
-                Cycles::Fixed(cycles) => cycles,
-                Cycles::Settle(Settle { max }) => max.min(FIRST_SETTLE_CYCLES),
-            },
-            settle_max: scenario.cycles.settles().then(|| scenario.cycles.count()),
+            last_cycle,
+            settle_max,
             sampled: Vec::new(),
         }
     }
@@ -52,15 +46,13 @@ impl ArrayMapRun {
 /// slip solves, Archard wear). Its height coordinate is the spread.
 fn sample_of(array: &BlockArray, state: &super::map::ArrayState) -> Sample {
     let stroke = array.stroke(&state.worn_mm);
-    let scale = array.height_scale_mm();
-    let blocks: Vec<BlockSample> = (0..array.len())
-        .map(|i| BlockSample {
-            height: state.worn_mm[i] / scale,
-            load_fraction: stroke.load_n[i] / array.total_load_n,
-            slip_fraction: stroke.slip_mm[i] / array.stroke_mm,
-            wear_per_cycle: stroke.wear_mm[i] / scale,
-        })
-        .collect();
+    let blocks = block_samples(
+        array.sample_scales(),
+        &state.worn_mm,
+        &stroke.load_n,
+        &stroke.slip_mm,
+        &stroke.wear_mm,
+    );
     Sample { cycle: state.cycle, height_difference: spread(&blocks), blocks }
 }
 
@@ -118,6 +110,8 @@ impl Stepper for ArrayMapRun {
         growth_rate_at_end(&self.array, outcome)
     }
 
+    /// A settling N-block run goes on for as many cycles again each time it has not settled, up
+    /// to its limit.
     fn extend(&mut self, trajectory: &Trajectory) -> bool {
         let Some(max) = self.settle_max else { return false };
         let ran = self.state.cycle;
@@ -132,16 +126,12 @@ impl Stepper for ArrayMapRun {
 /// For a steady-wear end on the rigid platen with uncoupled slip: the largest of the N - 1
 /// growth rates at the split the run ended on (docs/couplings.md); `None` otherwise.
 pub fn growth_rate_at_end(array: &BlockArray, outcome: &Outcome) -> Option<f64> {
-    if outcome.regime != Regime::SteadyWear || !has_rigid_closed_forms(array) {
+    if outcome.regime != Regime::SteadyWear || !array.is_rigid_and_uncoupled() {
         return None;
     }
     let load_n: Vec<f64> =
         outcome.blocks.iter().map(|b| b.final_load_fraction.unwrap_or(0.0) * array.total_load_n).collect();
     steady::growth_rates(array, &load_n).first().copied()
-}
-
-fn has_rigid_closed_forms(array: &BlockArray) -> bool {
-    array.platen == Platen::Rigid && array.chain_stiffness_n_per_mm.is_none_or(|k| k <= 0.0)
 }
 
 /// Why the closed forms have nothing to say about `scenario`, if so.
@@ -159,7 +149,6 @@ pub fn no_closed_form(scenario: &Scenario) -> Option<String> {
 pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
     let array = BlockArray::from_scenario(scenario);
     let names: Vec<String> = (0..array.len()).map(|i| scenario.block_name(i)).collect();
-    let coupled = array.chain_stiffness_n_per_mm.is_some_and(|k| k > 0.0);
     let scale = array.height_scale_mm();
     let block = |i: usize, load_n: f64, wear_mm: Option<f64>, sticking: bool| BlockOutcome {
         name: names[i].clone(),
@@ -170,7 +159,7 @@ pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
         lift_off_cycle: None,
     };
     match array.platen {
-        Platen::Rigid if !coupled => match steady::steady_split(&array) {
+        Platen::Rigid if !array.is_chained() => match steady::steady_split(&array) {
             Ok(split) if split.branch == steady::Branch::Rising => {
                 let blocks = (0..array.len())
                     .map(|i| block(i, split.load_n[i], Some(split.wear_mm_per_cycle), false))
@@ -196,15 +185,10 @@ pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
             }
         },
         Platen::Tilting { rotational_stiffness_n_mm_per_rad }
-            if rotational_stiffness_n_mm_per_rad == 0.0 && array.len() == 2 && !coupled =>
+            if rotational_stiffness_n_mm_per_rad == 0.0 && array.len() == 2 && !array.is_chained() =>
         {
-            let load_n = load::split(&array, &[0.0, 0.0]).load_n;
-            let slip_mm = slip::slips(&array, &load_n);
-            let wear: Vec<f64> = (0..2)
-                .map(|i| {
-                    array.blocks[i].wear_rate_mm3_per_n_mm * load_n[i] * slip_mm[i] / array.contact_area_mm2
-                })
-                .collect();
+            // The split does not depend on the heights: the unworn stroke is every stroke.
+            let Stroke { load_n, slip_mm, wear_mm: wear } = array.stroke(&[0.0, 0.0]);
             let regime = if wear[0] == wear[1] { Regime::SteadyWear } else { Regime::UnboundedWear };
             Ok(Outcome {
                 blocks: (0..2).map(|i| block(i, load_n[i], Some(wear[i]), slip_mm[i] == 0.0)).collect(),
@@ -223,7 +207,7 @@ pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
                     format!("tilting platen (k_theta {k} N mm/rad)")
                 }
             },
-            if coupled { " in a lateral chain" } else { "" }
+            if array.is_chained() { " in a lateral chain" } else { "" }
         )),
     }
 }

@@ -16,7 +16,7 @@
 //! other N - 1 eigenvalues are the growth rates. For N identical blocks at FT/N they are all
 //! -kN (K/A)(L - 2 mu FT/(N kL)), COUPLINGS.md's formula (tested).
 
-use super::{BlockArray, Platen};
+use super::BlockArray;
 use nalgebra::DMatrix;
 
 /// Which branch of g_i every block's load sits on.
@@ -53,7 +53,7 @@ pub enum NoClosedForm {
 
 /// The steady split on the rising branch if it exists, else on the falling branch.
 pub fn steady_split(array: &BlockArray) -> Result<SteadySplit, NoClosedForm> {
-    if array.platen != Platen::Rigid || array.chain_stiffness_n_per_mm.is_some_and(|k| k > 0.0) {
+    if !array.is_rigid_and_uncoupled() {
         return Err(NoClosedForm::Coupling);
     }
     if array.blocks.iter().any(|b| b.constrained || b.wear_rate_mm3_per_n_mm <= 0.0 || b.friction <= 0.0) {
