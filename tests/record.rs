@@ -4,7 +4,7 @@
 mod common;
 
 use common::{janus, text};
-use janus::record::replay::read_contents;
+use janus::record::replay::{read_contents, Contents};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -72,7 +72,9 @@ fn json_number_after(json: &str, section: &str, key: &str) -> f64 {
     rest[at..at + end].trim().parse().unwrap()
 }
 
-fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
+/// Validates `scenario` with `models` into a recording, replays it, checks both give the same
+/// report and status, and returns what the recording holds.
+fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) -> Contents {
     let dir = tempfile::tempdir().unwrap();
     let (rrd, first, second) =
         (dir.path().join("run.rrd"), dir.path().join("v.json"), dir.path().join("r.json"));
@@ -109,11 +111,33 @@ fn replay_matches_validate(scenario: &str, models: &str, expected_status: i32) {
         }
     }
     assert_eq!(v, r);
+    read_contents(&rrd).unwrap()
 }
 
 #[test]
 fn replaying_a_disagreeing_recording_gives_the_same_report_and_status() {
     replay_matches_validate("tests/fixtures/too_short.ron", "map,closed-form", 1);
+}
+
+/// N blocks under other couplings record and replay like the pair: every model on the free-hinged
+/// pair (both rigs' checks taken from the recording), and three blocks on a tilting platen, whose
+/// closed form does not apply (replay notes it as validate did).
+#[test]
+fn n_block_recordings_replay_to_the_same_report() {
+    replay_matches_validate("scenarios/tilting_pair.ron", "map,closed-form,rapier,rapier-f32", 0);
+    let contents = replay_matches_validate("scenarios/tilting_triple.ron", "map,closed-form,rapier", 0);
+    for block in ["a", "b", "c"] {
+        for quantity in ["load_fraction", "height", "slip_fraction", "wear_per_cycle"] {
+            for model in ["map", "rapier"] {
+                let path = format!("plots/{quantity}/{block}/{model}");
+                assert!(contents.series.contains_key(&path), "{path} missing");
+            }
+        }
+    }
+    let last = |path: &str| contents.series[path].iter().max_by_key(|(cycle, _)| *cycle).unwrap().1;
+    let loads: f64 = ["a", "b", "c"].iter().map(|b| last(&format!("plots/load_fraction/{b}/map"))).sum();
+    assert!((loads - 1.0).abs() < 1e-12, "the blocks' load fractions sum to {loads}");
+    assert!(!contents.series.keys().any(|k| k.starts_with("plots/height_a/")), "no pair series");
 }
 
 /// One table1 run with every model (the rig takes seconds): replay gives the same report, and the

@@ -19,3 +19,19 @@ pub mod lanes;
 pub mod macro_steps;
 pub mod map_model;
 pub mod terminal;
+
+use crate::outcome::Outcome;
+
+/// The growth rate per cycle of a small disturbance of the state a run ended on (its
+/// `growth_rate_per_cycle`): the pair's map (`map`, Eq. 12) at the final dH, else the largest of
+/// `array`'s N - 1 rates at a rigid platen's steady split (`array::run::growth_rate_at_end`).
+pub fn fixed_point_growth_rate(
+    map: Option<&dimensionless::DimensionlessMap>,
+    array: &array::BlockArray,
+    outcome: &Outcome,
+) -> Option<f64> {
+    match map {
+        Some(map) => Some(map.growth_rate_per_cycle(outcome.final_height_difference.unwrap_or(0.0))),
+        None => array::run::growth_rate_at_end(array, outcome),
+    }
+}

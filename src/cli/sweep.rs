@@ -84,7 +84,7 @@ pub(super) fn run_sweep(
         })
         .transpose()?;
     let recorder = rrd
-        .map(|p| SweepRecorder::create(p, &sweep.file.name))
+        .map(|p| SweepRecorder::create(p, &sweep.file.name, sweep.members.iter().map(|m| &m.scenario)))
         .transpose()
         .map_err(|e| CliError::Usage(format!("{e}\nnothing was run.")))?;
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

@@ -238,10 +238,7 @@ impl<R: EngineRig> Stepper for RapierRun<R> {
     }
 
     fn fixed_point_growth_rate(&self, outcome: &Outcome) -> Option<f64> {
-        match &self.map {
-            Some(map) => Some(map.growth_rate_per_cycle(outcome.final_height_difference.unwrap_or(0.0))),
-            None => crate::analytic::array::run::growth_rate_at_end(&self.array, outcome),
-        }
+        crate::analytic::fixed_point_growth_rate(self.map.as_ref(), &self.array, outcome)
     }
 }
 

@@ -3,11 +3,12 @@
 //! from the recorded scenario, and the checks re-run. What only the engine could measure again
 //! (the rig's self-checks) is taken from the recording and marked `recorded`.
 
-use super::schema::{self, Recorded, SERIES};
+use super::schema::{self, Recorded, Series};
+use crate::analytic::array::BlockArray;
 use crate::analytic::closed_form::ClosedForm;
 use crate::analytic::dimensionless::DimensionlessMap;
 use crate::compare::{self, ScenarioResult};
-use crate::execute::{execute, Runs, StopFlag};
+use crate::execute::{execute, Model, Runs, StopFlag};
 use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::scenario::{LoadedScenario, Scenario};
@@ -89,21 +90,26 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
         .map_err(|e| not_janus(&e.to_string()))?;
 
     // The stability of a steady-wear end state is re-derived from the map, as the executor does.
-    let map = DimensionlessMap::new(&scenario.params());
+    let map = scenario.is_paper_pair().then(|| DimensionlessMap::new(&scenario.params()));
+    let array = BlockArray::from_scenario(&scenario);
+    let block_names = scenario.block_names();
+    let plotted = schema::series(block_names.as_deref());
     let mut runs = Vec::new();
     let mut notes = Vec::new();
     for m in &recorded.models {
         let mut trajectory = None;
         let outcome = match (m.relative_rate_resolution, &m.outcome) {
             (Some(resolution), _) => {
-                let mut t = trajectory_of(m.model, resolution, &series).map_err(damaged)?;
+                let mut t =
+                    trajectory_of(m.model, resolution, &plotted, array.len(), &series).map_err(damaged)?;
                 t.height_difference_resolution = m.height_difference_resolution.unwrap_or(0.0);
+                t.block_names = block_names.clone();
                 let t = trajectory.insert(t);
                 let mut outcome = trajectory::outcome(t);
                 outcome.statistics = m.statistics;
                 outcome.termination = m.termination;
-                let end = outcome.final_height_difference.unwrap_or(0.0);
-                outcome.set_fixed_point_growth_rate(Some(map.growth_rate_per_cycle(end)));
+                let growth = crate::analytic::fixed_point_growth_rate(map.as_ref(), &array, &outcome);
+                outcome.set_fixed_point_growth_rate(growth);
                 outcome
             }
             (None, Some(recorded_outcome)) if m.model == ModelId::ClosedForm => {
@@ -133,10 +139,19 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
             wall_time_s: None,
         });
     }
+    // A closed form that does not apply was not run and left nothing in the recording; why it
+    // does not apply follows from the scenario, as in `validate`.
+    let recorded_closed_form = recorded.models.iter().any(|m| m.model == ModelId::ClosedForm);
+    let not_applicable: Vec<(ModelId, String)> = (!recorded_closed_form)
+        .then(|| ClosedForm.not_applicable(&scenario))
+        .flatten()
+        .map(|reason| (ModelId::ClosedForm, reason))
+        .into_iter()
+        .collect();
     let loaded = LoadedScenario { origin: recorded.origin.clone(), scenario };
     let mut result = compare::judge(
         &loaded,
-        Runs { runs, failure: recorded.failure, stopped: recorded.stopped, not_applicable: Vec::new() },
+        Runs { runs, failure: recorded.failure, stopped: recorded.stopped, not_applicable },
     );
     result.notes.extend(notes);
     Ok(result)
@@ -168,27 +183,30 @@ fn collect(chunk: &Chunk, contents: &mut Contents) {
     }
 }
 
-/// Rebuilds a model's samples from its eight plots (one value per quantity per cycle).
+/// Rebuilds a model's samples of `blocks` blocks from its `plotted` series (one value per series
+/// per cycle).
 fn trajectory_of(
     model: ModelId,
     resolution: f64,
+    plotted: &[Series],
+    blocks: usize,
     series: &BTreeMap<String, Vec<(i64, f64)>>,
 ) -> Result<Trajectory, String> {
     let mut columns: Vec<BTreeMap<i64, f64>> = Vec::new();
-    for q in &SERIES {
-        let path = schema::series_path(q.name, model);
+    for q in plotted {
+        let path = schema::series_path(&q.name, model);
         let points = series.get(&path).ok_or_else(|| format!("the series {path} is missing"))?;
         columns.push(points.iter().copied().collect());
     }
     let mut trajectory = Trajectory::new(resolution);
     for &cycle in columns[0].keys() {
-        let mut values = [0.0; 8];
+        let mut values = vec![0.0; columns.len()];
         for (v, column) in values.iter_mut().zip(&columns) {
             *v = *column
                 .get(&cycle)
                 .ok_or_else(|| format!("{} has no value at cycle {cycle}", model.name()))?;
         }
-        trajectory.insert(schema::sample_from(cycle as u64, values));
+        trajectory.insert(schema::sample_from(plotted, blocks, cycle as u64, &values));
     }
     if trajectory.first().is_none() {
         return Err(format!("{} has no samples", model.name()));

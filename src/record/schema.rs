@@ -41,23 +41,102 @@ pub const CHECKS: &str = "checks";
 /// The rig in 3D.
 pub const RIG: &str = "rig";
 
-/// One plotted series per sample field: its name under `plots/` and how to read it off a sample.
-pub struct Series {
-    pub name: &'static str,
-    pub get: fn(&Sample) -> f64,
+/// What a plotted series reads off a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Field {
+    Height(usize),
+    LoadFraction(usize),
+    SlipFraction(usize),
+    WearPerCycle(usize),
+    /// The sample's height coordinate: dH for the paper's pair, the spread for N blocks.
+    HeightDifference,
 }
 
-/// Every sample field, so a trajectory can be rebuilt exactly from the plots.
-pub const SERIES: [Series; 8] = [
-    Series { name: "height_a", get: |s| s.blocks[0].height },
-    Series { name: "height_b", get: |s| s.blocks[1].height },
-    Series { name: "height_difference", get: |s| s.height_difference },
-    Series { name: "load_fraction_a", get: |s| s.blocks[0].load_fraction },
-    Series { name: "slip_fraction_a", get: |s| s.blocks[0].slip_fraction },
-    Series { name: "slip_fraction_b", get: |s| s.blocks[1].slip_fraction },
-    Series { name: "wear_per_cycle_a", get: |s| s.blocks[0].wear_per_cycle },
-    Series { name: "wear_per_cycle_b", get: |s| s.blocks[1].wear_per_cycle },
-];
+impl Field {
+    /// The block it belongs to, if one.
+    pub fn block(self) -> Option<usize> {
+        match self {
+            Field::Height(i) | Field::LoadFraction(i) | Field::SlipFraction(i) | Field::WearPerCycle(i) => {
+                Some(i)
+            }
+            Field::HeightDifference => None,
+        }
+    }
+
+    pub fn get(self, s: &Sample) -> f64 {
+        match self {
+            Field::Height(i) => s.blocks[i].height,
+            Field::LoadFraction(i) => s.blocks[i].load_fraction,
+            Field::SlipFraction(i) => s.blocks[i].slip_fraction,
+            Field::WearPerCycle(i) => s.blocks[i].wear_per_cycle,
+            Field::HeightDifference => s.height_difference,
+        }
+    }
+}
+
+/// One plotted series: its name under `plots/` and the sample field it plots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: String,
+    pub field: Field,
+}
+
+impl Series {
+    /// The time-series view it is drawn in: its name's first part (`load_fraction/p1` is in
+    /// `load_fraction`, with every other block's).
+    pub fn view(&self) -> &str {
+        self.name.split('/').next().unwrap_or(&self.name)
+    }
+}
+
+/// The plotted series of a trajectory, enough to rebuild it exactly.
+/// - The paper's pair (`block_names` `None`): the eight series it has always had, `height_a`,
+///   `height_b`, `height_difference`, `load_fraction_a`, `slip_fraction_a`/`_b`,
+///   `wear_per_cycle_a`/`_b` (FN_b/FT is the rest of the load), one view each.
+/// - N blocks: `load_fraction/<block>`, `height/<block>`, `slip_fraction/<block>`,
+///   `wear_per_cycle/<block>` for every block and the spread `height_spread`: one view per
+///   quantity, every block's and model's series overlaid in it.
+pub fn series(block_names: Option<&[String]>) -> Vec<Series> {
+    let one = |name: &str, field| Series { name: name.to_string(), field };
+    let Some(names) = block_names else {
+        return vec![
+            one("height_a", Field::Height(0)),
+            one("height_b", Field::Height(1)),
+            one("height_difference", Field::HeightDifference),
+            one("load_fraction_a", Field::LoadFraction(0)),
+            one("slip_fraction_a", Field::SlipFraction(0)),
+            one("slip_fraction_b", Field::SlipFraction(1)),
+            one("wear_per_cycle_a", Field::WearPerCycle(0)),
+            one("wear_per_cycle_b", Field::WearPerCycle(1)),
+        ];
+    };
+    type PerBlock = fn(usize) -> Field;
+    let per_block: [(&str, PerBlock); 4] = [
+        ("load_fraction", Field::LoadFraction),
+        ("height", Field::Height),
+        ("slip_fraction", Field::SlipFraction),
+        ("wear_per_cycle", Field::WearPerCycle),
+    ];
+    let mut series: Vec<Series> = per_block
+        .iter()
+        .flat_map(|(quantity, field)| {
+            names.iter().enumerate().map(move |(i, name)| one(&format!("{quantity}/{name}"), field(i)))
+        })
+        .collect();
+    series.insert(names.len() * 2, one("height_spread", Field::HeightDifference));
+    series
+}
+
+/// The views of `series`, each once, in the order they first appear.
+pub fn views<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<String> {
+    let mut views: Vec<String> = Vec::new();
+    for s in series {
+        if !views.iter().any(|v| v == s.view()) {
+            views.push(s.view().to_string());
+        }
+    }
+    views
+}
 
 /// `plots/<series>/<model>`: the models of one series overlay in one view.
 pub fn series_path(series: &str, model: ModelId) -> String {
@@ -119,20 +198,24 @@ impl RecordedModel {
     }
 }
 
-/// The sample whose fields are `values` in [`SERIES`] order.
-pub fn sample_from(cycle: u64, v: [f64; 8]) -> Sample {
-    // A pair's recording holds FN_a/FT only; FN_b/FT is read back as the rest of the load.
-    let block = |height, load_fraction, slip_fraction, wear_per_cycle| BlockSample {
-        height,
-        load_fraction,
-        slip_fraction,
-        wear_per_cycle,
-    };
-    Sample {
-        cycle,
-        height_difference: v[2],
-        blocks: vec![block(v[0], v[3], v[4], v[6]), block(v[1], 1.0 - v[3], v[5], v[7])],
+/// The sample of `blocks` blocks whose `series` have `values` (in the same order).
+pub fn sample_from(series: &[Series], blocks: usize, cycle: u64, values: &[f64]) -> Sample {
+    let zero = BlockSample { height: 0.0, load_fraction: 0.0, slip_fraction: 0.0, wear_per_cycle: 0.0 };
+    let mut sample = Sample { cycle, height_difference: 0.0, blocks: vec![zero; blocks] };
+    for (s, &v) in series.iter().zip(values) {
+        match s.field {
+            Field::Height(i) => sample.blocks[i].height = v,
+            Field::LoadFraction(i) => sample.blocks[i].load_fraction = v,
+            Field::SlipFraction(i) => sample.blocks[i].slip_fraction = v,
+            Field::WearPerCycle(i) => sample.blocks[i].wear_per_cycle = v,
+            Field::HeightDifference => sample.height_difference = v,
+        }
     }
+    // A pair's recording holds FN_a/FT only; FN_b/FT is read back as the rest of the load.
+    if !series.iter().any(|s| s.field == Field::LoadFraction(1)) {
+        sample.blocks[1].load_fraction = 1.0 - sample.blocks[0].load_fraction;
+    }
+    sample
 }
 
 #[cfg(test)]
@@ -146,5 +229,41 @@ mod tests {
         assert_eq!(log_cycle(0), 0);
         assert_eq!(log_cycle(1_000_000_000), 1800);
         assert!(log_cycle(10_000_000_000) <= 2000);
+    }
+
+    fn sample(blocks: usize) -> Sample {
+        let block = |i: usize| BlockSample {
+            height: 0.1 * i as f64 + 0.01,
+            load_fraction: 1.0 / blocks as f64,
+            slip_fraction: 0.5 + 0.1 * i as f64,
+            wear_per_cycle: 1e-6 * (i + 1) as f64,
+        };
+        Sample { cycle: 7, height_difference: 0.3, blocks: (0..blocks).map(block).collect() }
+    }
+
+    /// Every field of a sample is on some plot and reads back exactly, for the pair and for N.
+    #[test]
+    fn samples_read_back_from_their_series_exactly() {
+        let names: Vec<String> = ["p1", "p2", "p3"].map(String::from).to_vec();
+        for (names, blocks) in [(None, 2), (Some(&names[..]), 3), (Some(&names[..2]), 2)] {
+            let series = series(names);
+            let original = sample(blocks);
+            let values: Vec<f64> = series.iter().map(|s| s.field.get(&original)).collect();
+            assert_eq!(sample_from(&series, blocks, 7, &values), original, "{names:?}");
+        }
+    }
+
+    #[test]
+    fn the_pair_keeps_its_eight_series_and_n_blocks_get_one_view_per_quantity() {
+        let pair = series(None);
+        assert_eq!(views(&pair), pair.iter().map(|s| s.name.clone()).collect::<Vec<_>>());
+        let names: Vec<String> = ["p1", "p2", "p3", "p4"].map(String::from).to_vec();
+        let four = series(Some(&names));
+        assert_eq!(four.len(), 4 * 4 + 1);
+        assert_eq!(
+            views(&four),
+            ["load_fraction", "height", "height_spread", "slip_fraction", "wear_per_cycle"]
+        );
+        assert!(four.iter().any(|s| s.name == "load_fraction/p4" && s.field == Field::LoadFraction(3)));
     }
 }

@@ -1,12 +1,14 @@
 //! A sweep's recording (`janus sweep --rrd`): every member's trajectories in one Rerun file, at
-//! `plots/<quantity>/<model>/<member index>` so that one view per quantity overlays all members,
+//! `plots/<series>/<model>/<member index>` (`schema::series`: the pair's, or per block) so that
+//! one view per quantity overlays all members,
 //! and each member's parameters and verdict as a text document at `members/<index>`. Members are
 //! sent as they finish (from any worker thread) and dropped, so memory stays flat.
 
 use super::schema;
-use super::writer::{first_look_time_panel, send_series, PartialFile, RecordingError};
+use super::writer::{first_look_time_panel, plot_views, send_series, PartialFile, RecordingError};
 use crate::compare::ScenarioResult;
-use rerun::blueprint::{Blueprint, BlueprintActivation, Grid, TimeSeriesView};
+use crate::scenario::Scenario;
+use rerun::blueprint::{Blueprint, BlueprintActivation, Grid};
 use rerun::{RecordingStream, RecordingStreamBuilder, TextDocument};
 use std::path::Path;
 use std::sync::Mutex;
@@ -19,15 +21,20 @@ pub struct SweepRecorder {
 }
 
 impl SweepRecorder {
-    pub fn create(path: &Path, sweep_name: &str) -> Result<SweepRecorder, RecordingError> {
+    /// A recording of the sweep whose members are `members`: one view per quantity any of them
+    /// plots.
+    pub fn create<'a>(
+        path: &Path,
+        sweep_name: &str,
+        members: impl IntoIterator<Item = &'a Scenario>,
+    ) -> Result<SweepRecorder, RecordingError> {
         let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-sweep-{sweep_name}"));
         let (stream, file) = PartialFile::save(builder, path)?;
         stream.set_log_time_enabled(false);
-        let views = schema::SERIES
-            .iter()
-            .map(|q| TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into());
-        if let Err(e) = Blueprint::new(Grid::new(views))
+        let series: Vec<schema::Series> =
+            members.into_iter().flat_map(|m| schema::series(m.block_names().as_deref())).collect();
+        if let Err(e) = Blueprint::new(Grid::new(plot_views(&series)))
             .with_time_panel(first_look_time_panel())
             .send(&stream, BlueprintActivation::default())
         {
@@ -42,7 +49,10 @@ impl SweepRecorder {
         let sent = (|| {
             for run in &result.runs {
                 if let Some(t) = &run.trajectory {
-                    send_series(&self.stream, t.samples(), |q| format!("plots/{q}/{}/{index}", run.model))?;
+                    let series = schema::series(t.block_names.as_deref());
+                    send_series(&self.stream, &series, t.samples(), |q| {
+                        format!("plots/{q}/{}/{index}", run.model)
+                    })?;
                 }
             }
             let mut text: String = parameters.iter().map(|(p, v)| format!("{p} = {v}\n")).collect();

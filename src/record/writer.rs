@@ -1,4 +1,4 @@
-use super::schema::{self, Recorded, RecordedModel, SERIES};
+use super::schema::{self, Recorded, RecordedModel, Series};
 use crate::compare::ScenarioResult;
 use crate::observe::{Observe, RigFrame};
 use crate::outcome::ModelId;
@@ -9,7 +9,8 @@ use rerun::blueprint::{
     TimeSeriesView, Vertical,
 };
 use rerun::{
-    Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, TextDocument, TimeColumn,
+    Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, SeriesLines,
+    TextDocument, TimeColumn,
 };
 use std::path::{Path, PathBuf};
 
@@ -19,8 +20,6 @@ pub enum RecordingError {
     Write { path: String, message: String },
     #[error("cannot reach or start a Rerun viewer: {message} (--view spawns `rerun` from PATH, or streams to one already listening on port 9876: install it with `pip install rerun-sdk==0.36.3` or `cargo install rerun-cli --version 0.36.3`, or record to a file with --rrd)")]
     Viewer { message: String },
-    #[error("{scenario}: not recorded: recordings hold the paper's pair so far (their plotted series are a's and b's, and a replay would read N blocks as two); the run itself goes on (drop --rrd or --view for it)")]
-    NotAPair { scenario: String },
 }
 
 /// A recording file written under `<path>.partial` and renamed to `path` once whole; on failure
@@ -103,6 +102,17 @@ fn block_rgb(i: usize) -> [u8; 3] {
 }
 const RGB_RIG: [u8; 3] = [150, 150, 150];
 
+/// A model's line width in an N-block recording's plots: the map widest, so that the engine's
+/// lines drawn over it leave it visible where they agree.
+fn line_width(model: ModelId) -> f32 {
+    match model {
+        ModelId::Map => 4.0,
+        ModelId::ClosedForm => 3.0,
+        ModelId::Rapier => 2.0,
+        ModelId::RapierF32 => 1.0,
+    }
+}
+
 fn color([r, g, b]: [u8; 3]) -> Color {
     Color::from_rgb(r, g, b)
 }
@@ -115,6 +125,8 @@ pub struct Recorder {
     /// The file; `None` when streaming to a viewer.
     file: Option<PartialFile>,
     frames: Vec<(u64, RigFrame)>,
+    /// The scenario's plotted series (`schema::series`).
+    series: Vec<Series>,
     /// Rig models drawn so far (each one's drawing is offset from the last).
     rigs_drawn: u32,
     watch_marks: Vec<u64>,
@@ -125,9 +137,6 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn create(sink: &Sink, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
-        if !scenario.scenario.is_paper_pair() {
-            return Err(RecordingError::NotAPair { scenario: scenario.scenario.name.clone() });
-        }
         let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-{}", scenario.scenario.name));
         let (stream, file) = match sink {
@@ -138,9 +147,10 @@ impl Recorder {
                 (builder.spawn().map_err(|e| RecordingError::Viewer { message: e.to_string() })?, None)
             }
         };
+        let series = schema::series(scenario.scenario.block_names().as_deref());
         let started = (|| {
             stream.set_log_time_enabled(false);
-            layout_views().send(&stream, BlueprintActivation::default())?;
+            layout_views(&series).send(&stream, BlueprintActivation::default())?;
             let text = scenario_ron(&scenario.scenario);
             stream.log_static(schema::SCENARIO, &TextDocument::new(text))
         })();
@@ -157,6 +167,7 @@ impl Recorder {
             stream,
             file,
             frames: Vec::new(),
+            series,
             rigs_drawn: 0,
             watch_marks: Vec::new(),
             recorded: Recorded::new(&scenario.origin),
@@ -210,8 +221,20 @@ impl Recorder {
         Ok(())
     }
 
+    /// The model's series; an N-block run's in its blocks' colours (as the rig draws them), each
+    /// model's lines in its own width, so one view tells blocks by colour and models by width.
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
-        send_series(&self.stream, samples, |quantity| schema::series_path(quantity, model))
+        send_series(&self.stream, &self.series, samples, |quantity| schema::series_path(quantity, model))?;
+        if !self.series.iter().any(|s| s.name.contains('/')) {
+            return Ok(());
+        }
+        for s in &self.series {
+            let Some(block) = s.field.block() else { continue };
+            let style =
+                SeriesLines::new().with_colors([color(block_rgb(block))]).with_widths([line_width(model)]);
+            self.stream.log_static(schema::series_path(&s.name, model), &style)?;
+        }
+        Ok(())
     }
 
     /// The rig frames of `model` under `rig/<model>/`; each rig model after the first is drawn
@@ -352,9 +375,9 @@ impl Observe for Recorder {
         }
         self.stream.set_time_sequence(schema::CYCLE_TIMELINE, sample.cycle as i64);
         self.stream.set_time_sequence(schema::LOG_CYCLE_TIMELINE, schema::log_cycle(sample.cycle));
-        for q in &SERIES {
+        for q in &self.series {
             if let Err(e) =
-                self.stream.log(schema::series_path(q.name, model), &Scalars::single((q.get)(sample)))
+                self.stream.log(schema::series_path(&q.name, model), &Scalars::single(q.field.get(sample)))
             {
                 self.send_error = Some(format!("{model} plots: {e}"));
                 return;
@@ -393,11 +416,9 @@ pub fn verdict_markdown(table: &str) -> String {
 }
 
 /// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
-/// quantity on the right, each showing every model's series of it overlaid.
-fn layout_views() -> Blueprint {
-    let plots = SERIES
-        .iter()
-        .map(|q| TimeSeriesView::new(q.name).with_contents([format!("plots/{}/**", q.name)]).into());
+/// quantity on the right, each showing every model's (and every block's) series of it overlaid.
+fn layout_views(series: &[Series]) -> Blueprint {
+    let plots = plot_views(series);
     let left = Vertical::new([
         Spatial3DView::new("rig").with_origin(schema::RIG).into(),
         TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
@@ -417,19 +438,30 @@ pub(super) fn first_look_time_panel() -> TimePanel {
         .with_play_state(rerun::blueprint::components::PlayState::Following)
 }
 
-/// Every quantity of [`SERIES`] over `samples`, as one column each at `path(quantity)`, on the
+/// One time-series view per view of `series` ([`Series::view`]), showing everything under it.
+pub(super) fn plot_views<'a>(
+    series: impl IntoIterator<Item = &'a Series>,
+) -> Vec<rerun::blueprint::ContainerLike> {
+    schema::views(series)
+        .into_iter()
+        .map(|view| TimeSeriesView::new(view.clone()).with_contents([format!("plots/{view}/**")]).into())
+        .collect()
+}
+
+/// Every one of `series` over `samples`, as one column each at `path(series name)`, on the
 /// cycle and log-cycle timelines.
 pub(super) fn send_series(
     stream: &RecordingStream,
+    series: &[Series],
     samples: &[Sample],
     path: impl Fn(&str) -> String,
 ) -> rerun::RecordingStreamResult<()> {
     let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
     let log_cycles: Vec<i64> = samples.iter().map(|s| schema::log_cycle(s.cycle)).collect();
-    for q in &SERIES {
-        let values: Vec<f64> = samples.iter().map(q.get).collect();
+    for q in series {
+        let values: Vec<f64> = samples.iter().map(|s| q.field.get(s)).collect();
         stream.send_columns(
-            path(q.name),
+            path(&q.name),
             [
                 TimeColumn::new_sequence(schema::CYCLE_TIMELINE, cycles.clone()),
                 TimeColumn::new_sequence(schema::LOG_CYCLE_TIMELINE, log_cycles.clone()),
