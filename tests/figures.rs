@@ -1,6 +1,7 @@
 //! `janus figures` at small size: the chart renders (text included, from the built-in font), and
 //! Fig. 5's map points agree with Eq. 24 as the closed-form comparison requires. The whole
 //! command (every figure, billion-cycle runs) is a user command: README "Figures".
+mod common;
 
 use janus::cli::models::model;
 use janus::outcome::ModelId;
@@ -104,6 +105,39 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
         strokes += 1;
     }
     assert!(strokes > 100, "{strokes} strokes drawn");
+}
+
+/// The rig's strokes over the arrays figure's cascade (ignored by plain `cargo test` for its
+/// rapier run of array4.ron; `.ci/run` runs it): every stroke's load fractions lie on the
+/// N-block map's within the rig's trajectory tolerance, and the rig too ends on one carrier.
+#[test]
+#[ignore]
+fn the_arrays_cascade_draws_the_rigs_strokes_and_they_follow_the_map() {
+    use janus::analytic::array::BlockArray;
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let rig = model(ModelId::Rapier);
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: Some(rig.as_ref()) };
+    let files = janus::figures::make("arrays", dir.path(), &inputs).unwrap();
+    assert!(files.iter().any(|f| f.ends_with("arrays_cascade_rapier.csv")), "{files:?}");
+    let array4 = common::scenario("scenarios/array4.ron").scenario;
+    let array = BlockArray::from_scenario(&array4);
+    let mut state = array.start();
+    let csv = std::fs::read_to_string(dir.path().join("arrays_cascade_rapier.csv")).unwrap();
+    // The gate's `<model>.<block>.trajectory_load_fraction` tolerance: the final load fraction's.
+    let tolerance = janus::compare::tolerance::RAPIER.load_fraction;
+    let mut last = Vec::new();
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        array.run_to(&mut state, v[0] as u64);
+        let loads = array.stroke(&state.worn_mm).load_n;
+        for (i, fraction) in v[1..].iter().enumerate() {
+            let map = loads[i] / array.total_load_n;
+            assert!((fraction - map).abs() <= tolerance, "{line}: pad {i}: map {map}");
+        }
+        last = v;
+    }
+    assert!(last[4] > 0.999, "the rig's last stroke: {last:?}");
 }
 
 #[test]

@@ -253,14 +253,22 @@ fn settle_runs_an_unsettled_member_until_it_is_decided() {
     assert_eq!(resumed.status.code(), Some(2), "{}", text(&resumed.stderr));
 }
 
+/// Pairs share the lanes' loop; N-block members (whose map is not the pair's) must not: a sweep
+/// of them once ran their maps in the pair's lanes and read four pads as two.
 #[test]
 fn members_run_in_lanes_give_the_report_lines_of_members_run_alone() {
+    for fixture in ["tests/fixtures/small_sweep.ron", "tests/fixtures/small_array_sweep.ron"] {
+        members_in_a_sweep_give_the_report_lines_of_members_run_alone(fixture);
+    }
+}
+
+fn members_in_a_sweep_give_the_report_lines_of_members_run_alone(fixture: &str) {
     use janus::compare::judge;
     use janus::execute::{run_models, StopFlag};
     use janus::observe::Unobserved;
     use janus::outcome::ModelId;
     use janus::study::run::{self, MemberResult};
-    let sweep = janus::study::load(Path::new("tests/fixtures/small_sweep.ron")).unwrap();
+    let sweep = janus::study::load(Path::new(fixture)).unwrap();
     let models = janus::cli::models::selection(&[ModelId::Map, ModelId::ClosedForm]).unwrap();
     let members: Vec<_> = sweep.members.iter().collect();
     for jobs in [1, 2, 3] {
@@ -310,4 +318,54 @@ fn sweeps_reach_every_block_drawn_independently_in_samples_and_alike_in_a_grid()
         .map(|m| (m.scenario.blocks.len(), m.scenario.blocks.iter().all(|b| b.friction == 0.5)))
         .collect();
     assert_eq!(shape, [(2, true), (8, true)]);
+}
+
+/// An N-block sweep's CSV has each model's carrying set and every block's final load fraction,
+/// as in its JSON report; its recording has every block's series per member.
+#[test]
+fn n_block_members_get_per_block_csv_columns_and_recorded_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let (report, csv, rrd) = (dir.path().join("a.json"), dir.path().join("a.csv"), dir.path().join("a.rrd"));
+    let out = janus(&[
+        "sweep",
+        "tests/fixtures/small_array_sweep.ron",
+        "--report",
+        report.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&read(&report)).unwrap();
+    let csv = String::from_utf8(read(&csv)).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column =
+        |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name}: {header:?}"));
+    let contents = janus::record::replay::read_contents(&rrd).unwrap();
+    let mut members = 0;
+    for (line, member) in lines.zip(report["members"].as_array().unwrap()) {
+        let row: Vec<&str> = line.split(',').collect();
+        for model in ["map", "closed-form"] {
+            let outcome = &member["models"][model];
+            // Empty where the model has none (a closed form's zero wear gives only the bound).
+            let carrying = outcome["carrying_blocks"].as_u64().map_or(String::new(), |n| n.to_string());
+            assert_eq!(row[column(&format!("{model}.carrying_blocks"))], carrying, "{model}: {line}");
+            for block in outcome["blocks"].as_array().into_iter().flatten() {
+                let name = block["name"].as_str().unwrap();
+                let cell = row[column(&format!("{model}.{name}.final_load_fraction"))];
+                assert_eq!(cell.parse::<f64>().unwrap(), block["final_load_fraction"].as_f64().unwrap());
+            }
+        }
+        let blocks = member["models"]["map"]["blocks"].as_array().unwrap().len();
+        let index = member["index"].as_u64().unwrap();
+        // Three-pad members have no fourth pad: its cells are empty.
+        assert_eq!(row[column("map.d.final_load_fraction")].is_empty(), blocks == 3, "{line}");
+        for name in ["a", "b", "c"] {
+            assert!(contents.series.contains_key(&format!("plots/load_fraction/{name}/map/{index}")));
+        }
+        members += 1;
+    }
+    assert_eq!(members, 4);
 }

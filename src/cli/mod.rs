@@ -129,15 +129,16 @@ pub enum Command {
         #[arg(long, value_name = "FILE.csv")]
         csv: Option<PathBuf>,
     },
-    /// Make the paper's Figs. 3, 4 and 5, the regime map and the variability histograms: SVG and
-    /// PNG, with each figure's data as CSV beside it.
+    /// Make the paper's Figs. 3, 4 and 5, the regime map, the variability histograms and N pads on
+    /// one platen (arrays): SVG and PNG, with each figure's data as CSV beside it.
     Figures {
         /// Where to write them (created if missing).
         #[arg(long, default_value = "figures")]
         out: PathBuf,
         #[command(flatten)]
         jobs: Jobs,
-        /// Leave out the rapier rig's strokes drawn over Figs. 3 and 5 (and their CSVs).
+        /// Leave out the rapier rig's strokes drawn over Figs. 3 and 5 and the arrays cascade (and
+        /// their CSVs).
         #[arg(long)]
         no_rig: bool,
     },

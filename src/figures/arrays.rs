@@ -1,36 +1,32 @@
-//! `arrays`: N pads on one platen (issue 14, docs/couplings.md), from the N-block map
-//! (`analytic::array`):
+//! `arrays`: N pads on one platen (issue 14, docs/couplings.md):
 //! - how many pads carry load at the end, against mu FT / (kL L), for N = 2, 4, 8, 16, with the
-//!   bound |C| <= mu FT / (kL L) a carrying set must meet to stick;
-//! - the load-fraction cascade of COUPLINGS.md's four pads on the rigid platen;
+//!   bound |C| <= mu FT / (kL L) a carrying set must meet to stick: the shipped sweep
+//!   `scenarios/arrays.ron` run through the map and the closed forms;
+//! - the load-fraction cascade of `scenarios/array4.ron` (COUPLINGS.md's four pads on the rigid
+//!   platen) from the N-block map, with the rapier rig's strokes as crosses;
 //! - the same four pads under the rigid platen, a free hinge and a lateral chain.
 
 use super::chart::{self, Axis, Cell, Mark, Panel, Series, PALETTE};
-use super::{save, write, FigureError, Inputs};
-use crate::analytic::array::{default_positions_mm, BlockArray, Platen};
-use crate::execute::pool;
+use super::{number, run_rig, save, sweep, write, FigureError, Inputs};
+use crate::analytic::array::{BlockArray, Platen};
+use crate::outcome::LIFT_OFF_LOAD_FRACTION;
 use crate::scenario::{BlockParams, Scenario};
+use crate::study::{self, report::MemberRecord};
 use plotters::style::RGBColor;
 use std::path::Path;
 
-/// A pad carries load when it holds at least this fraction of FT (issue 14's lift-off threshold).
-const CARRYING_FRACTION: f64 = 1e-6;
+const ARRAYS: &str = include_str!("../../scenarios/arrays.ron");
+const ARRAY4: &str = include_str!("../../scenarios/array4.ron");
 
-/// The pads of the carrying-set panel: Table 1's springs and stroke, FT = 8000 N, K = 1e-4
-/// (Xs = 5e-3), friction mu (1 + 1 % (i / (N - 1) - 1/2)) so that no two pads are alike.
-fn scattered_pads(blocks: usize, friction: f64) -> BlockArray {
-    let p = Scenario::table1().params();
-    let mut array = BlockArray::of_pair(&p);
-    array.total_load_n = 8000.0;
-    array.blocks = (0..blocks)
-        .map(|i| BlockParams {
-            friction: friction * (1.0 + 0.01 * (i as f64 / (blocks - 1) as f64 - 0.5)),
-            wear_rate_mm3_per_n_mm: 1e-4,
-            ..p.blocks[0]
-        })
-        .collect();
-    array.positions_mm = default_positions_mm(blocks, p.contact_area_mm2);
-    array
+/// The pads a member's map left carrying at least [`LIFT_OFF_LOAD_FRACTION`] of FT (issue 14's
+/// lift-off threshold): its `carrying_blocks`, or for the paper's pair (N = 2 members) those of
+/// FN_a/FT and the rest of the load.
+fn carrying_blocks(record: &MemberRecord) -> Option<usize> {
+    let map = record.models.get("map")?;
+    map.carrying_blocks.or_else(|| {
+        let a = map.final_load_fraction_a?;
+        Some([a, 1.0 - a].iter().filter(|&&f| f >= LIFT_OFF_LOAD_FRACTION).count())
+    })
 }
 
 /// COUPLINGS.md's example: Table 1's rig with FT = 1600 N and mu 0.90, 0.92, 0.94, 0.96, at
@@ -46,38 +42,31 @@ pub fn four_pads(platen: Platen, chain: Option<f64>) -> BlockArray {
     array
 }
 
-/// The pads carrying at least [`CARRYING_FRACTION`] of FT after `cycles` cycles.
-pub fn carrying_after(array: &BlockArray, cycles: u64) -> Vec<usize> {
-    let mut state = array.start();
-    array.run_to(&mut state, cycles);
-    let loads = array.stroke(&state.worn_mm).load_n;
-    (0..array.len()).filter(|&i| loads[i] >= CARRYING_FRACTION * array.total_load_n).collect()
-}
-
-const CARRYING_CYCLES: u64 = 400_000;
+/// How long the couplings panel runs the four pads (as long as array4.ron's cascade).
 const CASCADE_CYCLES: u64 = 300_000;
 
 pub(super) fn arrays(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
-    // mu FT / (kL L) from 0.5 to 16: mu from 1/32 to 1.
-    let ratios: Vec<f64> = (0..=20).map(|k| 0.5 * 32f64.powf(k as f64 / 20.0)).collect();
-    let cases: Vec<(usize, f64)> =
-        [2, 4, 8, 16].iter().flat_map(|&n| ratios.iter().map(move |&r| (n, r))).collect();
-    let carrying = pool::map_in_order(inputs.threads, &cases, |&(n, ratio)| {
-        let friction = ratio * 10.0 * 50.0 / 8000.0;
-        carrying_after(&scattered_pads(n, friction), CARRYING_CYCLES).len()
-    });
+    let shipped = study::Sweep::from_ron(ARRAYS, "scenarios/arrays.ron")?;
+    let (records, sweep_csv) = sweep(&shipped, inputs.threads, inputs.models)?;
+    let cycles = shipped.file.base.cycles.count();
     let mut csv = String::from("blocks,traction_ratio,carrying_blocks\n");
     let mut sets = Panel::new(
-        format!("carrying pads after {CARRYING_CYCLES} cycles (rigid platen)"),
+        format!("carrying pads after {cycles} cycles (rigid platen, scenarios/arrays.ron)"),
         Axis { label: "mu FT / (kL L)", range: (0.5, 16.0), log: true },
         Axis { label: "carrying pads", range: (0.0, 24.0), log: false },
     );
+    let ratio = |r: &MemberRecord| {
+        let rig = &shipped.members[r.index].scenario.rig;
+        number(r, "blocks[*].friction") * rig.total_load_n / (rig.lateral_stiffness_n_per_mm * rig.stroke_mm)
+    };
+    let mut ratios: Vec<f64> = records.iter().map(ratio).collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios.dedup();
     for (k, n) in [2usize, 4, 8, 16].into_iter().enumerate() {
-        let points: Vec<(f64, f64)> = cases
+        let points: Vec<(f64, f64)> = records
             .iter()
-            .zip(&carrying)
-            .filter(|((blocks, _), _)| *blocks == n)
-            .map(|((_, r), &c)| (*r, c as f64))
+            .filter(|r| number(r, "block_count") == n as f64)
+            .filter_map(|r| Some((ratio(r), carrying_blocks(r)? as f64)))
             .collect();
         for (r, c) in &points {
             csv += &format!("{n},{r},{c}\n");
@@ -92,46 +81,84 @@ pub(super) fn arrays(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureE
     });
     sets.legend = chart::SeriesLabelPosition::UpperLeft;
 
-    let (cascade, cascade_csv) = cascade_panel();
+    let (cascade, cascade_csv, rig_csv) = cascade_panel(inputs)?;
     let (couplings, couplings_csv) = couplings_panel();
     let mut files = save(&[sets, cascade, couplings], dir, "arrays")?;
     files.push(write(dir, "arrays.csv", csv)?);
+    files.push(write(dir, "arrays_sweep.csv", sweep_csv)?);
     files.push(write(dir, "arrays_cascade.csv", cascade_csv)?);
+    if let Some(rig_csv) = rig_csv {
+        files.push(write(dir, "arrays_cascade_rapier.csv", rig_csv)?);
+    }
     files.push(write(dir, "arrays_couplings.csv", couplings_csv)?);
     Ok(files)
 }
 
-/// Each pad's FN/FT against the cycles, sampled 20 to a decade.
-fn cascade_panel() -> (Panel, String) {
-    let array = four_pads(Platen::Rigid, None);
+/// Each pad's FN/FT against the cycles, sampled 20 to a decade, and the rig's strokes (if a rig
+/// runs) as crosses.
+fn cascade_panel(inputs: &Inputs) -> Result<(Panel, String, Option<String>), FigureError> {
+    let scenario =
+        Scenario::from_ron(ARRAY4, "scenarios/array4.ron").expect("the shipped array4.ron is valid");
+    let array = BlockArray::from_scenario(&scenario);
+    let cycles = scenario.cycles.count();
     let mut state = array.start();
     let mut rows: Vec<(u64, Vec<f64>)> = Vec::new();
-    for k in 0..=(20.0 * (CASCADE_CYCLES as f64).log10()) as u32 {
+    for k in 0..=(20.0 * (cycles as f64).log10()) as u32 {
         let cycle = 10f64.powf(k as f64 / 20.0).round() as u64;
         array.run_to(&mut state, cycle);
         let loads = array.stroke(&state.worn_mm).load_n;
         rows.push((cycle, loads.iter().map(|f| f / array.total_load_n).collect()));
     }
-    let mut csv = String::from("cycle,load_fraction_p1,load_fraction_p2,load_fraction_p3,load_fraction_p4\n");
+    let names: Vec<String> =
+        (0..array.len()).map(|i| format!("load_fraction_{}", scenario.block_name(i))).collect();
+    let mut csv = format!("cycle,{}\n", names.join(","));
     for (cycle, fractions) in &rows {
         let values: Vec<String> = fractions.iter().map(f64::to_string).collect();
         csv += &format!("{cycle},{}\n", values.join(","));
     }
     let mut panel = Panel::new(
         "four pads, rigid platen: FN/FT",
-        Axis { label: "cycles", range: (1.0, CASCADE_CYCLES as f64), log: true },
+        Axis { label: "cycles", range: (1.0, cycles as f64), log: true },
         Axis { label: "load fraction", range: (0.0, 1.0), log: false },
     );
-    for (i, mu) in [0.90, 0.92, 0.94, 0.96].into_iter().enumerate() {
+    for (i, block) in scenario.blocks.iter().enumerate() {
         panel.series.push(Series {
-            label: format!("mu = {mu}"),
+            label: format!("mu = {}", block.friction),
             points: rows.iter().map(|(c, f)| (*c as f64, f[i])).collect(),
             color: PALETTE[i],
             mark: Mark::Line,
         });
     }
+    let strokes = run_rig(inputs, std::slice::from_ref(&scenario), "arrays")?.pop();
+    let rig_csv = strokes.map(|strokes| {
+        let names: Vec<String> =
+            (0..array.len()).map(|i| format!("load_fraction_{}", scenario.block_name(i))).collect();
+        let mut rig_csv = format!("cycle,{}\n", names.join(","));
+        for s in &strokes {
+            let fractions: Vec<String> = s.blocks.iter().map(|b| b.load_fraction.to_string()).collect();
+            rig_csv += &format!("{},{}\n", s.cycle, fractions.join(","));
+        }
+        // Drawn 20 to a decade, as the map's curves are sampled (the CSV has every stroke); the
+        // log axis starts at cycle 1.
+        let mut drawn: Vec<&crate::trajectory::Sample> = Vec::new();
+        for s in strokes.iter().filter(|s| s.cycle >= 1) {
+            let bucket = |c: u64| (20.0 * (c as f64).log10()).floor();
+            if drawn.last().is_none_or(|d| bucket(d.cycle) < bucket(s.cycle)) {
+                drawn.push(s);
+            }
+        }
+        for (i, &color) in PALETTE.iter().enumerate().take(array.len()) {
+            panel.series.push(Series {
+                label: if i == 0 { "rapier strokes, 20 a decade (crosses)".into() } else { String::new() },
+                points: drawn.iter().map(|s| (s.cycle as f64, s.blocks[i].load_fraction)).collect(),
+                color,
+                mark: Mark::Crosses,
+            });
+        }
+        rig_csv
+    });
     panel.legend = chart::SeriesLabelPosition::MiddleLeft;
-    (panel, csv)
+    Ok((panel, csv, rig_csv))
 }
 
 /// Each pad's final FN/FT under three couplings, side by side.

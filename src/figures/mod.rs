@@ -37,7 +37,7 @@ pub struct Inputs<'a> {
     /// The models the studies run: the map first, then the closed forms (the command line's
     /// registry).
     pub models: &'a [Box<dyn Model>],
-    /// The rapier rig, if its simulated strokes are to be drawn over Figs. 3 and 5.
+    /// The rapier rig, if its simulated strokes are to be drawn over Figs. 3 and 5 and the arrays cascade.
     pub rig: Option<&'a dyn Model>,
 }
 
@@ -329,13 +329,13 @@ fn fig5(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> {
     Ok(files)
 }
 
-/// The rig's simulated strokes on each scenario, run side by side on up to `inputs.threads`
-/// threads; none without a rig.
 /// A model failure inside `figure`.
 fn simulation(figure: &'static str) -> impl Fn(ModelFailure) -> FigureError {
     move |failure| FigureError::Simulation { figure, failure }
 }
 
+/// The rig's simulated strokes on each scenario, run side by side on up to `inputs.threads`
+/// threads; none without a rig.
 fn run_rig(
     inputs: &Inputs,
     scenarios: &[Scenario],

@@ -1,6 +1,7 @@
 //! Parameter paths of a sweep: every number of a scenario by its field path as written in a
 //! scenario file (`rig.total_load`, `a.friction`, `rapier.timestep`, `cycles`, ...), plus
-//! `friction_difference`, which sets `a.friction = b.friction - value` after the other paths.
+//! `friction_difference`, which sets `a.friction = b.friction - value` after the other paths,
+//! and `friction_spread`, which scatters N blocks' frictions after those (see [`FRICTION_SPREAD`]).
 //!
 //! Paths are resolved through the scenario's serde form, so every numeric field is reachable
 //! and a new one needs no code here. A block list is reached by index, `blocks[3].friction`
@@ -14,6 +15,10 @@ use serde_json::Value;
 
 /// The one path that is not a field: dmu = mu_b - mu_a (paper notation).
 pub const FRICTION_DIFFERENCE: &str = "friction_difference";
+/// Relative friction scatter s over N blocks, applied last: block i's friction mu_i becomes
+/// mu_i (1 + s (i / (N - 1) - 1/2)), so that `blocks[*].friction` in a grid (all blocks alike)
+/// gives pads that differ by s from first to last, as real pads do (alike, they never bifurcate).
+pub const FRICTION_SPREAD: &str = "friction_spread";
 /// How many blocks: the last block copied (or the list cut), positions re-spaced.
 pub const BLOCK_COUNT: &str = "block_count";
 
@@ -42,6 +47,7 @@ pub fn paths(scenario: &Scenario) -> Vec<String> {
     let mut out = Vec::new();
     walk("", &serde_json::to_value(scenario).expect("a scenario serialises"), &mut out);
     out.push(FRICTION_DIFFERENCE.into());
+    out.push(FRICTION_SPREAD.into());
     out.push(BLOCK_COUNT.into());
     out
 }
@@ -57,7 +63,8 @@ pub enum PathError {
     NotTilting { path: String },
 }
 
-/// The scenario with every (path, value) applied, `friction_difference` last.
+/// The scenario with every (path, value) applied, `block_count` first, `friction_difference` and
+/// then `friction_spread` last.
 pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario, PathError> {
     let mut resized = base.clone();
     if let Some((path, count)) = assignments.iter().find(|(p, _)| p == BLOCK_COUNT) {
@@ -71,10 +78,11 @@ pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario,
         }
     }
     let mut tree = serde_json::to_value(&resized).expect("a scenario serialises");
-    let mut difference = None;
+    let (mut difference, mut spread) = (None, None);
     for (path, value) in assignments {
         match path.as_str() {
             FRICTION_DIFFERENCE => difference = Some(*value),
+            FRICTION_SPREAD => spread = Some(*value),
             BLOCK_COUNT => {}
             "chain.stiffness" if tree.get("chain").is_none_or(Value::is_null) => {
                 tree["chain"] = serde_json::json!({ "stiffness": value });
@@ -90,6 +98,12 @@ pub fn apply(base: &Scenario, assignments: &[(String, f64)]) -> Result<Scenario,
         serde_json::from_value(tree).expect("numbers set on numeric fields deserialise");
     if let Some(dmu) = difference {
         scenario.blocks[0].friction = scenario.blocks[1].friction - dmu;
+    }
+    if let Some(spread) = spread {
+        let last = (scenario.blocks.len() - 1) as f64;
+        for (i, b) in scenario.blocks.iter_mut().enumerate() {
+            b.friction *= 1.0 + spread * (i as f64 / last - 0.5);
+        }
     }
     Ok(scenario)
 }
@@ -281,6 +295,20 @@ mod tests {
         );
         assert_eq!(apply(&base, &[(BLOCK_COUNT.into(), 2.0)]).unwrap().blocks.len(), 2);
         assert!(matches!(apply(&base, &[(BLOCK_COUNT.into(), 2.5)]), Err(PathError::NotWhole { .. })));
+    }
+
+    #[test]
+    fn friction_spread_scatters_every_block_after_the_other_paths() {
+        let s = apply(
+            &pads(),
+            &[(FRICTION_SPREAD.into(), 0.3), ("blocks[*].friction".into(), 0.5), (BLOCK_COUNT.into(), 5.0)],
+        )
+        .unwrap();
+        let mu: Vec<f64> = s.blocks.iter().map(|b| b.friction).collect();
+        let expected = [0.5 * 0.85, 0.5 * 0.925, 0.5, 0.5 * 1.075, 0.5 * 1.15];
+        for (m, e) in mu.iter().zip(expected) {
+            assert!((m - e).abs() < 1e-15, "{mu:?}");
+        }
     }
 
     #[test]

@@ -123,6 +123,9 @@ impl MemberRecord {
 /// `<model>.regime`, `.final_load_fraction_a`, `.final_height_difference`,
 /// `.time_constant_cycles`, `.runaway_cycles` (empty where a model has no value), and last
 /// `cycles_needed`: for an unsettled member, the cycles the map would need (estimated).
+/// A sweep with N-block members also has, per model after those, `<model>.carrying_blocks` and
+/// `<model>.<block>.final_load_fraction` for every block name any member has (in the order they
+/// first appear; empty for a member without that block).
 pub fn write_csv(
     paths: &[String],
     models: &[String],
@@ -133,8 +136,19 @@ pub fn write_csv(
     let mut header = vec!["index".to_string()];
     header.extend(paths.iter().cloned());
     header.push("verdict".into());
+    let mut block_names: Vec<&str> = Vec::new();
+    for b in rows.iter().flat_map(|r| r.models.values()).flat_map(|o| &o.blocks) {
+        if !block_names.contains(&b.name.as_str()) {
+            block_names.push(&b.name);
+        }
+    }
+    let per_block = !block_names.is_empty();
     for m in models {
         header.extend(CSV_OUTCOME_COLUMNS.iter().map(|c| format!("{m}.{c}")));
+        if per_block {
+            header.push(format!("{m}.carrying_blocks"));
+            header.extend(block_names.iter().map(|b| format!("{m}.{b}.final_load_fraction")));
+        }
     }
     header.push("cycles_needed".into());
     csv.write_record(&header)?;
@@ -153,6 +167,14 @@ pub fn write_csv(
                     o.runaway_cycles.map_or(String::new(), |c| c.to_string()),
                 ]),
                 None => record.extend(std::iter::repeat_n(String::new(), CSV_OUTCOME_COLUMNS.len())),
+            }
+            if per_block {
+                let outcome = row.models.get(m);
+                record.push(outcome.and_then(|o| o.carrying_blocks).map_or(String::new(), |n| n.to_string()));
+                record.extend(block_names.iter().map(|&name| {
+                    let block = outcome.and_then(|o| o.blocks.iter().find(|b| b.name == name));
+                    number(block.and_then(|b| b.final_load_fraction))
+                }));
             }
         }
         record.push(row.unsettled.and_then(|u| u.cycles_needed).map_or(String::new(), |n| n.to_string()));

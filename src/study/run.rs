@@ -125,9 +125,10 @@ pub fn run(
     pool::map_in_order(jobs, &units, run_unit).into_iter().flatten().collect()
 }
 
-/// Whether a member's map can run in lanes: exactly (`exact: true`) for a fixed number of cycles.
+/// Whether a member's map can run in lanes: the paper's pair (the lanes run its two-block map),
+/// exactly (`exact: true`) for a fixed number of cycles. Other members run their own map alone.
 fn in_lanes(member: &Member) -> bool {
-    member.scenario.exact && !member.scenario.cycles.settles()
+    member.scenario.is_paper_pair() && member.scenario.exact && !member.scenario.cycles.settles()
 }
 
 /// The members as units of work, in member order: groups of up to [`LANES`] consecutive lane
