@@ -75,6 +75,16 @@ fn the_variability_figure_shows_the_steady_splits_where_no_rig_runs_away() {
     assert!(svg.contains("runaway cycles, mu = 0.95"), "the panel above the criterion");
     assert!(svg.contains("steady splits, mu = 0.4") && svg.contains("final FN_a/FT"), "the panel below it");
     assert!(svg.contains("1000 of 1000 in steady wear"));
+    // The array case: every carrier's carrying set within the sticking bound of its 8 pads
+    // (mu FT / (kL L) = 7.6), at least one pad carrying.
+    assert!(svg.contains("8 scattered pads (mu 0.95), 500 carriers: after 1e6 cycles"), "the array panel");
+    let csv = std::fs::read_to_string(dir.path().join("variability_array.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = header.iter().position(|h| *h == "map.carrying_blocks").unwrap();
+    let carrying: Vec<usize> = lines.map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    assert_eq!(carrying.len(), 500);
+    assert!(carrying.iter().all(|c| (1..=7).contains(c)), "{carrying:?}");
 }
 
 /// The rig's strokes over Fig. 5 (ignored by plain `cargo test` for its ~5 s of rapier; `.ci/run`

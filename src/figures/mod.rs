@@ -526,8 +526,36 @@ fn variability(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureError> 
         };
         panels.push(panel);
     }
+    let (panel, csv) = carrying_pads(threads, models)?;
+    panels.push(panel);
+    files.push(write(dir, "variability_array.csv", csv)?);
     files.extend(save(&panels, dir, "variability")?);
     Ok(files)
+}
+
+/// The array case: how many of `scenarios/variability_array.ron`'s eight scattered pads carry
+/// load at the end (the map's `carrying_blocks`), one bar per count.
+fn carrying_pads(threads: usize, models: &[Box<dyn Model>]) -> Result<(Panel, String), FigureError> {
+    let text = include_str!("../../scenarios/variability_array.ron");
+    let study_sweep = study::Sweep::from_ron(text, "scenarios/variability_array.ron")?;
+    let (records, csv) = sweep(&study_sweep, threads, models)?;
+    let pads = study_sweep.file.base.blocks.len();
+    let carrying: Vec<usize> = records.iter().filter_map(|r| r.models.get("map")?.carrying_blocks).collect();
+    let counts: Vec<usize> = (0..=pads).map(|n| carrying.iter().filter(|&&c| c == n).count()).collect();
+    let fullest = counts.iter().copied().max().unwrap_or(0) as f64;
+    let cycles = study_sweep.file.base.cycles.count();
+    let mut panel = Panel::new(
+        format!("{pads} scattered pads (mu 0.95), {} carriers: after {cycles:e} cycles", records.len()),
+        Axis { label: "carrying pads", range: (0.5, pads as f64 + 0.5), log: false },
+        Axis { label: "carriers", range: (0.0, (1.15 * fullest).max(10.0).ceil()), log: false },
+    );
+    for (n, &count) in counts.iter().enumerate().skip(1) {
+        let x = n as f64;
+        panel.cells.push(Cell { x: (x - 0.35, x + 0.35), y: (0.0, count as f64), color: PALETTE[0] });
+    }
+    let most = counts.iter().enumerate().max_by_key(|(_, c)| **c).map_or(0, |(n, _)| n);
+    panel.note = Some(format!("{} of {} with {most} pads carrying", counts[most], records.len()));
+    Ok((panel, csv))
 }
 
 /// 25 bins over `range`, the count of rigs per bin; the count axis fits the fullest bin.
