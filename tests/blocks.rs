@@ -1,6 +1,6 @@
 //! The N-block scenario contract (issue 14): `blocks: [...]` beside `a:`/`b:`, names, positions,
-//! `coupling:` and `chain:`, each checked with the field and the rule; a pair keeps its text.
-//! No model runs more than a pair on the rigid platen yet, and validate says so before running.
+//! `coupling:` and `chain:`, each checked with the field and the rule; a pair keeps its text;
+//! validate runs N blocks and reports every block.
 
 mod common;
 
@@ -142,4 +142,20 @@ fn validate_runs_an_n_block_scenario_and_reports_every_block_in_the_json() {
         stdout.contains("closed-form.carrying_bound") || stdout.contains("closed-form.carrying_blocks"),
         "{stdout}"
     );
+}
+
+/// `exact: false` asks for macro steps, which only the pair's map takes: the report says the
+/// N-block map ran every cycle rather than passing it over in silence.
+#[test]
+fn exact_false_on_n_blocks_is_noted_as_having_no_effect() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pads.ron");
+    let blocks = "blocks: [Block(friction: 0.9), Block(friction: 0.92), Block(friction: 0.94)]";
+    std::fs::write(&path, scenario_text(blocks, "exact: false, ")).unwrap();
+    let out = janus(&["validate", path.to_str().unwrap(), "--models", "map,closed-form"]);
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("note: exact: false has no effect here"), "{stdout}");
+    std::fs::write(&path, scenario_text(blocks, "")).unwrap();
+    let out = janus(&["validate", path.to_str().unwrap(), "--models", "map,closed-form"]);
+    assert!(!text(&out.stdout).contains("exact: false"), "no note for an exact run");
 }

@@ -76,6 +76,13 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
     let mut notes: Vec<String> =
         not_applicable.iter().map(|(model, reason)| format!("{model} does not apply: {reason}")).collect();
+    if !scenario.scenario.exact && !scenario.scenario.is_paper_pair() {
+        notes.push(
+            "exact: false has no effect here: macro steps are the pair's map's, the N-block map ran \
+             every cycle (docs/couplings.md)"
+                .into(),
+        );
+    }
     if let Some(reference) = runs.iter().find(|r| r.model == ModelId::Map) {
         for run in &runs {
             if let Some(tolerance) = tolerance::for_model(run.model, tolerances) {
