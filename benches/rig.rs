@@ -1,7 +1,7 @@
 //! One physics step of the rig (spring forces, slider target, health check, engine step) against
 //! a bare engine step of the same bodies, in the same run, for both engine precisions; and one
-//! whole stroke, whose rate is the rig's strokes per second, for N = 2 (Table 1), 4 and 16 blocks
-//! on the rigid platen.
+//! whole stroke, whose rate is the rig's strokes per second; each for N = 2 (Table 1), 4 and 16
+//! blocks on the rigid platen (the pair's ids unsuffixed, as before N blocks).
 //! Run: `cargo bench --profile dev --bench rig`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -30,16 +30,22 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
     };
     let mut group = c.benchmark_group(format!("table1_rig_{precision}_1000_steps"));
     group.throughput(Throughput::Elements(STEPS));
-    let mut with_rig = settled(&array);
-    group.bench_function("rig_step", |b| b.iter(|| with_rig.settle(STEPS).expect("the rig stays sound")));
-    let mut bare = settled(&array);
-    group.bench_function("bare_engine_step", |b| {
-        b.iter(|| {
-            for _ in 0..STEPS {
-                bare.step_engine_only();
-            }
-        })
-    });
+    for blocks in [2, 4, 16] {
+        let suffix = if blocks == 2 { String::new() } else { format!("_{blocks}_blocks") };
+        let array = array_of(blocks);
+        let mut with_rig = settled(&array);
+        group.bench_function(format!("rig_step{suffix}"), |b| {
+            b.iter(|| with_rig.settle(STEPS).expect("the rig stays sound"))
+        });
+        let mut bare = settled(&array);
+        group.bench_function(format!("bare_engine_step{suffix}"), |b| {
+            b.iter(|| {
+                for _ in 0..STEPS {
+                    bare.step_engine_only();
+                }
+            })
+        });
+    }
     group.finish();
 
     let mut group = c.benchmark_group(format!("table1_rig_{precision}_stroke"));
