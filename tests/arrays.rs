@@ -37,7 +37,9 @@ fn failed_checks(scenario: &LoadedScenario, engine: MapOf) -> (Verdict, Vec<Stri
 
 #[test]
 fn the_map_presented_as_the_engine_agrees_with_itself_on_every_n_block_scenario() {
-    for file in ["array4", "chain4", "tilting_pair", "tilting_triple", "array8_heavy"] {
+    for file in
+        ["array4", "chain4", "tilting_pair", "tilting_triple", "tilting_triple_sticking", "array8_heavy"]
+    {
         let scenario = common::scenario(&format!("scenarios/{file}.ron"));
         let (verdict, failed) = failed_checks(&scenario, MapOf(|_| {}));
         assert_eq!(verdict, Verdict::Agree, "{file}: {failed:?}");
@@ -46,7 +48,7 @@ fn the_map_presented_as_the_engine_agrees_with_itself_on_every_n_block_scenario(
 
 #[test]
 fn an_engine_whose_platen_does_not_tilt_fails_the_tilting_scenarios() {
-    for file in ["tilting_pair", "tilting_triple"] {
+    for file in ["tilting_pair", "tilting_triple", "tilting_triple_sticking"] {
         let scenario = common::scenario(&format!("scenarios/{file}.ron"));
         let (verdict, failed) = failed_checks(&scenario, MapOf(|s| s.coupling = Coupling::Rigid));
         assert_eq!(verdict, Verdict::Disagree, "{file}");
