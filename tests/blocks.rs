@@ -144,18 +144,23 @@ fn validate_runs_an_n_block_scenario_and_reports_every_block_in_the_json() {
     );
 }
 
-/// `exact: false` asks for macro steps, which only the pair's map takes: the report says the
-/// N-block map ran every cycle rather than passing it over in silence.
+/// `exact: false` asks for macro steps: the rigid platen with uncoupled slip takes them (and
+/// reports their error check, as the pair does); elsewhere the report says the N-block map ran
+/// every cycle rather than passing it over in silence.
 #[test]
-fn exact_false_on_n_blocks_is_noted_as_having_no_effect() {
+fn exact_false_takes_macro_steps_on_the_rigid_platen_and_is_noted_elsewhere() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pads.ron");
     let blocks = "blocks: [Block(friction: 0.9), Block(friction: 0.92), Block(friction: 0.94)]";
-    std::fs::write(&path, scenario_text(blocks, "exact: false, ")).unwrap();
-    let out = janus(&["validate", path.to_str().unwrap(), "--models", "map,closed-form"]);
-    let stdout = text(&out.stdout);
-    assert!(stdout.contains("note: exact: false has no effect here"), "{stdout}");
-    std::fs::write(&path, scenario_text(blocks, "")).unwrap();
-    let out = janus(&["validate", path.to_str().unwrap(), "--models", "map,closed-form"]);
-    assert!(!text(&out.stdout).contains("exact: false"), "no note for an exact run");
+    let validate = |extra: &str| {
+        std::fs::write(&path, scenario_text(blocks, extra)).unwrap();
+        text(&janus(&["validate", path.to_str().unwrap(), "--models", "map,closed-form"]).stdout)
+    };
+    let rigid = validate("exact: false, ");
+    assert!(rigid.contains("map.macro_step_error") && rigid.contains("macro steps"), "{rigid}");
+    assert!(!rigid.contains("has no effect"), "{rigid}");
+    let tilting = validate("coupling: Tilting(rotational_stiffness: 1.0e5), exact: false, ");
+    assert!(tilting.contains("note: exact: false has no effect here"), "{tilting}");
+    assert!(!tilting.contains("map.macro_step_error"), "{tilting}");
+    assert!(!validate("").contains("exact: false"), "no note for an exact run");
 }

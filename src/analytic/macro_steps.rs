@@ -16,20 +16,30 @@
 //! runs instead.
 
 use super::dimensionless::{DimensionlessMap, MapState, Piece, Quadratic};
-use crate::outcome::MacroStepStatistics;
+use crate::outcome::{Check, MacroStepStatistics, ModelId, ToleranceSpec};
 
 /// The largest |dH| error against the exact map that a run with `exact: false` aims at.
 pub const TOLERANCE_HEIGHT_DIFFERENCE: f64 = 1e-6;
 
 /// The budget is the tolerance over this many times the run's cycles: local error estimates
 /// are estimates, and errors made while a run leaves an unstable state grow before they decay.
-const SAFETY: f64 = 10.0;
+pub const SAFETY: f64 = 10.0;
+
+/// `map.macro_step_error`: a run's summed error estimates against the tolerance they aim at.
+pub fn error_check(statistics: &MacroStepStatistics) -> Check {
+    Check::number(
+        format!("{}.macro_step_error", ModelId::Map),
+        0.0,
+        statistics.estimated_error,
+        ToleranceSpec::Absolute(TOLERANCE_HEIGHT_DIFFERENCE),
+    )
+}
 
 /// Shorter steps are not worth their 12 evaluations of g: the exact map runs instead.
-const FEWEST_CYCLES_PER_STEP: u64 = 64;
+pub const FEWEST_CYCLES_PER_STEP: u64 = 64;
 
 /// Exact cycles run where no macro step fits, before the next try.
-const EXACT_STRETCH_CYCLES: u64 = 1024;
+pub const EXACT_STRETCH_CYCLES: u64 = 1024;
 
 /// Advances a map run in macro steps.
 #[derive(Debug, Clone)]
@@ -112,7 +122,7 @@ impl MacroStepper {
 
 /// Growth of the step for an estimated `error` against its `budget` (both per step, the error
 /// of order h^5 in RK4, the budget of order h: ratio^(1/4)), with a margin of 0.9.
-fn step_factor(error: f64, budget: f64) -> f64 {
+pub fn step_factor(error: f64, budget: f64) -> f64 {
     if error > 0.0 {
         0.9 * (budget / error).powf(0.25)
     } else {

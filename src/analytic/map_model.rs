@@ -7,7 +7,7 @@ use crate::analytic::dimensional;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};
 use crate::analytic::macro_steps::{self, MacroStepper};
 use crate::execute::{Finished, Model, RigWatch, Start, Stepper};
-use crate::outcome::{Check, ModelFailure, ModelId, Outcome, Regime, ToleranceSpec};
+use crate::outcome::{ModelFailure, ModelId, Outcome, Regime};
 use crate::scenario::{Cycles, Params, Scenario, Settle};
 use crate::trajectory::{self, BlockSample, Sample, SampleSchedule, Trajectory};
 
@@ -158,16 +158,9 @@ impl Stepper for MapRun {
         let Some(stepper) = &self.macro_steps else {
             return Ok(Finished::default());
         };
-        // The macro steps' summed error estimates against the tolerance they aim at.
-        let estimate = Check::number(
-            format!("{}.macro_step_error", ModelId::Map),
-            0.0,
-            stepper.statistics.estimated_error,
-            ToleranceSpec::Absolute(macro_steps::TOLERANCE_HEIGHT_DIFFERENCE),
-        );
         Ok(Finished {
             macro_steps: Some(stepper.statistics),
-            self_checks: vec![estimate],
+            self_checks: vec![macro_steps::error_check(&stepper.statistics)],
             ..Finished::default()
         })
     }

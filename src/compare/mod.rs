@@ -76,10 +76,11 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
     let mut notes: Vec<String> =
         not_applicable.iter().map(|(model, reason)| format!("{model} does not apply: {reason}")).collect();
-    if !scenario.scenario.exact && !scenario.scenario.is_paper_pair() {
+    let s = &scenario.scenario;
+    if !s.exact && !s.is_paper_pair() && !crate::analytic::array::run::takes_macro_steps(s) {
         notes.push(
-            "exact: false has no effect here: macro steps are the pair's map's, the N-block map ran \
-             every cycle (docs/couplings.md)"
+            "exact: false has no effect here: macro steps are the pair's and the rigid platen's with \
+             uncoupled slip; this N-block map ran every cycle (docs/couplings.md)"
                 .into(),
         );
     }

@@ -5,6 +5,7 @@
 //! the same per-block parameters ([`BlockParams`]) and the same loads and slips (tests).
 
 pub mod load;
+pub mod macro_steps;
 pub mod map;
 pub mod run;
 pub mod slip;

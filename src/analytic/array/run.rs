@@ -4,21 +4,26 @@
 //! closed forms are the rigid platen's steady split and sticking bound, and the free-hinged
 //! pair's fixed split (docs/couplings.md).
 
+use super::macro_steps::ArrayMacroStepper;
 use super::{steady, BlockArray, Platen, Stroke};
+use crate::analytic::macro_steps;
 use crate::analytic::map_model::{first_stretch, rounding_bound, MAP_RATE_RESOLUTION};
 use crate::execute::{Finished, RigWatch, Stepper};
 use crate::outcome::{BlockOutcome, ModelFailure, Outcome, Regime};
 use crate::scenario::Scenario;
 use crate::trajectory::{self, block_samples, spread, Sample, SampleSchedule, Trajectory};
 
-/// The N-block map's run: exact cycles ([`BlockArray::run_to`]), sampled on the
-/// [`SampleSchedule`].
+/// The N-block map's run: exact cycles ([`BlockArray::run_to`]), or macro steps where they
+/// apply ([`takes_macro_steps`]), sampled on the [`SampleSchedule`].
 pub struct ArrayMapRun {
     array: BlockArray,
     state: super::map::ArrayState,
     schedule: SampleSchedule,
     last_cycle: u64,
     settle_max: Option<u64>,
+    /// With `exact: false` on the rigid platen with uncoupled slip: how the run steps between
+    /// samples.
+    macro_steps: Option<ArrayMacroStepper>,
     /// The state at every sample so far, to replay the time-constant crossing from.
     sampled: Vec<super::map::ArrayState>,
 }
@@ -28,6 +33,8 @@ impl ArrayMapRun {
         let array = BlockArray::from_scenario(scenario);
         let (last_cycle, settle_max) = first_stretch(scenario.cycles);
         ArrayMapRun {
+            macro_steps: takes_macro_steps(scenario)
+                .then(|| ArrayMacroStepper::new(&array, scenario.cycles.count())),
             state: array.start(),
             array,
             schedule: SampleSchedule::default(),
@@ -40,6 +47,33 @@ impl ArrayMapRun {
     fn sample(&self, state: &super::map::ArrayState) -> Sample {
         sample_of(&self.array, state)
     }
+
+    /// Inserts the two samples either side of the spread's time-constant crossing, replayed
+    /// cycle by cycle from the sample before it.
+    fn resolve_crossing(&self, trajectory: &mut Trajectory) {
+        let Some(threshold) = trajectory::time_constant_threshold(trajectory) else { return };
+        let start = trajectory.samples()[0].height_difference;
+        let reached = |s: &Sample| (s.height_difference - start).abs() >= threshold;
+        let Some(k) = trajectory.samples().iter().position(reached).filter(|&k| k > 0) else { return };
+        let mut state = self.sampled[k - 1].clone();
+        let mut previous = self.sample(&state);
+        loop {
+            self.array.step(&mut state);
+            let now = self.sample(&state);
+            if reached(&now) {
+                trajectory.insert(previous);
+                trajectory.insert(now);
+                break;
+            }
+            previous = now;
+        }
+    }
+}
+
+/// Whether the N-block map of `scenario` takes macro steps: `exact: false` on the rigid platen
+/// with uncoupled slip (`array::macro_steps`); every other N-block run is exact.
+pub fn takes_macro_steps(scenario: &Scenario) -> bool {
+    !scenario.exact && BlockArray::from_scenario(scenario).is_rigid_and_uncoupled()
 }
 
 /// The sample of a state: heights as iterated, the stroke from them (the coupling's load and
@@ -62,11 +96,13 @@ impl Stepper for ArrayMapRun {
     }
 
     /// One rounding per cycle of the largest height (heights grow without bound in steady and
-    /// unbounded wear, and their spread is a difference of two of them).
+    /// unbounded wear, and their spread is a difference of two of them), plus the macro steps'
+    /// summed error estimates where they ran.
     fn height_difference_resolution(&self, trajectory: &Trajectory) -> f64 {
         let largest =
             trajectory.last().map_or(0.0, |s| s.blocks.iter().map(|b| b.height.abs()).fold(1.0, f64::max));
-        2.0 * largest * rounding_bound(self.state.cycle)
+        let macro_step_error = self.macro_steps.as_ref().map_or(0.0, |m| m.statistics.estimated_error);
+        2.0 * largest * rounding_bound(self.state.cycle) + macro_step_error
     }
 
     fn next_sample(&mut self, _rig: &mut dyn RigWatch) -> Result<Option<Sample>, ModelFailure> {
@@ -75,35 +111,27 @@ impl Stepper for ArrayMapRun {
                 return Ok(None);
             }
             let next = self.schedule.next_after(self.state.cycle).min(self.last_cycle);
-            self.array.run_to(&mut self.state, next);
+            match &mut self.macro_steps {
+                Some(stepper) => stepper.run_to(&self.array, &mut self.state, next),
+                None => self.array.run_to(&mut self.state, next),
+            }
         }
         self.sampled.push(self.state.clone());
         Ok(Some(self.sample(&self.state)))
     }
 
-    /// The exact cycle of the spread's time-constant crossing, replayed from the sample before it.
+    /// The exact cycle of the spread's time-constant crossing, replayed from the sample before it;
+    /// with macro steps, their statistics and `map.macro_step_error`.
     fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
-        let Some(threshold) = trajectory::time_constant_threshold(trajectory) else {
-            return Ok(Finished::default());
-        };
-        let start = trajectory.samples()[0].height_difference;
-        let reached = |s: &Sample| (s.height_difference - start).abs() >= threshold;
-        let Some(k) = trajectory.samples().iter().position(reached).filter(|&k| k > 0) else {
-            return Ok(Finished::default());
-        };
-        let mut state = self.sampled[k - 1].clone();
-        let mut previous = self.sample(&state);
-        loop {
-            self.array.step(&mut state);
-            let now = self.sample(&state);
-            if reached(&now) {
-                trajectory.insert(previous);
-                trajectory.insert(now);
-                break;
-            }
-            previous = now;
-        }
-        Ok(Finished::default())
+        self.resolve_crossing(trajectory);
+        Ok(match &self.macro_steps {
+            Some(stepper) => Finished {
+                macro_steps: Some(stepper.statistics),
+                self_checks: vec![macro_steps::error_check(&stepper.statistics)],
+                ..Finished::default()
+            },
+            None => Finished::default(),
+        })
     }
 
     fn fixed_point_growth_rate(&self, outcome: &Outcome) -> Option<f64> {
