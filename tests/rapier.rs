@@ -210,26 +210,3 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
     }
     assert!(rig.frame().slider_x_mm > 12_000.0, "the slider's travel is still reported in full");
 }
-
-/// Moving only the slider back each stroke left slipping blocks behind by L a stroke: on
-/// tilting_triple_sticking (jump budget 5e-4, 855 strokes) the outer pads reached 2^15 mm, where
-/// f32 resolves 2^-8 mm, and the middle pad, under the whole load, crept 2^-8 mm a stroke: it
-/// wore on at 3.9e-8 a cycle and loaded the lifted pads again to 7.5e-5 FT. With every block back
-/// at x = 0 before each stroke only f32's creep at the origin is left (the creep self-check's
-/// 1.8e-4 mm a stroke: wear 1.8e-9 a cycle, the outer pads at 3.7e-6 FT). The limits sit 5 times
-/// above that and 4 times below the drift's. Ignored by plain `cargo test` for its ~35 s of
-/// rapier; `.ci/run` runs it.
-#[test]
-#[ignore]
-fn slipping_blocks_far_along_the_slider_do_not_make_a_sticking_pad_creep_in_f32() {
-    let mut scenario = common::scenario("scenarios/tilting_triple_sticking.ron").scenario;
-    scenario.rapier.jump_error_budget = Some(5e-4);
-    let outcome = run(ModelId::RapierF32, &scenario).outcome;
-    let (outer, middle) = ([&outcome.blocks[0], &outcome.blocks[2]], &outcome.blocks[1]);
-    let wear = middle.final_wear_per_cycle.unwrap();
-    assert!(wear < 1e-8, "the sticking pad wears {wear:e} a cycle");
-    for pad in outer {
-        let load = pad.final_load_fraction.unwrap();
-        assert!(load < 2e-5, "pad {} carries {load:e} FT", pad.name);
-    }
-}

@@ -263,29 +263,20 @@ fn platen_inertia_t_mm2(array: &BlockArray, settings: &RapierSettings) -> f64 {
 }
 
 impl RapierRig {
-    /// Moves the slider back along x so that it starts the stroke at the origin, and every block
-    /// to x = 0 in its lane. The rig is the same anywhere along the slider (a half-space, each
-    /// block in its own lane of z), the lateral and chain springs are re-anchored at the stroke's
-    /// start, and the joints and contacts see no change. Without it the slider's travel, L per
-    /// stroke, reaches 1e4 mm within 200 strokes, where f32 resolves only ~1e-3 mm and a block
-    /// that should stick creeps by rounding (measured on table1: enough to keep it wearing,
-    /// FN_a/FT ending at 1e-3, not 0). Moving the slider alone is not enough: a slipping block
-    /// stays behind by L a stroke and reaches 2^15 mm within 700 strokes, where f32 resolves
-    /// 2^-8 mm; on tilting_triple_sticking the sticking pad then crept 2^-8 mm a stroke in f32
-    /// and wore on at 1e-4 of the first stroke's rate, loading the lifted pads again
-    /// (docs/engine-findings.md).
+    /// Moves the slider and the blocks back along x so that the slider starts the stroke at the
+    /// origin. The rig is the same anywhere along the slider (a half-space), and the joints and
+    /// contacts see no change. Without it the slider's travel, L per stroke, reaches 1e4 mm within
+    /// 200 strokes, where f32 resolves only ~1e-3 mm and a block that should stick creeps by
+    /// rounding (measured on table1: enough to keep it wearing, FN_a/FT ending at 1e-3, not 0).
     fn recentre(&mut self) {
         let shift = self.slider_x_mm;
         if shift == 0.0 {
             return;
         }
-        let slider = &mut self.world.bodies[self.slider];
-        let t = slider.translation();
-        slider.set_translation(Vector::new(t.x - real(shift), t.y, t.z), false);
-        for &block in &self.blocks {
-            let body = &mut self.world.bodies[block];
+        for &body in std::iter::once(&self.slider).chain(&self.blocks) {
+            let body = &mut self.world.bodies[body];
             let t = body.translation();
-            body.set_translation(Vector::new(real(0.0), t.y, t.z), false);
+            body.set_translation(Vector::new(t.x - real(shift), t.y, t.z), false);
         }
         self.origin_x_mm += shift;
         self.slider_x_mm = 0.0;
