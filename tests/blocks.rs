@@ -144,11 +144,11 @@ fn validate_runs_an_n_block_scenario_and_reports_every_block_in_the_json() {
     );
 }
 
-/// `exact: false` asks for macro steps: the rigid platen with uncoupled slip takes them (and
-/// reports their error check, as the pair does); elsewhere the report says the N-block map ran
-/// every cycle rather than passing it over in silence.
+/// `exact: false` asks for macro steps: uncoupled slip takes them on either platen (and reports
+/// their error check, as the pair does); under a chain the report says the N-block map ran every
+/// cycle rather than passing it over in silence.
 #[test]
-fn exact_false_takes_macro_steps_on_the_rigid_platen_and_is_noted_elsewhere() {
+fn exact_false_takes_macro_steps_with_uncoupled_slip_and_is_noted_under_a_chain() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pads.ron");
     let blocks = "blocks: [Block(friction: 0.9), Block(friction: 0.92), Block(friction: 0.94)]";
@@ -160,7 +160,9 @@ fn exact_false_takes_macro_steps_on_the_rigid_platen_and_is_noted_elsewhere() {
     assert!(rigid.contains("map.macro_step_error") && rigid.contains("macro steps"), "{rigid}");
     assert!(!rigid.contains("has no effect"), "{rigid}");
     let tilting = validate("coupling: Tilting(rotational_stiffness: 1.0e5), exact: false, ");
-    assert!(tilting.contains("note: exact: false has no effect here"), "{tilting}");
-    assert!(!tilting.contains("map.macro_step_error"), "{tilting}");
+    assert!(tilting.contains("map.macro_step_error"), "{tilting}");
+    let chained = validate("chain: Chain(stiffness: 5.0), exact: false, ");
+    assert!(chained.contains("note: exact: false has no effect here"), "{chained}");
+    assert!(!chained.contains("map.macro_step_error"), "{chained}");
     assert!(!validate("").contains("exact: false"), "no note for an exact run");
 }

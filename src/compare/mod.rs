@@ -79,8 +79,8 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     let s = &scenario.scenario;
     if !s.exact && !s.is_paper_pair() && !crate::analytic::array::run::takes_macro_steps(s) {
         notes.push(
-            "exact: false has no effect here: macro steps are the pair's and the rigid platen's with \
-             uncoupled slip; this N-block map ran every cycle (docs/couplings.md)"
+            "exact: false has no effect here: macro steps need uncoupled slip, and under a lateral \
+             chain the N-block map ran every cycle (docs/couplings.md)"
                 .into(),
         );
     }

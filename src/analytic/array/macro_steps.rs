@@ -1,5 +1,5 @@
-//! The N-block map in steps of many cycles (`exact: false`), on the rigid platen with uncoupled
-//! slip: the pair's method (`analytic::macro_steps`) for a vector of heights.
+//! The N-block map in steps of many cycles (`exact: false`), on the rigid or tilting platen with
+//! uncoupled slip: the pair's method (`analytic::macro_steps`) for a vector of heights.
 //!
 //! The map h <- h + q(h) is, to third order in q, the time-1 flow of the modified equation
 //! dh/dn = g(h), g = q - J q / 2 (J = dq/dh, backward error analysis, as for the pair), with
@@ -13,7 +13,7 @@
 //! block, so J q = 0: the platen follows) and zero wear (q = 0) take long steps; a transient runs
 //! exactly.
 
-use super::{load, map::ArrayState, BlockArray};
+use super::{map::ArrayState, BlockArray};
 // The pair's step bounds: a step is 36 evaluations of q here, 12 of g for the pair, either way
 // not worth it below 64 cycles.
 use crate::analytic::macro_steps::{
@@ -21,7 +21,7 @@ use crate::analytic::macro_steps::{
 };
 use crate::outcome::MacroStepStatistics;
 
-/// Below this fraction of FT a block counts as lifted off: the platen solve's rounding leaves
+/// Below this fraction of FT a block counts as lifted off: the platen solves' rounding leaves
 /// loads of ~1e-14 N on lifted blocks, which would otherwise flicker between pieces.
 const ROUNDING_LOAD_FRACTION: f64 = 1e-12;
 
@@ -47,7 +47,7 @@ pub struct ArrayMacroStepper {
 }
 
 impl ArrayMacroStepper {
-    /// For a run of `cycles` cycles of `array` (rigid platen, uncoupled slip).
+    /// For a run of `cycles` cycles of `array` (uncoupled slip).
     pub fn new(array: &BlockArray, cycles: u64) -> ArrayMacroStepper {
         let height_scale_mm = array.height_scale_mm();
         ArrayMacroStepper {
@@ -107,42 +107,25 @@ impl ArrayMacroStepper {
     }
 }
 
-/// q(h): each block's wear in one cycle from heights `worn_mm` [mm], with the operations of
-/// [`BlockArray::run_to`]'s rigid loop.
+/// q(h): each block's wear in one cycle from heights `worn_mm` [mm] (the coupling's load and
+/// slip solves, [`BlockArray::stroke`]).
 fn wear_mm(array: &BlockArray, worn_mm: &[f64]) -> Vec<f64> {
-    let z = load::rigid_platen_mm(array, worn_mm);
-    let (stroke_mm, area) = (array.stroke_mm, array.contact_area_mm2);
-    array
-        .blocks
-        .iter()
-        .zip(worn_mm)
-        .map(|(b, &h)| {
-            let load = b.normal_stiffness_n_per_mm * (z - (h - b.height_offset_mm)).max(0.0);
-            let slip = if b.constrained {
-                0.0
-            } else {
-                (stroke_mm - b.friction * load / b.lateral_stiffness_n_per_mm).clamp(0.0, stroke_mm)
-            };
-            b.wear_rate_mm3_per_n_mm * load * slip / area
-        })
-        .collect()
+    array.stroke(worn_mm).wear_mm
 }
 
 /// Every block's piece at heights `worn_mm`.
 fn pieces(array: &BlockArray, worn_mm: &[f64]) -> Vec<BlockPiece> {
-    let z = load::rigid_platen_mm(array, worn_mm);
-    array
-        .blocks
+    let stroke = array.stroke(worn_mm);
+    stroke
+        .load_n
         .iter()
-        .zip(worn_mm)
-        .map(|(b, &h)| {
-            let load = b.normal_stiffness_n_per_mm * (z - (h - b.height_offset_mm));
-            let free_slip = array.stroke_mm - b.friction * load / b.lateral_stiffness_n_per_mm;
+        .zip(&stroke.slip_mm)
+        .map(|(&load, &slip)| {
             if load <= ROUNDING_LOAD_FRACTION * array.total_load_n {
                 BlockPiece::Lifted
-            } else if b.constrained || free_slip <= 0.0 {
+            } else if slip <= 0.0 {
                 BlockPiece::Sticking
-            } else if free_slip >= array.stroke_mm {
+            } else if slip >= array.stroke_mm {
                 BlockPiece::FullStroke
             } else {
                 BlockPiece::Slipping
@@ -217,6 +200,9 @@ mod tests {
             ("array4", scenario("array4.ron"), 3_000_000),
             ("array8_heavy", scenario("array8_heavy.ron"), 1_000_000),
             ("steady", steady, 3_000_000),
+            ("tilting_pair", scenario("tilting_pair.ron"), 1_000_000),
+            ("tilting_triple", scenario("tilting_triple.ron"), 1_000_000),
+            ("tilting_triple_sticking", scenario("tilting_triple_sticking.ron"), 1_000_000),
         ];
         for (name, s, cycles) in cases {
             let array = BlockArray::from_scenario(&s);

@@ -21,8 +21,7 @@ pub struct ArrayMapRun {
     schedule: SampleSchedule,
     last_cycle: u64,
     settle_max: Option<u64>,
-    /// With `exact: false` on the rigid platen with uncoupled slip: how the run steps between
-    /// samples.
+    /// With `exact: false` and uncoupled slip: how the run steps between samples.
     macro_steps: Option<ArrayMacroStepper>,
     /// The state at every sample so far, to replay the time-constant crossing from.
     sampled: Vec<super::map::ArrayState>,
@@ -70,10 +69,10 @@ impl ArrayMapRun {
     }
 }
 
-/// Whether the N-block map of `scenario` takes macro steps: `exact: false` on the rigid platen
-/// with uncoupled slip (`array::macro_steps`); every other N-block run is exact.
+/// Whether the N-block map of `scenario` takes macro steps: `exact: false` with uncoupled slip,
+/// on either platen (`array::macro_steps`); a chained run is exact.
 pub fn takes_macro_steps(scenario: &Scenario) -> bool {
-    !scenario.exact && BlockArray::from_scenario(scenario).is_rigid_and_uncoupled()
+    !scenario.exact && !BlockArray::from_scenario(scenario).is_chained()
 }
 
 /// The sample of a state: heights as iterated, the stroke from them (the coupling's load and
