@@ -33,14 +33,24 @@ pub fn split(array: &BlockArray, worn_mm: &[f64]) -> Loads {
     let z = rigid_platen_mm(array, worn_mm);
     let (platen_mm, tilt_rad) = match array.platen {
         Platen::Rigid => (z, 0.0),
-        Platen::Tilting { rotational_stiffness_n_mm_per_rad } => tilting(
-            &stiffness,
-            &array.positions_mm,
-            &gaps,
-            array.total_load_n,
-            rotational_stiffness_n_mm_per_rad,
-            z,
-        ),
+        Platen::Tilting { rotational_stiffness_n_mm_per_rad } => {
+            // Solved on the heights less the least of them: the balance depends on their
+            // differences only, and worn heights grow without bound. On the full heights the
+            // gaps' rounding outgrows Newton's 1e-12 FT once they reach ~6e4 mm (tilting_triple
+            // after 5e7 cycles), and every solve then ran all its iterations: 2.4 us a cycle,
+            // not 0.13.
+            let least = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+            let relative: Vec<f64> = gaps.iter().map(|w| w - least).collect();
+            let (z_relative, tilt, _) = tilting(
+                &stiffness,
+                &array.positions_mm,
+                &relative,
+                array.total_load_n,
+                rotational_stiffness_n_mm_per_rad,
+                z - least,
+            );
+            (z_relative + least, tilt)
+        }
     };
     let load_n = (0..gaps.len())
         .map(|i| stiffness[i] * (platen_mm + tilt_rad * array.positions_mm[i] - gaps[i]).max(0.0))
@@ -84,15 +94,15 @@ fn water_filling(stiffness: &[f64], w: &[f64], total_load_n: f64) -> f64 {
 }
 
 /// Newton steps on E(z, theta) from the rigid platen's z, until the force and moment balances
-/// hold to 1e-12 of FT (and FT times the largest |d|).
-fn tilting(k: &[f64], d: &[f64], w: &[f64], ft: f64, k_theta: f64, z0: f64) -> (f64, f64) {
+/// hold to 1e-12 of FT (and FT times the largest |d|): (z, theta, the steps taken, at most 200).
+fn tilting(k: &[f64], d: &[f64], w: &[f64], ft: f64, k_theta: f64, z0: f64) -> (f64, f64, usize) {
     let energy = |z: f64, t: f64| {
         let springs: f64 = (0..w.len()).map(|i| 0.5 * k[i] * (z + t * d[i] - w[i]).max(0.0).powi(2)).sum();
         springs + 0.5 * k_theta * t * t - ft * z
     };
     let arm = d.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1.0);
     let (mut z, mut t) = (z0, 0.0);
-    for _ in 0..200 {
+    for steps in 0..200 {
         let (mut gz, mut gt, mut s0, mut s1, mut s2) = (-ft, k_theta * t, 0.0, 0.0, k_theta);
         for i in 0..w.len() {
             let gap = z + t * d[i] - w[i];
@@ -105,7 +115,7 @@ fn tilting(k: &[f64], d: &[f64], w: &[f64], ft: f64, k_theta: f64, z0: f64) -> (
             }
         }
         if gz.abs() <= 1e-12 * ft && gt.abs() <= 1e-12 * ft * arm {
-            break;
+            return (z, t, steps);
         }
         // A tiny ridge keeps the step finite where the blocks in contact cannot resist a tilt
         // (one block on a free hinge): the line search then finds the blocks that can.
@@ -120,7 +130,7 @@ fn tilting(k: &[f64], d: &[f64], w: &[f64], ft: f64, k_theta: f64, z0: f64) -> (
         }
         (z, t) = (z + step * dz, t + step * dt);
     }
-    (z, t)
+    (z, t, 200)
 }
 
 #[cfg(test)]
@@ -183,6 +193,30 @@ mod tests {
                 "{loads:?}"
             );
         }
+    }
+
+    /// The balance depends on height differences only: heights worn 1e5 mm further split as the
+    /// unworn ones, and the solve on them (less the least height) takes as few Newton steps; on
+    /// the full heights it could not meet 1e-12 FT through their rounding and took all 200.
+    #[test]
+    fn a_tilting_split_far_worn_is_the_split_near_zero_and_converges_as_fast() {
+        let mut array = table1_array(3, Platen::Tilting { rotational_stiffness_n_mm_per_rad: 1e5 });
+        array.positions_mm = vec![-40.0, 0.0, 40.0];
+        let worn = [0.3, 0.0, 0.7];
+        let far: Vec<f64> = worn.iter().map(|h| h + 1.2e5).collect();
+        let (near_loads, far_loads) = (split(&array, &worn).load_n, split(&array, &far).load_n);
+        for (n, f) in near_loads.iter().zip(&far_loads) {
+            assert!((n - f).abs() <= 1e-6, "{near_loads:?} vs {far_loads:?}");
+        }
+        let (k, d) = (vec![100.0; 3], array.positions_mm.clone());
+        let solve = |w: &[f64]| {
+            let least = w.iter().copied().fold(f64::INFINITY, f64::min);
+            let relative: Vec<f64> = w.iter().map(|w| w - least).collect();
+            tilting(&k, &d, &relative, 1000.0, 1e5, 1000.0 / 300.0 + relative.iter().sum::<f64>() / 3.0).2
+        };
+        assert!(solve(&far) <= solve(&worn) + 2, "{} steps far, {} near", solve(&far), solve(&worn));
+        let unshifted = tilting(&k, &d, &far, 1000.0, 1e5, 1000.0 / 300.0 + far.iter().sum::<f64>() / 3.0).2;
+        assert_eq!(unshifted, 200, "the full heights' rounding: why split solves on the differences");
     }
 
     #[test]
