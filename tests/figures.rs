@@ -59,6 +59,17 @@ fn an_output_folder_that_cannot_be_made_is_a_write_failure_exit_4() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
 }
 
+/// Figure `name` made with the map, the closed forms and the f64 rig into a fresh folder, and the
+/// files it wrote.
+fn made_with_rig(name: &str) -> (tempfile::TempDir, Vec<std::path::PathBuf>) {
+    let dir = tempfile::tempdir().unwrap();
+    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
+    let rig = model(ModelId::Rapier);
+    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: Some(rig.as_ref()) };
+    let files = janus::figures::make(name, dir.path(), &inputs).unwrap();
+    (dir, files)
+}
+
 /// Figure `name` made with the map and the closed forms (no rig) into a fresh folder.
 fn made_without_rig(name: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -93,11 +104,7 @@ fn the_variability_figure_shows_the_steady_splits_where_no_rig_runs_away() {
 #[ignore]
 fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
     use janus::analytic::dimensionless::DimensionlessMap;
-    let dir = tempfile::tempdir().unwrap();
-    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
-    let rig = model(ModelId::Rapier);
-    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: Some(rig.as_ref()) };
-    let files = janus::figures::make("fig5", dir.path(), &inputs).unwrap();
+    let (dir, files) = made_with_rig("fig5");
     assert!(files.iter().any(|f| f.ends_with("fig5_rapier.csv")), "{files:?}");
 
     // Fig. 5a/b's scenario: Table 1, mu_a = 0.90, block b constrained, K = 1e-5.
@@ -124,11 +131,7 @@ fn fig5_draws_the_rigs_strokes_and_they_follow_the_map() {
 #[ignore]
 fn the_arrays_cascade_draws_the_rigs_strokes_and_they_follow_the_map() {
     use janus::analytic::array::BlockArray;
-    let dir = tempfile::tempdir().unwrap();
-    let models = vec![model(ModelId::Map), model(ModelId::ClosedForm)];
-    let rig = model(ModelId::Rapier);
-    let inputs = janus::figures::Inputs { threads: 2, models: &models, rig: Some(rig.as_ref()) };
-    let files = janus::figures::make("arrays", dir.path(), &inputs).unwrap();
+    let (dir, files) = made_with_rig("arrays");
     assert!(files.iter().any(|f| f.ends_with("arrays_cascade_rapier.csv")), "{files:?}");
     let array4 = common::scenario("scenarios/array4.ron").scenario;
     let array = BlockArray::from_scenario(&array4);

@@ -75,6 +75,8 @@ impl ArrayMacroStepper {
     fn try_step(&mut self, array: &BlockArray, state: &mut ArrayState, cycles: u64) -> bool {
         let start = &state.worn_mm;
         let piece = pieces(array, start);
+        // The start's part of the truncation estimate does not change as the step is retried.
+        let left_out_at_start = left_out_per_cycle_mm(array, start);
         loop {
             let n = (self.next_step_cycles.floor() as u64).min(cycles);
             if n < FEWEST_CYCLES_PER_STEP {
@@ -88,8 +90,7 @@ impl ArrayMacroStepper {
             let end: Vec<f64> = doubled.iter().zip(&whole).map(|(d, w)| d + (d - w) / 15.0).collect();
             let integration_error =
                 doubled.iter().zip(&whole).map(|(d, w)| (d - w).abs() / 15.0).fold(0.0, f64::max);
-            let truncation_error =
-                h * left_out_per_cycle_mm(array, start).max(left_out_per_cycle_mm(array, &end));
+            let truncation_error = h * left_out_at_start.max(left_out_per_cycle_mm(array, &end));
             // The spread is a difference of two heights: twice any one's error.
             let error_mm = 2.0 * (integration_error + truncation_error);
             let budget_mm = self.error_per_cycle_mm * h;
