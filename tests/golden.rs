@@ -56,6 +56,7 @@ fn result() -> ScenarioResult {
                 reason: None,
                 recorded: false,
                 unresolved: None,
+                reference_unsettled: false,
             },
             Check::number(
                 "closed-form.final_load_fraction_a".into(),

@@ -5,6 +5,7 @@
 //!   parameters, arranged for speed (a piecewise quadratic in the height difference).
 //! - [`terminal`]: which terminal state a run reaches and where (Sect. 2.3, Eqs. 13–19 rederived).
 //! - [`constrained`]: the one-block-wears case, Eqs. 20–24.
+//! - [`critical`]: the algebraic approach on the criterion, where the linear rate vanishes.
 //! - [`macro_steps`]: the map in error-controlled steps of many cycles (`exact: false`).
 //! - [`map_model`] and [`closed_form`]: the two as models the comparator runs.
 //! - [`array`]: N blocks and their couplings (rigid or tilting platen, a lateral chain): the load
@@ -13,6 +14,7 @@
 pub mod array;
 pub mod closed_form;
 pub mod constrained;
+pub mod critical;
 pub mod dimensional;
 pub mod dimensionless;
 pub mod lanes;

@@ -75,6 +75,7 @@ pub(super) fn regime_check(prefix: &str, reference: &Outcome, outcome: &Outcome)
         reason: None,
         recorded: false,
         unresolved: None,
+        reference_unsettled: false,
     }
 }
 
@@ -107,6 +108,7 @@ pub(super) fn optional_check(
         reason: None,
         recorded: false,
         unresolved,
+        reference_unsettled: false,
     };
     Some(marked(check, field, why_loosened))
 }
@@ -236,6 +238,7 @@ pub(super) fn trajectory_checks(
                 reason: None,
                 recorded: false,
                 unresolved: None,
+                reference_unsettled: false,
             },
             "runaway_cycles",
             why_loosened,

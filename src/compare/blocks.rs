@@ -100,6 +100,16 @@ pub(super) fn checks(
         NO_TIME_CONSTANT,
         why_loosened,
     ));
+    let values =
+        (r.spread_growth_per_cycle, o.spread_growth_per_cycle, ToleranceSpec::Relative(t.time_constant));
+    checks.extend(optional_check(
+        run,
+        "spread_growth_per_cycle",
+        "time_constant",
+        values,
+        NO_TIME_CONSTANT,
+        why_loosened,
+    ));
     checks
 }
 

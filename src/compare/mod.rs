@@ -74,6 +74,7 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
     let Runs { runs, failure, stopped, not_applicable } = runs;
     let tolerances = &scenario.scenario.tolerances;
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
+    let self_check_count = checks.len();
     let mut notes: Vec<String> =
         not_applicable.iter().map(|(model, reason)| format!("{model} does not apply: {reason}")).collect();
     let s = &scenario.scenario;
@@ -110,6 +111,7 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
             }
         }
     }
+    notes.extend(runs.iter().find(|r| r.model == ModelId::Map).and_then(unresolved_time_constant_note));
     if runs.iter().any(|r| r.model == ModelId::ClosedForm) {
         notes.extend(large_wear_per_cycle_note(
             scenario,
@@ -128,6 +130,12 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
         None => Verdict::Disagree,
     };
     let unsettled = unsettled.filter(|_| verdict == Verdict::Unsettled);
+    if unsettled.is_some() {
+        // Every check after the models' self-checks compares against the unfinished map.
+        for check in &mut checks[self_check_count..] {
+            check.reference_unsettled = true;
+        }
+    }
     ScenarioResult { scenario: scenario.clone(), runs, checks, failure, verdict, unsettled, notes }
 }
 
@@ -166,6 +174,23 @@ fn settle_estimate(scenario: &Scenario, map: &Outcome) -> Unsettled {
         cycles_needed: Some(cycles_run.saturating_add(more.ceil() as u64)),
         estimate: SettleEstimate::LinearisedAtTerminalState,
     }
+}
+
+/// Why a settled map run has no time constant, when its whole change is within what it resolves
+/// (a tiny load: FT = 1e-6 N moves dH by 2.5e-11).
+fn unresolved_time_constant_note(map: &ModelRun) -> Option<String> {
+    let trajectory = map.trajectory.as_ref()?;
+    let o = &map.outcome;
+    let change = crate::trajectory::height_difference_change(trajectory)?;
+    let resolved = crate::trajectory::resolved_change(trajectory);
+    let settled = matches!(o.regime, Regime::SteadyWear | Regime::ZeroWear);
+    (settled && o.time_constant_cycles.is_none() && change <= resolved).then(|| {
+        format!(
+            "the map's dH changed by {change:.3e} in all, within {}x its dH error bound ({:.3e}):              the change is below what the map resolves, so it reports no time constant",
+            crate::trajectory::RESOLVED_CHANGE_FACTOR,
+            trajectory.height_difference_resolution
+        )
+    })
 }
 
 /// The closed forms are continuous in n (Eq. 20 onwards) while the map steps whole cycles; they

@@ -11,7 +11,9 @@ pub struct PairTolerance {
     pub load_fraction: f64,
     /// Absolute, on H_a - H_b (dimensionless, Eq. 9).
     pub height_difference: f64,
-    /// Relative to the map's time constant.
+    /// Relative to the map's time constant; also relative to its spread growth per cycle under
+    /// unbounded wear, the rate that takes the time constant's place there (the same per-stroke
+    /// wear errors set both).
     pub time_constant: f64,
     /// Absolute, on |dH_model(n) - dH_map(n)| at every sample of a model with a trajectory.
     pub trajectory_height_difference: f64,

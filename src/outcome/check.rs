@@ -31,6 +31,10 @@ pub struct Check {
     /// not exist), never by silence.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unresolved: Option<Unresolved>,
+    /// The reference (the map) had not settled when the run ended: the check compares against an
+    /// unfinished run, so a failure says nothing yet (shown as `unsettled`, not `FAIL`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reference_unsettled: bool,
 }
 
 /// Why a checked model has no value where the reference has one.
@@ -107,6 +111,7 @@ impl Check {
             reason: None,
             recorded: false,
             unresolved: None,
+            reference_unsettled: false,
         }
     }
 }

@@ -38,6 +38,27 @@ impl fmt::Display for Regime {
     }
 }
 
+/// How a run nears its terminal state (`trajectory::outcome` fits it on the run's last fifth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Approach {
+    /// The distance still to go shrinks by a fixed factor per cycle: the terminal state has a
+    /// nonzero linear rate.
+    Geometric,
+    /// The distance shrinks as a power of the cycle count: on the criterion the linear rate
+    /// vanishes and eps(n) = eps0 / (1 + G eps0 n) (docs/errata.md, "On the criterion").
+    Algebraic,
+}
+
+impl fmt::Display for Approach {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Approach::Geometric => "geometric",
+            Approach::Algebraic => "algebraic",
+        })
+    }
+}
+
 /// Whether a steady-wear fixed point attracts (a small height difference dies out) or repels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -95,7 +116,8 @@ pub struct Outcome {
     /// FN_a / FT at the end of the run.
     pub final_load_fraction_a: Option<f64>,
     /// First cycle count at which |dH - dH(0)| reaches (1 - 1/e) of its final value; `None` when
-    /// dH did not change by more than the model resolves.
+    /// dH did not change by more than the model resolves, when the run had not settled, and for
+    /// unbounded wear (whose change has no final value).
     pub time_constant_cycles: Option<f64>,
     /// First cycle at which one block carries at least 90 % of the load (max(FN_a, FN_b)/FT >=
     /// 0.9); `None` if that never happened (or for a model without a trajectory).
@@ -114,6 +136,18 @@ pub struct Outcome {
     /// state is already geometric; `None` when no estimate can be made yet.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub more_cycles_needed: Option<u64>,
+    /// How the run nears its terminal state, where its decay could be fitted; for a closed form
+    /// on the criterion, `algebraic` (with [`Outcome::algebraic_rate_per_cycle`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approach: Option<Approach>,
+    /// Closed forms on the criterion: G of the algebraic approach |dH - dH*| = eps0 / (1 + G eps0
+    /// n), per cycle (dH dimensionless, Eq. 9).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub algebraic_rate_per_cycle: Option<f64>,
+    /// Unbounded wear: how fast the height spread grows, dH per cycle (its time constant is not
+    /// defined).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread_growth_per_cycle: Option<f64>,
     /// What a simulated run cost and how far cycle jumping may have taken it off course.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub statistics: Option<RunStatistics>,
@@ -122,14 +156,13 @@ pub struct Outcome {
     pub macro_steps: Option<MacroStepStatistics>,
     #[serde(default, skip_serializing_if = "Termination::is_completed")]
     pub termination: Termination,
-    /// N blocks or another coupling than the paper's: each block's end state, in the scenario's
-    /// order (empty for the paper's pair, whose fields above say it all).
+    /// Each block's end state, in the scenario's order (the pair's too: a, then b).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub blocks: Vec<BlockOutcome>,
-    /// N blocks: how many carry at least [`LIFT_OFF_LOAD_FRACTION`] of the load at the end.
+    /// How many carry at least [`LIFT_OFF_LOAD_FRACTION`] of the load at the end.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub carrying_blocks: Option<usize>,
-    /// N blocks: how many still wear at the end (at least [`LIFT_OFF_LOAD_FRACTION`] of the run's
+    /// How many still wear at the end (at least [`LIFT_OFF_LOAD_FRACTION`] of the run's
     /// largest wear per cycle).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wearing_blocks: Option<usize>,
@@ -174,6 +207,9 @@ impl Outcome {
             stability: None,
             growth_rate_per_cycle: None,
             more_cycles_needed: None,
+            approach: None,
+            algebraic_rate_per_cycle: None,
+            spread_growth_per_cycle: None,
             statistics: None,
             macro_steps: None,
             termination: Termination::Completed,

@@ -2,7 +2,7 @@
 
 use super::Export;
 use crate::compare::{ScenarioResult, SettleEstimate, Verdict};
-use crate::outcome::{Outcome, Termination};
+use crate::outcome::{Approach, Outcome, Termination};
 use std::io::{self, Write};
 
 pub struct Table;
@@ -113,6 +113,26 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
                 ""
             )?;
         }
+        match (o.approach, o.algebraic_rate_per_cycle) {
+            (Some(Approach::Algebraic), Some(g)) => writeln!(
+                out,
+                "  {:<12} on the criterion: reached algebraically, |dH - dH*| = e0 / (1 + G e0 n) with G = {g:.3e} per cycle",
+                ""
+            )?,
+            (Some(Approach::Algebraic), None) => writeln!(
+                out,
+                "  {:<12} approach algebraic: the distance left falls as a power of the cycle count, not geometrically",
+                ""
+            )?,
+            _ => {}
+        }
+        if let Some(growth) = o.spread_growth_per_cycle {
+            writeln!(
+                out,
+                "  {:<12} unbounded: the height spread grows by {growth:.3e} per cycle (no time constant)",
+                ""
+            )?;
+        }
         if let Some(more) = o.more_cycles_needed {
             writeln!(out, "  {:<12} not settled: about {more} more cycles needed", "")?;
         }
@@ -157,6 +177,7 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
             c.actual.to_string(),
             format!("{}{}", c.tolerance, if c.loosened { "*" } else { "" }),
             match (c.pass, c.recorded, c.unresolved.is_some()) {
+                (false, _, _) if c.reference_unsettled => "unsettled",
                 (true, _, true) => "n/a (limit)",
                 (false, _, true) => "UNRESOLVED",
                 (true, false, false) => "pass",

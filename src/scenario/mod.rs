@@ -96,7 +96,7 @@ impl TryFrom<ScenarioFile> for Scenario {
                     .into(),
             ),
         };
-        Ok(Scenario {
+        let mut scenario = Scenario {
             name: f.name,
             description: f.description,
             rig: f.rig,
@@ -107,7 +107,15 @@ impl TryFrom<ScenarioFile> for Scenario {
             exact: f.exact,
             tolerances: f.tolerances,
             rapier: f.rapier,
-        })
+        };
+        // Two blocks listed with the default names and positions are the paper's pair, the same
+        // scenario as a:/b: (which leave both unset).
+        if scenario.is_paper_pair() {
+            for block in &mut scenario.blocks {
+                (block.name, block.position_mm) = (None, None);
+            }
+        }
+        Ok(scenario)
     }
 }
 
@@ -179,11 +187,16 @@ pub fn default_block_name(index: usize) -> String {
 }
 
 impl Scenario {
-    /// Two unnamed blocks without positions on the paper's rigid platen, laterally uncoupled: what
-    /// a file's `a:`/`b:` say, and what the two-block models run.
+    /// Two blocks with the default names and positions (a at -2 sqrt(A), b at +2 sqrt(A), or
+    /// none given) on the paper's rigid platen, laterally uncoupled: what a file's `a:`/`b:` say,
+    /// and the same two blocks written as `blocks: [...]`. Its reports keep the pair's fields.
     pub fn is_paper_pair(&self) -> bool {
+        let defaults = default_positions_mm(2, self.rig.contact_area_mm2);
         self.blocks.len() == 2
-            && self.blocks.iter().all(|b| b.name.is_none() && b.position_mm.is_none())
+            && self.blocks.iter().enumerate().all(|(i, b)| {
+                b.name.as_ref().is_none_or(|name| *name == default_block_name(i))
+                    && b.position_mm.is_none_or(|d| d == defaults[i])
+            })
             && self.coupling == Coupling::Rigid
             && self.chain.is_none()
     }

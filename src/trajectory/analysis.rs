@@ -1,21 +1,29 @@
-//! Reading an [`Outcome`] off a trajectory, the same way for every iterating model.
+//! Reading an [`Outcome`] off a trajectory, the same way for every iterating model and every
+//! block count (the paper's pair is the N = 2 case, with its own fields added).
 //!
-//! - Settled: the approach to either terminal state is geometric, so the height difference still
-//!   to come is estimated from how fast its per-cycle change decays between the last sample and
-//!   the one at 90 % of the run: remaining = |v| / k, with v the last rate and k the decay per
-//!   cycle. The run is settled when that estimate is below [`SETTLE_HEIGHT_DIFFERENCE`], when
-//!   the wear imbalance is below what the model can resolve (its relative rate resolution times
-//!   the largest wear per cycle of the run), or when dH has not moved over the last tenth of the
-//!   run by more than the model's dH error bound.
-//! - Regime of a settled run: steady wear when both blocks still wear alike in the last stroke
-//!   (the smaller wear at least half the larger), zero wear when one block has stopped wearing.
-//! - Time constant: the first cycle at which |dH - dH(0)| reaches (1 - 1/e) of its final value,
-//!   interpolated linearly between samples and rounded up to a whole cycle. Only when that change
-//!   is at least ten times the model's dH error bound over the run (below it, the "change" cannot
-//!   be told from the model's own error).
+//! - Settled: how the rate of the height coordinate (dH for a pair, the spread for N blocks)
+//!   decays over the run's last fifth is fitted ([`decay_fit`]): geometric (the rate falls by a
+//!   fixed factor per cycle, a terminal state with a nonzero linear rate) or algebraic (the rate
+//!   falls as a power of the cycle count, as on the criterion, where the linear rate vanishes and
+//!   the distance left falls as 1/n). The fit estimates the change still to come; the run is
+//!   settled when that is small against the change so far and against the tolerances
+//!   ([`settle_target`]), or within the model's own dH error bound. Without a clean decay, a run
+//!   is settled only when its rate is below what the model resolves or dH has not moved over the
+//!   last tenth by more than the model's error bound.
+//! - Regime of a settled run: steady wear when the carrying blocks still wear alike (the least at
+//!   least half the most), zero wear when the wear has stopped. For an algebraic approach each
+//!   block's wear is first carried to the end of the approach (extrapolated linearly in the
+//!   distance still to go): on the criterion the wear of both blocks dies out with the distance.
+//! - Time constant: only of a settled run that neither grows without bound nor stays within its
+//!   error: the first cycle at which |dH - dH(0)| reaches (1 - 1/e) of its final value,
+//!   interpolated linearly between samples and rounded up to a whole cycle, when that change is
+//!   at least ten times the model's dH error bound over the run.
+//! - Unbounded wear (the split fixed, the heights parting at a steady rate): no time constant
+//!   (63.2 % of a linear growth is 0.632 of whatever the run's length was); the spread's growth
+//!   per cycle instead.
 
 use super::{Sample, Trajectory};
-use crate::outcome::{BlockOutcome, Outcome, Regime, LIFT_OFF_LOAD_FRACTION};
+use crate::outcome::{Approach, BlockOutcome, Outcome, Regime, LIFT_OFF_LOAD_FRACTION};
 
 /// The load split counts as fixed over the last tenth of an N-block run when no block's FN/FT
 /// moved by more than this: ten times below the tightest load-fraction tolerance (1e-3).
@@ -33,64 +41,80 @@ pub fn has_run_away(load_fraction_a: f64) -> bool {
     (load_fraction_a - 0.5).abs() >= RUNAWAY_LOAD_FRACTION - 0.5
 }
 
-/// A run counts as settled when less than this much dH is estimated still to come. It is ten times
-/// below the tightest default comparison tolerance (1e-3), so settling error cannot decide a check.
+/// A run is settled when less than this much dH is estimated still to come (and less than
+/// [`SETTLE_FRACTION_OF_CHANGE`] of the change so far). It is ten times below the tightest default
+/// comparison tolerance (1e-3), so settling error cannot decide a check of a final value.
 pub const SETTLE_HEIGHT_DIFFERENCE: f64 = 1e-4;
+
+/// ... and when the change still to come is at most this fraction of the change so far. The time
+/// constant is the crossing of (1 - 1/e) of the whole change: a remainder rho of it moves that
+/// threshold by 0.632 rho of the change, where dH climbs at 0.368 of the change per time
+/// constant, so the time constant is off by at most 1.7 rho relative: 1.7e-4, thirty times below
+/// the tightest time-constant tolerance (5e-3, the closed forms'). Without it a run whose whole
+/// change is small (FT = 1e-6 N: dH moves by 2.5e-11) counted as settled at any length.
+pub const SETTLE_FRACTION_OF_CHANGE: f64 = 1e-4;
 
 /// Smaller-to-larger per-cycle wear ratio above which both blocks count as still wearing.
 const STEADY_WEAR_RATIO: f64 = 0.5;
 
-/// The outcome a trajectory shows: of the paper's pair, or of N blocks when the trajectory
-/// names its blocks ([`array_outcome`]). Panics on an empty trajectory (models always record
-/// cycle 0).
-pub fn outcome(trajectory: &Trajectory) -> Outcome {
-    if let Some(names) = &trajectory.block_names {
-        return array_outcome(trajectory, names);
-    }
-    let last = trajectory.last().expect("a trajectory holds at least its first sample");
-    let settling = settling(trajectory);
-    let (regime, time_constant_cycles, more_cycles_needed) = match settling {
-        Settling::Settled => (regime_of(last), time_constant(trajectory), None),
-        Settling::Unsettled { more_cycles } => (Regime::Undecided, None, more_cycles),
-    };
-    Outcome {
-        final_height_difference: Some(last.height_difference),
-        final_load_fraction_a: Some(last.load_fraction_a()),
-        time_constant_cycles,
-        runaway_cycles: runaway_cycles(trajectory),
-        cycles: Some(last.cycle),
-        more_cycles_needed,
-        ..Outcome::new(regime)
-    }
-}
+/// A block's wear carried to the end of an algebraic approach that is below this fraction of its
+/// wear now has died out with the distance (zero wear); a steady state keeps all of it.
+const DYING_WEAR_FRACTION: f64 = 0.1;
 
-/// The outcome of an N-block run (or of a pair under another coupling than the paper's):
-/// the same settling rule on the height spread (max H - min H, [`super::spread`]), each block's
-/// end state, and the unbounded-wear regime, which a pair on the paper's platen cannot reach.
-/// - Unbounded wear: not settled by the rule above, yet over the last tenth of the run the split
-///   moved by at most [`STATIONARY_LOAD_FRACTION`] and the imbalance shrank by less than
-///   [`PERSISTENT_IMBALANCE_RATIO`].
-/// - Steady wear: every carrying block wears, the least at least half the most, and the most
-///   more than the model resolves of the run's largest wear per cycle (below it a sticking
+/// Fitted exponents q (the rate v with v^-q linear in n) at or above this mark an algebraic
+/// approach: q = 0 is geometric, q = 1/2 the criterion's v ~ eps^2 (distance ~ 1/n); the mark sits
+/// between them.
+const ALGEBRAIC_EXPONENT: f64 = 0.25;
+
+/// The outcome a trajectory shows. Panics on an empty trajectory (models always record cycle 0).
+/// - Unbounded wear: not settled, yet over the last tenth of the run the split moved by at most
+///   [`STATIONARY_LOAD_FRACTION`] and the imbalance shrank by less than
+///   [`PERSISTENT_IMBALANCE_RATIO`] (a pair on the paper's platen cannot reach it).
+/// - Steady wear, N blocks: every carrying block wears, the least at least half the most, and the
+///   most more than the model resolves of the run's largest wear per cycle (below it a sticking
 ///   block's creep, not wear). Here a block carries when its FN/FT is above what the model
 ///   resolves: [`LIFT_OFF_LOAD_FRACTION`] or the trajectory's relative rate resolution, the
-///   larger (the rig's loads are good to ~1e-3, its 2e-3 resolution).
+///   larger (the rig's loads are good to ~1e-3, its 2e-3 resolution). The pair: both blocks wear
+///   alike.
 /// - Zero wear otherwise (the carrying blocks stick, or the wear is dying out).
-/// - The time constant is read off the spread as off |dH| for a pair.
-pub fn array_outcome(trajectory: &Trajectory, names: &[String]) -> Outcome {
+pub fn outcome(trajectory: &Trajectory) -> Outcome {
     let last = trajectory.last().expect("a trajectory holds at least its first sample");
-    // What the model resolves: it cannot tell a load or a wear below its resolution from none.
+    let pair = trajectory.block_names.is_none();
     let resolved = LIFT_OFF_LOAD_FRACTION.max(trajectory.relative_rate_resolution);
-    let wear_floor = resolved * largest_wear_per_cycle(trajectory);
-    let (regime, time_constant_cycles, more_cycles_needed) = match settling(trajectory) {
-        Settling::Settled => (array_regime_of(last, resolved, wear_floor), time_constant(trajectory), None),
-        Settling::Unsettled { .. } if has_fixed_split_and_persistent_imbalance(trajectory) => {
-            (Regime::UnboundedWear, time_constant(trajectory), None)
-        }
-        Settling::Unsettled { more_cycles } => (Regime::Undecided, None, more_cycles),
-    };
     let largest_wear = largest_wear_per_cycle(trajectory);
-    let blocks: Vec<BlockOutcome> = last
+    let wear_floor = resolved * largest_wear;
+    let regime_at = |wear: &[f64]| {
+        if pair {
+            pair_regime(wear)
+        } else {
+            array_regime(last, wear, resolved, wear_floor)
+        }
+    };
+    let mut outcome = Outcome::new(Regime::Undecided);
+    match settling(trajectory) {
+        Settling::Settled { decay } => {
+            let wear = match &decay {
+                Some(fit) if fit.approach == Approach::Algebraic => fit.wear_at_end(trajectory),
+                _ => last.blocks.iter().map(|b| b.wear_per_cycle).collect(),
+            };
+            outcome.regime = regime_at(&wear);
+            outcome.approach = decay.map(|fit| fit.approach);
+            outcome.time_constant_cycles = time_constant(trajectory);
+        }
+        Settling::Unsettled { .. } if !pair && has_fixed_split_and_persistent_imbalance(trajectory) => {
+            outcome.regime = Regime::UnboundedWear;
+            outcome.spread_growth_per_cycle = Some(last.height_difference_rate().abs());
+        }
+        Settling::Unsettled { more_cycles, approach } => {
+            outcome.more_cycles_needed = more_cycles;
+            outcome.approach = approach;
+        }
+    }
+    let names: Vec<String> = match &trajectory.block_names {
+        Some(names) => names.clone(),
+        None => (0..last.blocks.len()).map(crate::scenario::default_block_name).collect(),
+    };
+    outcome.blocks = last
         .blocks
         .iter()
         .enumerate()
@@ -105,37 +129,45 @@ pub fn array_outcome(trajectory: &Trajectory, names: &[String]) -> Outcome {
             lift_off_cycle: lift_off_cycle(trajectory, i),
         })
         .collect();
-    Outcome {
-        time_constant_cycles,
-        cycles: Some(last.cycle),
-        more_cycles_needed,
-        carrying_blocks: Some(
-            last.blocks.iter().filter(|b| b.load_fraction >= LIFT_OFF_LOAD_FRACTION).count(),
-        ),
-        wearing_blocks: Some(
-            last.blocks.iter().filter(|b| b.wear_per_cycle > LIFT_OFF_LOAD_FRACTION * largest_wear).count(),
-        ),
-        blocks,
-        ..Outcome::new(regime)
+    outcome.cycles = Some(last.cycle);
+    outcome.carrying_blocks =
+        Some(last.blocks.iter().filter(|b| b.load_fraction >= LIFT_OFF_LOAD_FRACTION).count());
+    outcome.wearing_blocks =
+        Some(last.blocks.iter().filter(|b| b.wear_per_cycle > LIFT_OFF_LOAD_FRACTION * largest_wear).count());
+    if pair {
+        outcome.final_height_difference = Some(last.height_difference);
+        outcome.final_load_fraction_a = Some(last.load_fraction_a());
+        outcome.runaway_cycles = runaway_cycles(trajectory);
     }
+    outcome
 }
 
 /// A block whose slip is at most this fraction of the stroke sticks: the rig's held-block
 /// self-check allows 1e-3 L of creep; the map's sticking blocks slip exactly 0.
 pub const STICKING_SLIP_FRACTION: f64 = 1e-3;
 
-fn array_regime_of(last: &Sample, resolved_load_fraction: f64, wear_floor: f64) -> Regime {
-    let carrying = last.blocks.iter().filter(|b| b.load_fraction >= resolved_load_fraction);
-    let (least, most) = carrying
-        .map(|b| b.wear_per_cycle)
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), w| (lo.min(w), hi.max(w)));
-    if most > wear_floor && least >= STEADY_WEAR_RATIO * most {
+/// The pair: steady wear when both blocks still wear alike.
+fn pair_regime(wear: &[f64]) -> Regime {
+    let (small, large) = (wear[0].min(wear[1]), wear[0].max(wear[1]));
+    if large > 0.0 && small >= STEADY_WEAR_RATIO * large {
         Regime::SteadyWear
     } else {
         Regime::ZeroWear
     }
 }
 
+/// N blocks: steady wear when every block carrying in `last` wears (`wear`, per block) alike and
+/// more than the floor.
+fn array_regime(last: &Sample, wear: &[f64], resolved_load_fraction: f64, wear_floor: f64) -> Regime {
+    let carrying = last.blocks.iter().zip(wear).filter(|(b, _)| b.load_fraction >= resolved_load_fraction);
+    let (least, most) =
+        carrying.map(|(_, &w)| w).fold((f64::INFINITY, 0.0f64), |(lo, hi), w| (lo.min(w), hi.max(w)));
+    if most > wear_floor && least >= STEADY_WEAR_RATIO * most {
+        Regime::SteadyWear
+    } else {
+        Regime::ZeroWear
+    }
+}
 fn has_fixed_split_and_persistent_imbalance(trajectory: &Trajectory) -> bool {
     let samples = trajectory.samples();
     let last = &samples[samples.len() - 1];
@@ -193,40 +225,191 @@ fn largest_wear_per_cycle(trajectory: &Trajectory) -> f64 {
 }
 
 enum Settling {
-    Settled,
-    Unsettled { more_cycles: Option<u64> },
+    /// `decay`: the fit of the approach, where the rate decays cleanly.
+    Settled {
+        decay: Option<DecayFit>,
+    },
+    Unsettled {
+        more_cycles: Option<u64>,
+        approach: Option<Approach>,
+    },
+}
+
+/// The change of the height coordinate still to come at which a run counts as settled: at most
+/// [`SETTLE_HEIGHT_DIFFERENCE`] and [`SETTLE_FRACTION_OF_CHANGE`] of the change so far, but never
+/// below the model's own dH error bound (below it, nothing more can be resolved).
+pub fn settle_target(trajectory: &Trajectory) -> f64 {
+    let change = height_difference_change(trajectory).unwrap_or(0.0);
+    SETTLE_HEIGHT_DIFFERENCE
+        .min(SETTLE_FRACTION_OF_CHANGE * change)
+        .max(trajectory.height_difference_resolution)
 }
 
 fn settling(trajectory: &Trajectory) -> Settling {
     let samples = trajectory.samples();
     let last = &samples[samples.len() - 1];
+    let target = settle_target(trajectory);
+    if let Some(fit) = decay_fit(trajectory) {
+        return if fit.remaining <= target {
+            Settling::Settled { decay: Some(fit) }
+        } else {
+            Settling::Unsettled { more_cycles: Some(fit.cycles_until(target)), approach: Some(fit.approach) }
+        };
+    }
+    // No clean decay: the rate is noise at the model's floor, constant, or growing.
     let rate_last = last.height_difference_rate();
     if rate_last.abs() <= trajectory.relative_rate_resolution * largest_wear_per_cycle(trajectory) {
-        return Settling::Settled;
+        return Settling::Settled { decay: None };
     }
-    let baseline = samples.iter().rev().find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64);
-    let Some(earlier) = baseline else {
-        return Settling::Unsettled { more_cycles: None };
-    };
     // dH did not move over the last tenth of the run by more than the model's error bound (for
     // the exact map, often not at all: the per-cycle change is below what floating point can add
     // to dH), so nothing more can be resolved.
-    let moved = (earlier.height_difference - last.height_difference).abs();
-    if moved <= trajectory.height_difference_resolution && earlier.cycle < last.cycle {
-        return Settling::Settled;
+    let earlier = samples.iter().rev().find(|s| (s.cycle as f64) <= 0.9 * last.cycle as f64);
+    match earlier {
+        Some(earlier)
+            if earlier.cycle < last.cycle
+                && (earlier.height_difference - last.height_difference).abs()
+                    <= trajectory.height_difference_resolution =>
+        {
+            Settling::Settled { decay: None }
+        }
+        _ => Settling::Unsettled { more_cycles: None, approach: None },
     }
-    let rate_earlier = earlier.height_difference_rate();
-    let decaying = rate_earlier.signum() == rate_last.signum() && rate_last.abs() < rate_earlier.abs();
-    if !decaying {
-        return Settling::Unsettled { more_cycles: None };
+}
+
+/// How the rate v of the height coordinate decays at the end of a run, fitted on three samples
+/// (the last, the last at or before 90 % of its cycle, and the last at or before 90 % of that's):
+/// v^-q linear in n, so the distance still to go eps ~ v^(1 - q) falls as a power of n (q > 0) or
+/// geometrically (q -> 0, ln v linear in n). The criterion's v = G eps^2 gives q = 1/2.
+#[derive(Debug, Clone, Copy)]
+struct DecayFit {
+    approach: Approach,
+    /// q, in [0, MAX_EXPONENT].
+    exponent: f64,
+    /// d(v^-q)/dn over the last stretch (for q = 0, -d(ln v)/dn).
+    slope: f64,
+    /// The last sample's v^-q (for q = 0, unused).
+    scaled_rate: f64,
+    /// The estimated change of the height coordinate still to come.
+    remaining: f64,
+    /// The last stretch: its two samples' cycles and the distance covered between them.
+    from_cycle: u64,
+    to_cycle: u64,
+    covered: f64,
+}
+
+/// The largest exponent fitted: v^-0.9, a distance falling as n^-(1/9), slower than any
+/// approach the models show.
+const MAX_EXPONENT: f64 = 0.9;
+
+/// Below this exponent the geometric forms are used (their limit, without the division by q).
+const GEOMETRIC_EXPONENT: f64 = 1e-6;
+
+fn decay_fit(trajectory: &Trajectory) -> Option<DecayFit> {
+    let samples = trajectory.samples();
+    let at_or_before = |cycle: f64| samples.iter().rev().find(|s| (s.cycle as f64) <= cycle);
+    let s2 = samples.last()?;
+    let s1 = at_or_before(0.9 * s2.cycle as f64)?;
+    let s0 = at_or_before(0.9 * s1.cycle as f64)?;
+    let (v0, v1, v2) =
+        (s0.height_difference_rate(), s1.height_difference_rate(), s2.height_difference_rate());
+    let same_sign = v0.signum() == v1.signum() && v1.signum() == v2.signum() && v2 != 0.0;
+    if !(s0.cycle < s1.cycle
+        && s1.cycle < s2.cycle
+        && same_sign
+        && v0.abs() > v1.abs()
+        && v1.abs() > v2.abs())
+    {
+        return None;
     }
-    let decay_per_cycle = (rate_earlier.abs() / rate_last.abs()).ln() / (last.cycle - earlier.cycle) as f64;
-    let remaining = rate_last.abs() / decay_per_cycle;
-    if remaining <= SETTLE_HEIGHT_DIFFERENCE {
-        Settling::Settled
+    let (n0, n1, n2) = (s0.cycle as f64, s1.cycle as f64, s2.cycle as f64);
+    let (l0, l1, l2) = (v0.abs().ln(), v1.abs().ln(), v2.abs().ln());
+    // The slope of v^-q over a stretch, divided by q (so that q -> 0 gives -d ln v / dn).
+    let slope = |q: f64, (la, na): (f64, f64), (lb, nb): (f64, f64)| {
+        if q < GEOMETRIC_EXPONENT {
+            (la - lb) / (nb - na)
+        } else {
+            ((-q * lb).exp() - (-q * la).exp()) / (q * (nb - na))
+        }
+    };
+    // v^-q bends upwards for q above the true exponent, downwards below it.
+    let bend = |q: f64| slope(q, (l1, n1), (l2, n2)) / slope(q, (l0, n0), (l1, n1)) - 1.0;
+    let exponent = if bend(0.0) >= 0.0 {
+        0.0
+    } else if bend(MAX_EXPONENT) <= 0.0 {
+        MAX_EXPONENT
     } else {
-        let more = (remaining / SETTLE_HEIGHT_DIFFERENCE).ln() / decay_per_cycle;
-        Settling::Unsettled { more_cycles: Some(more.ceil() as u64) }
+        let (mut lo, mut hi) = (0.0, MAX_EXPONENT);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if bend(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let q = exponent;
+    let stretch_slope = slope(q, (l1, n1), (l2, n2));
+    let v = v2.abs();
+    // eps = int_n^inf v dn: v / k geometrically; q u v / (alpha (1 - q)) with u = v^-q and
+    // alpha = du/dn = q * stretch_slope.
+    let scaled_rate = (-q * l2).exp();
+    let remaining = scaled_rate * v / (stretch_slope * (1.0 - q));
+    let covered = (s2.height_difference - s1.height_difference).abs();
+    Some(DecayFit {
+        approach: if q >= ALGEBRAIC_EXPONENT { Approach::Algebraic } else { Approach::Geometric },
+        exponent: q,
+        slope: stretch_slope,
+        scaled_rate,
+        remaining,
+        from_cycle: s1.cycle,
+        to_cycle: s2.cycle,
+        covered,
+    })
+    .filter(|fit| fit.remaining.is_finite() && fit.remaining > 0.0)
+}
+
+impl DecayFit {
+    /// Further cycles until the distance still to go is `target`: eps falls as u^-(1-q)/q, u
+    /// growing linearly (geometrically, ln(eps / target) / k).
+    fn cycles_until(&self, target: f64) -> u64 {
+        let ratio = self.remaining / target;
+        let more = if self.exponent < GEOMETRIC_EXPONENT {
+            ratio.ln() / self.slope
+        } else {
+            let q = self.exponent;
+            (self.scaled_rate / (q * self.slope)) * (ratio.powf(q / (1.0 - q)) - 1.0)
+        };
+        if more.is_finite() {
+            more.max(1.0).ceil() as u64
+        } else {
+            u64::MAX
+        }
+    }
+
+    /// Each block's wear per cycle carried to the end of the approach: linear in the distance
+    /// still to go through the last stretch's two samples.
+    fn wear_at_end(&self, trajectory: &Trajectory) -> Vec<f64> {
+        let samples = trajectory.samples();
+        let at = |cycle: u64| samples.iter().find(|s| s.cycle == cycle).expect("the fit's sample");
+        let (before, last) = (at(self.from_cycle), at(self.to_cycle));
+        let (far, near) = (self.remaining + self.covered, self.remaining);
+        last.blocks
+            .iter()
+            .zip(&before.blocks)
+            .map(|(now, then)| {
+                let per_distance = (then.wear_per_cycle - now.wear_per_cycle) / (far - near);
+                let at_end = now.wear_per_cycle - per_distance * near;
+                // Dying with the distance (or overshooting zero): none left.
+                if at_end <= DYING_WEAR_FRACTION * now.wear_per_cycle.abs() {
+                    0.0
+                } else {
+                    at_end
+                }
+            })
+            .collect()
     }
 }
 
@@ -246,16 +429,6 @@ fn runaway_cycles(trajectory: &Trajectory) -> Option<u64> {
     Some((cycle.ceil() as u64).clamp(before.cycle + 1, after.cycle))
 }
 
-fn regime_of(last: &Sample) -> Regime {
-    let (a, b) = (last.blocks[0].wear_per_cycle, last.blocks[1].wear_per_cycle);
-    let (small, large) = (a.min(b), a.max(b));
-    if large > 0.0 && small >= STEADY_WEAR_RATIO * large {
-        Regime::SteadyWear
-    } else {
-        Regime::ZeroWear
-    }
-}
-
 fn time_constant(trajectory: &Trajectory) -> Option<f64> {
     let threshold = time_constant_threshold(trajectory)?;
     let samples = trajectory.samples();
@@ -270,7 +443,7 @@ fn time_constant(trajectory: &Trajectory) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trajectory::BlockSample;
+    use crate::trajectory::{BlockSample, SampleSchedule};
 
     /// A sample with only the fields the analysis reads set.
     fn sample(cycle: u64, height_difference: f64, wear_per_cycle: [f64; 2]) -> Sample {
@@ -312,6 +485,74 @@ mod tests {
         // About 9210 - 5000 more cycles to bring the remainder below 1e-4.
         let more = o.more_cycles_needed.unwrap() as f64;
         assert!((more - 4210.0).abs() < 50.0, "{more}");
+    }
+
+    /// The criterion's approach: the distance eps = 1 - dH falls as eps0 / (1 + G eps0 n) with
+    /// eps0 = 1, G = 1e-4; each block's wear dies with the distance (block a wears
+    /// G eps^2 + eps / 1000, block b eps / 1000), as on the pair's criterion.
+    fn algebraic(cycles: u64) -> Trajectory {
+        let g = 1e-4;
+        let mut t = Trajectory::new(1e-10);
+        let mut n = 0u64;
+        while n <= cycles {
+            let eps = 1.0 / (1.0 + g * n as f64);
+            let b = 1e-3 * eps;
+            t.insert(sample(n, 1.0 - eps, [g * eps * eps + b, b]));
+            n = SampleSchedule::default().next_after(n);
+        }
+        t
+    }
+
+    #[test]
+    fn an_algebraic_approach_is_recognised_and_settles_only_when_little_is_left() {
+        // At 1e6 cycles eps = 1/101: a hundredth of the change is still to come.
+        let o = outcome(&algebraic(1_000_000));
+        assert_eq!((o.regime, o.approach), (Regime::Undecided, Some(Approach::Algebraic)));
+        // eps must fall to 1e-4 (the change is ~1): 1 + G n = 1e4, n = 1e8, so ~9.9e7 more.
+        let more = o.more_cycles_needed.unwrap() as f64;
+        assert!((more / 9.9e7 - 1.0).abs() < 0.05, "{more}");
+        // At 2e8 cycles eps = 5e-5: settled, and zero wear (the wear dies with the distance),
+        // though both blocks still wear alike at the last sample.
+        let o = outcome(&algebraic(200_000_000));
+        assert_eq!((o.regime, o.approach), (Regime::ZeroWear, Some(Approach::Algebraic)));
+        // 63.2 % of the change: eps = 1/e, n = (e - 1)/G = 17183.
+        let tau = o.time_constant_cycles.unwrap();
+        assert!((tau / 17183.0 - 1.0).abs() < 1e-3, "{tau}");
+    }
+
+    #[test]
+    fn a_small_change_is_settled_only_relative_to_itself() {
+        // dH approaches 2.5e-11 with tau = 2000 cycles (Table 1's rig at FT = 1e-6 N): after 1000
+        // cycles 61 % of it is still to come, whatever its absolute size.
+        let scaled = |cycles| {
+            let mut t = approach(5e-4, cycles, 10, 2.5e-4);
+            let samples: Vec<Sample> = t.samples().to_vec();
+            t = Trajectory::new(1e-10);
+            for mut s in samples {
+                s.height_difference *= 2.5e-11;
+                s.blocks[0].wear_per_cycle = 2.5e-4 + (s.blocks[0].wear_per_cycle - 2.5e-4) * 2.5e-11;
+                t.insert(s);
+            }
+            t
+        };
+        let o = outcome(&scaled(1000));
+        assert_eq!((o.regime, o.time_constant_cycles), (Regime::Undecided, None));
+        let o = outcome(&scaled(30_000));
+        assert_eq!(o.regime, Regime::SteadyWear);
+        let tau = o.time_constant_cycles.unwrap();
+        assert!((tau - 2000.0).abs() <= 10.0, "{tau}");
+    }
+
+    #[test]
+    fn unbounded_wear_has_no_time_constant_but_a_spread_growth_rate() {
+        let mut t = Trajectory::new(1e-10);
+        t.block_names = Some(vec!["a".into(), "b".into()]);
+        for n in (0..=20_000u64).step_by(100) {
+            t.insert(sample(n, 1.25e-5 * n as f64, [2.5e-5, 1.25e-5]));
+        }
+        let o = outcome(&t);
+        assert_eq!((o.regime, o.time_constant_cycles), (Regime::UnboundedWear, None));
+        assert_eq!(o.spread_growth_per_cycle, Some(1.25e-5));
     }
 
     #[test]

@@ -5,8 +5,8 @@
 mod analysis;
 
 pub use analysis::{
-    array_outcome, has_run_away, height_difference_change, outcome, resolved_change, time_constant_threshold,
-    RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE,
+    has_run_away, height_difference_change, outcome, resolved_change, settle_target, time_constant_threshold,
+    RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_FRACTION_OF_CHANGE, SETTLE_HEIGHT_DIFFERENCE,
 };
 
 use crate::outcome::{Check, ModelId, Outcome};
@@ -121,7 +121,7 @@ pub struct Trajectory {
     /// (`execute::Stepper::height_difference_resolution`): a simulated run's error is known only then.
     pub height_difference_resolution: f64,
     /// The blocks' names for an N-block run (or a pair under another coupling than the paper's):
-    /// its outcome is then read as one of N blocks ([`array_outcome`]); `None` for the paper's pair.
+    /// its outcome is then read as one of N blocks ([`outcome`]); `None` for the paper's pair.
     pub block_names: Option<Vec<String>>,
 }
 

@@ -221,6 +221,9 @@ pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
                 blocks: (0..2).map(|i| block(i, load_n[i], Some(wear[i]), slip_mm[i] == 0.0)).collect(),
                 carrying_blocks: Some(load_n.iter().filter(|&&f| f > 0.0).count()),
                 wearing_blocks: Some(wear.iter().filter(|&&w| w > 0.0).count()),
+                // Each block wears at its own fixed rate: the spread grows by their difference.
+                spread_growth_per_cycle: (regime == Regime::UnboundedWear)
+                    .then(|| (wear[0] - wear[1]).abs() / scale),
                 ..Outcome::new(regime)
             })
         }
