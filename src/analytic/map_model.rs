@@ -177,7 +177,7 @@ impl Stepper for MapRun {
             return false;
         }
         // At most as many again (an estimate made early can be far off), at least a tenth more.
-        let more = outcome.more_cycles_needed.map_or(ran, |more| more + more / 10 + 1);
+        let more = outcome.more_cycles_needed.map_or(ran, |more| more.saturating_add(more / 10 + 1));
         self.last_cycle = max.min(ran.saturating_add(more.clamp(ran / 10 + 1, ran.max(1))));
         true
     }

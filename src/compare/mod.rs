@@ -149,7 +149,7 @@ fn settle_estimate(scenario: &Scenario, map: &Outcome) -> Unsettled {
     if let Some(more) = map.more_cycles_needed {
         return Unsettled {
             cycles_run,
-            cycles_needed: Some(cycles_run + more),
+            cycles_needed: Some(cycles_run.saturating_add(more)),
             estimate: SettleEstimate::ObservedDecay,
         };
     }

@@ -220,6 +220,10 @@ pub fn resolved_change(trajectory: &Trajectory) -> f64 {
     RESOLVED_CHANGE_FACTOR * trajectory.height_difference_resolution
 }
 
+fn largest_height(sample: &Sample) -> f64 {
+    sample.blocks.iter().map(|b| b.height.abs()).fold(0.0, f64::max)
+}
+
 fn largest_wear_per_cycle(trajectory: &Trajectory) -> f64 {
     trajectory.samples().iter().flat_map(|s| &s.blocks).map(|b| b.wear_per_cycle.abs()).fold(0.0, f64::max)
 }
@@ -302,6 +306,17 @@ struct DecayFit {
 /// approach the models show.
 const MAX_EXPONENT: f64 = 0.9;
 
+/// Rates within this many units of roundoff of the largest height (at least 1) times the largest
+/// wear per cycle are not fitted: the imbalance is a difference of two wear terms whose loads come
+/// from heights of that size (steady_wear.ron's noise after 2e5 cycles, H ~ 56: 6e-14 of the wear
+/// per cycle, here a floor of 1.2e-11).
+const FIT_NOISE_ULPS: f64 = 1000.0;
+
+/// A fit counts only if the distance it says was covered over the last stretch is within this
+/// fraction of the distance the height coordinate moved: noise that happens to fall three times
+/// in a row is not a decay.
+const FIT_COVERED_MISMATCH: f64 = 0.2;
+
 /// Below this exponent the geometric forms are used (their limit, without the division by q).
 const GEOMETRIC_EXPONENT: f64 = 1e-6;
 
@@ -313,12 +328,16 @@ fn decay_fit(trajectory: &Trajectory) -> Option<DecayFit> {
     let s0 = at_or_before(0.9 * s1.cycle as f64)?;
     let (v0, v1, v2) =
         (s0.height_difference_rate(), s1.height_difference_rate(), s2.height_difference_rate());
-    let same_sign = v0.signum() == v1.signum() && v1.signum() == v2.signum() && v2 != 0.0;
+    let same_sign = v0.signum() == v1.signum() && v1.signum() == v2.signum();
+    // A rate this close to the rounding of the wear terms it is the difference of is noise.
+    let floor =
+        FIT_NOISE_ULPS * f64::EPSILON * largest_height(s2).max(1.0) * largest_wear_per_cycle(trajectory);
     if !(s0.cycle < s1.cycle
         && s1.cycle < s2.cycle
         && same_sign
         && v0.abs() > v1.abs()
-        && v1.abs() > v2.abs())
+        && v1.abs() > v2.abs()
+        && v2.abs() > floor)
     {
         return None;
     }
@@ -357,7 +376,14 @@ fn decay_fit(trajectory: &Trajectory) -> Option<DecayFit> {
     // alpha = du/dn = q * stretch_slope.
     let scaled_rate = (-q * l2).exp();
     let remaining = scaled_rate * v / (stretch_slope * (1.0 - q));
-    let covered = (s2.height_difference - s1.height_difference).abs();
+    // The fit must account for how far the height coordinate moved over the last stretch, and in
+    // the rate's direction: eps ~ v^(1 - q), so it covered eps2 ((v1 / v2)^(1 - q) - 1).
+    let moved = s2.height_difference - s1.height_difference;
+    let covered = moved.abs();
+    let predicted = remaining * ((v1 / v2).abs().powf(1.0 - q) - 1.0);
+    if moved * v2.signum() <= 0.0 || (predicted / covered - 1.0).abs() > FIT_COVERED_MISMATCH {
+        return None;
+    }
     Some(DecayFit {
         approach: if q >= ALGEBRAIC_EXPONENT { Approach::Algebraic } else { Approach::Geometric },
         exponent: q,

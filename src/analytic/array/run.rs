@@ -9,7 +9,7 @@ use super::{steady, BlockArray, Platen, Stroke};
 use crate::analytic::macro_steps;
 use crate::analytic::map_model::{first_stretch, rounding_bound, MAP_RATE_RESOLUTION};
 use crate::execute::{Finished, RigWatch, Stepper};
-use crate::outcome::{BlockOutcome, ModelFailure, Outcome, Regime};
+use crate::outcome::{Approach, BlockOutcome, ModelFailure, Outcome, Regime};
 use crate::scenario::Scenario;
 use crate::trajectory::{self, block_samples, spread, Sample, SampleSchedule, Trajectory};
 
@@ -161,6 +161,26 @@ pub fn growth_rate_at_end(array: &BlockArray, outcome: &Outcome) -> Option<f64> 
     steady::growth_rates(array, &load_n).first().copied()
 }
 
+/// A steady split's largest growth rate counts as zero (the split sits on the criterion, the top
+/// of every block's wear parabola for identical blocks: mu FT / N = kL L / 2) within this fraction
+/// of the largest kN K L / A, the scale of every rate: at the top the split depends on the
+/// bisected common wear c through a square root, so c found to 1e-16 places the loads, and the
+/// rate, to about 1e-8 of it (6.7e-12 of 5e-4 on three Table 1 blocks at mu 0.75).
+pub const CRITICAL_RELATIVE_RATE: f64 = 1e-6;
+
+/// Whether `growth_rate` (per cycle) is zero to within [`CRITICAL_RELATIVE_RATE`]: the approach
+/// to the split is then algebraic (docs/couplings.md, "On the criterion").
+fn on_the_criterion(array: &BlockArray, growth_rate: f64) -> bool {
+    let scale = array
+        .blocks
+        .iter()
+        .map(|b| {
+            b.normal_stiffness_n_per_mm * b.wear_rate_mm3_per_n_mm * array.stroke_mm / array.contact_area_mm2
+        })
+        .fold(0.0, f64::max);
+    growth_rate.abs() <= CRITICAL_RELATIVE_RATE * scale
+}
+
 /// Why the closed forms have nothing to say about `scenario`, if so.
 pub fn no_closed_form(scenario: &Scenario) -> Option<String> {
     closed_form(scenario).err()
@@ -198,6 +218,9 @@ pub fn closed_form(scenario: &Scenario) -> Result<Outcome, String> {
                     ..Outcome::new(Regime::SteadyWear)
                 };
                 outcome.set_fixed_point_growth_rate(split.growth_rates_per_cycle.first().copied());
+                if split.growth_rates_per_cycle.first().is_some_and(|&g| on_the_criterion(&array, g)) {
+                    outcome.approach = Some(Approach::Algebraic);
+                }
                 Ok(outcome)
             }
             Ok(_) | Err(steady::NoClosedForm::NoSingleBranchSplit) => Ok(Outcome {
