@@ -129,6 +129,11 @@ pub fn outcome(trajectory: &Trajectory) -> Outcome {
             lift_off_cycle: lift_off_cycle(trajectory, i),
         })
         .collect();
+    if pair {
+        // The pair's split is FN_a/FT and the rest, as its recordings keep it (the rig's two
+        // loads sum to FT within 1e-11 of it).
+        outcome.blocks[1].final_load_fraction = Some(1.0 - last.load_fraction_a());
+    }
     outcome.cycles = Some(last.cycle);
     outcome.carrying_blocks =
         Some(last.blocks.iter().filter(|b| b.load_fraction >= LIFT_OFF_LOAD_FRACTION).count());
