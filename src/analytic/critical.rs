@@ -57,12 +57,12 @@ impl AlgebraicLaw {
 pub fn algebraic_law(map: &DimensionlessMap, terminal: &TerminalState) -> Option<AlgebraicLaw> {
     let target = terminal.height_difference;
     let start = 0.0;
-    let (increment, _) = map.cycle_at(start);
     // One piece from the start to (just short of) the terminal state.
     let (at_start, near_end) = (map.cycle_at(start), map.cycle_at(target + 1e-9 * (start - target)));
     if at_start != near_end || target == start {
         return None;
     }
+    let increment = at_start.0;
     let linear = increment.slope(target);
     let scale = increment.c1.abs() + (2.0 * increment.c2 * target).abs();
     let curvature = 2.0 * increment.c2;
