@@ -159,11 +159,16 @@ fn the_arrays_figure_counts_carrying_pads_within_the_sticking_bound_and_the_four
     let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
     let mut rows = 0;
     for line in read("arrays.csv").lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (numbers, regime) = line.rsplit_once(',').unwrap();
+        let v: Vec<f64> = numbers.split(',').map(|x| x.parse().unwrap()).collect();
         let (blocks, ratio, carrying) = (v[0], v[1], v[2]);
         // Steady wear keeps every pad wearing, so every pad carries; a zero-wear end state is a
-        // set of pads that stick, which the bound limits.
-        assert!(carrying == blocks || carrying <= ratio, "{line}");
+        // set of pads that stick, which the bound limits (the figure marks the two apart).
+        match regime {
+            "steady_wear" => assert_eq!(carrying, blocks, "{line}"),
+            "zero_wear" => assert!(carrying <= ratio, "{line}"),
+            other => panic!("a member that did not settle: {other} in {line}"),
+        }
         assert!(carrying >= 1.0, "{line}");
         rows += 1;
     }

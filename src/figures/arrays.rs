@@ -9,7 +9,7 @@
 use super::chart::{self, Axis, Cell, Mark, Panel, Series, PALETTE};
 use super::{number, run_rig, save, sweep, write, FigureError, Inputs};
 use crate::analytic::array::{BlockArray, Platen};
-use crate::outcome::LIFT_OFF_LOAD_FRACTION;
+use crate::outcome::Regime;
 use crate::scenario::{BlockParams, Scenario};
 use crate::study::{self, report::MemberRecord};
 use plotters::style::RGBColor;
@@ -18,15 +18,11 @@ use std::path::Path;
 const ARRAYS: &str = include_str!("../../scenarios/arrays.ron");
 const ARRAY4: &str = include_str!("../../scenarios/array4.ron");
 
-/// The pads a member's map left carrying at least [`LIFT_OFF_LOAD_FRACTION`] of FT (issue 14's
-/// lift-off threshold): its `carrying_blocks`, or for the paper's pair (N = 2 members) those of
-/// FN_a/FT and the rest of the load.
-fn carrying_blocks(record: &MemberRecord) -> Option<usize> {
+/// The pads a member's map left carrying at least `LIFT_OFF_LOAD_FRACTION` of FT (issue 14's
+/// lift-off threshold), and its regime.
+fn carrying_blocks(record: &MemberRecord) -> Option<(usize, Regime)> {
     let map = record.models.get("map")?;
-    map.carrying_blocks.or_else(|| {
-        let a = map.final_load_fraction_a?;
-        Some([a, 1.0 - a].iter().filter(|&&f| f >= LIFT_OFF_LOAD_FRACTION).count())
-    })
+    Some((map.carrying_blocks?, map.regime))
 }
 
 /// COUPLINGS.md's example: Table 1's rig with FT = 1600 N and mu 0.90, 0.92, 0.94, 0.96, at
@@ -49,7 +45,7 @@ pub(super) fn arrays(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureE
     let shipped = study::Sweep::from_ron(ARRAYS, "scenarios/arrays.ron")?;
     let (records, sweep_csv) = sweep(&shipped, inputs.threads, inputs.models)?;
     let cycles = shipped.file.base.cycles.count();
-    let mut csv = String::from("blocks,traction_ratio,carrying_blocks\n");
+    let mut csv = String::from("blocks,traction_ratio,carrying_blocks,regime\n");
     let mut sets = Panel::new(
         format!("carrying pads after {cycles} cycles (rigid platen, scenarios/arrays.ron)"),
         Axis { label: "mu FT / (kL L)", range: (0.5, 16.0), log: true },
@@ -62,19 +58,30 @@ pub(super) fn arrays(dir: &Path, inputs: &Inputs) -> Result<Vec<String>, FigureE
     let mut ratios: Vec<f64> = records.iter().map(ratio).collect();
     ratios.sort_by(f64::total_cmp);
     ratios.dedup();
+    // Zero-wear members as dots, steady-wear ones (every pad carries and wears) as rings: the
+    // sticking bound applies to the first only.
     for (k, n) in [2usize, 4, 8, 16].into_iter().enumerate() {
-        let points: Vec<(f64, f64)> = records
+        let members: Vec<(f64, usize, Regime)> = records
             .iter()
             .filter(|r| number(r, "block_count") == n as f64)
-            .filter_map(|r| Some((ratio(r), carrying_blocks(r)? as f64)))
+            .filter_map(|r| carrying_blocks(r).map(|(c, regime)| (ratio(r), c, regime)))
             .collect();
-        for (r, c) in &points {
-            csv += &format!("{n},{r},{c}\n");
+        for (r, c, regime) in &members {
+            csv += &format!("{n},{r},{c},{regime}\n");
         }
-        sets.series.push(Series { label: format!("N = {n}"), points, color: PALETTE[k], mark: Mark::Dots });
+        for (regime, mark, label) in [
+            (Regime::ZeroWear, Mark::Dots, format!("N = {n}, zero wear")),
+            (Regime::SteadyWear, Mark::Rings, format!("N = {n}, steady wear (rings)")),
+        ] {
+            let points: Vec<(f64, f64)> =
+                members.iter().filter(|m| m.2 == regime).map(|&(r, c, _)| (r, c as f64)).collect();
+            if !points.is_empty() {
+                sets.series.push(Series { label, points, color: PALETTE[k], mark });
+            }
+        }
     }
     sets.series.push(Series {
-        label: "bound |C| <= mu FT / (kL L)".into(),
+        label: "bound |C| <= mu FT / (kL L), zero wear only".into(),
         points: ratios.iter().map(|&r| (r, r)).collect(),
         color: RGBColor(0, 0, 0),
         mark: Mark::Line,

@@ -45,6 +45,8 @@ pub enum Mark {
     Dots,
     /// A cross per point: a simulated rapier stroke over the map's curves.
     Crosses,
+    /// A hollow ring per point: set apart from [`Mark::Dots`] in the same colour.
+    Rings,
 }
 
 /// A filled rectangle in data coordinates.
@@ -168,6 +170,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                 Mark::Crosses => chart
                     .draw_series(points.into_iter().map(move |p| Cross::new(p, 4, color.stroke_width(2))))
                     .map_err(e)?,
+                Mark::Rings => chart
+                    .draw_series(points.into_iter().map(move |p| Circle::new(p, 4, color.stroke_width(2))))
+                    .map_err(e)?,
                 Mark::Line => chart.draw_series(LineSeries::new(points, color.stroke_width(2))).map_err(e)?,
             };
             if !s.label.is_empty() {
@@ -179,6 +184,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                         }
                         Mark::Dots => Circle::new((x + 8, y), 3, color.filled()).into_dyn(),
                         Mark::Crosses => Cross::new((x + 8, y), 4, color.stroke_width(2)).into_dyn(),
+                        Mark::Rings => Circle::new((x + 8, y), 4, color.stroke_width(2)).into_dyn(),
                     }
                 });
             }

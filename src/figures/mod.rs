@@ -79,14 +79,43 @@ pub fn make(name: &str, dir: &Path, inputs: &Inputs) -> Result<Vec<PathBuf>, Fig
     Ok(make(dir, inputs)?.into_iter().map(|f| dir.join(f)).collect())
 }
 
-/// Makes every figure in `dir`. `progress` is told each figure's name as it starts.
-pub fn make_all(dir: &Path, inputs: &Inputs, mut progress: impl FnMut(&str)) -> Result<Made, FigureError> {
+/// The figures in two lanes made at the same time: the arrays cascade's rig run (one scenario,
+/// one thread, ~25 s) and Fig. 5's left a core idle while they ran one after another; the other
+/// lane's maps and sweeps fill it. About as much work in each (measured one after another here:
+/// fig5 + arrays 33 s, the rest 39 s).
+const FIGURE_LANES: [&[&str]; 2] = [&["fig5", "arrays"], &["fig3", "fig4", "regime_map", "variability"]];
+
+/// Makes every figure in `dir`, the two [`FIGURE_LANES`] at once; files and timings come in [`NAMES`]
+/// order whatever finishes first. `progress` is told each figure's name as it starts. On a failure
+/// the other lane still finishes what it started; the first failure in [`NAMES`] order is returned.
+pub fn make_all(dir: &Path, inputs: &Inputs, progress: impl FnMut(&str) + Send) -> Result<Made, FigureError> {
+    let progress = std::sync::Mutex::new(progress);
+    let made_in_lanes = std::thread::scope(|scope| {
+        let lanes = FIGURE_LANES.map(|names| {
+            let progress = &progress;
+            scope.spawn(move || {
+                let mut made = Vec::new();
+                for &name in names {
+                    (progress.lock().expect("no lane panics holding it"))(name);
+                    let started = Instant::now();
+                    let files = make(name, dir, inputs);
+                    let failed = files.is_err();
+                    made.push((name, files, started.elapsed().as_secs_f64()));
+                    if failed {
+                        break;
+                    }
+                }
+                made
+            })
+        });
+        lanes.map(|lane| lane.join().expect("a figure lane does not panic"))
+    });
+    let mut by_name: Vec<_> = made_in_lanes.into_iter().flatten().collect();
+    by_name.sort_by_key(|(name, ..)| NAMES.iter().position(|n| n == name));
     let mut made = Made { files: Vec::new(), timings: Vec::new() };
-    for name in NAMES {
-        progress(name);
-        let started = Instant::now();
-        made.files.extend(make(name, dir, inputs)?);
-        made.timings.push((name.to_string(), started.elapsed().as_secs_f64()));
+    for (name, files, seconds) in by_name {
+        made.files.extend(files?);
+        made.timings.push((name.to_string(), seconds));
     }
     Ok(made)
 }
@@ -579,6 +608,15 @@ fn histogram(title: String, label: &'static str, values: &[f64], range: (f64, f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_figure_is_made_in_exactly_one_lane() {
+        let mut in_lanes: Vec<&str> = FIGURE_LANES.concat();
+        in_lanes.sort();
+        let mut names = NAMES.to_vec();
+        names.sort();
+        assert_eq!(in_lanes, names);
+    }
 
     #[test]
     fn the_load_ratio_panel_sweeps_the_parsed_regime_map_over_lateral_stiffness() {
