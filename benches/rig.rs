@@ -6,9 +6,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use janus::analytic::array::BlockArray;
-use janus::rapier_model::rig::EngineRig;
-use janus::rapier_model::settings::RapierSettings;
 use janus::rapier_model::{engine_f32, engine_f64};
+use janus::rig::contract::EngineRig;
+use janus::rig::settings::RigSettings;
 use janus::scenario::Scenario;
 
 const STEPS: u64 = 1000;
@@ -22,9 +22,9 @@ fn array_of(blocks: usize) -> BlockArray {
 
 fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
     let array = array_of(2);
-    let settings = RapierSettings::default();
+    let settings = RigSettings::default();
     let settled = |array: &BlockArray| {
-        let mut rig = R::new(array, &settings);
+        let mut rig = R::new(array, &settings, &Default::default());
         rig.set_worn_heights(&vec![0.0; array.len()]).expect("the rig settles");
         rig
     };

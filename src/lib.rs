@@ -15,6 +15,7 @@ pub mod outcome;
 pub mod rapier_model;
 pub mod record;
 pub mod report;
+pub mod rig;
 pub mod scenario;
 pub mod study;
 pub mod trajectory;

@@ -144,3 +144,29 @@ fn the_leaf_types_import_nothing_of_the_crate() {
     let leaf = graph.get("outcome").expect("src/outcome exists");
     assert!(leaf.is_empty(), "src/outcome imports {leaf:?}");
 }
+
+/// The engine-neutral rig layer (`src/rig/`: the contract, the wear hook, cycle jumping, the
+/// runner, the self-checks) imports no engine's folder and names no engine crate; only
+/// `src/rapier_model/` names rapier.
+#[test]
+fn the_rig_layer_is_engine_neutral_and_only_rapier_model_names_rapier() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let graph = import_graph(&src);
+    let rig = graph.get("rig").expect("src/rig exists");
+    assert!(!rig.contains("rapier_model"), "src/rig imports {rig:?}");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    for file in files {
+        let code: String = std::fs::read_to_string(&file)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        // The crates by their paths (`rapier3d::`, `rapier3d_f64`, `use rapier3d as ...`), not the
+        // models' descriptions that mention them.
+        if ["rapier3d::", "rapier3d_f64", "use rapier3d "].iter().any(|path| code.contains(path)) {
+            assert_eq!(top_level_module(&src, &file), "rapier_model", "{} names rapier", file.display());
+        }
+    }
+}

@@ -9,9 +9,10 @@ use janus::execute::{run_models, Model, Start, StopFlag};
 use janus::observe::Unobserved;
 use janus::outcome::{ModelFailure, ModelId};
 use janus::rapier_model::engine_f64::RapierRig;
-use janus::rapier_model::faults::EngineFaults;
-use janus::rapier_model::self_check;
-use janus::rapier_model::settings::RapierSettings;
+use janus::rapier_model::settings::RapierExtras;
+use janus::rig::faults::EngineFaults;
+use janus::rig::self_check;
+use janus::rig::settings::RigSettings;
 use janus::scenario::{Coupling, LoadedScenario, Scenario};
 
 /// An "engine" that is the map of the scenario changed by `wrong` (a coupling or slip rule left
@@ -73,8 +74,9 @@ fn every_contact_given_ft_over_n_fails_the_load_split_self_check() {
     for file in cases {
         let scenario = common::scenario(&format!("scenarios/{file}.ron")).scenario;
         let split_checks = |faults: EngineFaults| {
-            let settings = RapierSettings { faults, ..RapierSettings::from_overrides(&scenario.rapier) };
-            self_check::run_on_scenario::<RapierRig>(ModelId::Rapier, &scenario, &settings)
+            let settings = RigSettings { faults, ..RigSettings::from_overrides(&scenario.rapier) };
+            let extras = RapierExtras::from_overrides(&scenario.rapier);
+            self_check::run_on_scenario::<RapierRig>(ModelId::Rapier, &scenario, &settings, &extras)
                 .unwrap()
                 .into_iter()
                 .filter(|c| c.name.contains("load_split"))

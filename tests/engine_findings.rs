@@ -3,7 +3,7 @@
 //! reconsidered.
 
 use janus::rapier_model::engine_f64::apply_settings;
-use janus::rapier_model::settings::RapierSettings;
+use janus::rig::settings::RigSettings;
 use rapier3d_f64::prelude::*;
 
 const LOAD_N: f64 = 500.0;
@@ -22,7 +22,7 @@ impl Bench {
     fn new(lock_z: bool) -> Bench {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        apply_settings(&RapierSettings::default(), &mut world.integration_parameters);
+        apply_settings(&RigSettings::default(), &Default::default(), &mut world.integration_parameters);
         let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
         let slider_collider = world.insert_collider(
             ColliderBuilder::cuboid(1000.0, 5.0, 1000.0)

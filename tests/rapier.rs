@@ -198,12 +198,12 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
     // crept by rounding (table1 ended with FN_a/FT = 1e-3, not 0). Block a lifted clear, block
     // b under the whole load (mu FT = 950 N > kL L = 500 N) must stay stuck stroke after stroke.
     use janus::rapier_model::engine_f32::RapierRig;
-    use janus::rapier_model::rig::EngineRig;
+    use janus::rig::contract::EngineRig;
     let p = janus::scenario::Scenario::table1().params();
     let array = janus::analytic::array::BlockArray::of_pair(&p);
-    let mut rig = RapierRig::new(&array, &janus::rapier_model::settings::RapierSettings::default());
+    let mut rig = RapierRig::new(&array, &janus::rig::settings::RigSettings::default(), &Default::default());
     rig.set_worn_heights(&[p.height_scale_mm() + 2.0, 0.0]).unwrap();
-    let limit_mm = janus::rapier_model::self_check::CREEP_TOLERANCE * p.stroke_mm;
+    let limit_mm = janus::rig::self_check::CREEP_TOLERANCE * p.stroke_mm;
     for stroke in 1..=250 {
         let slip = rig.stroke(None).unwrap().slip_mm[1];
         assert!(slip.abs() <= limit_mm, "stroke {stroke}: block b crept {slip:e} mm");

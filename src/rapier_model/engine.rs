@@ -27,11 +27,12 @@ use super::rapier::prelude::*;
 use super::Real;
 use crate::analytic::array::{BlockArray, Platen};
 use crate::observe::{BlockFrame, RigFrame};
-use crate::rapier_model::faults::EngineFaults;
-use crate::rapier_model::rig::{
+use crate::rapier_model::settings::RapierExtras;
+use crate::rig::contract::{
     nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure, StrokeMeasurement,
 };
-use crate::rapier_model::settings::RapierSettings;
+use crate::rig::faults::EngineFaults;
+use crate::rig::settings::RigSettings;
 use crate::scenario::default_block_name;
 
 /// A janus number (f64) as the engine's float.
@@ -53,7 +54,7 @@ fn vector(x: f64, y: f64, z: f64) -> Vector {
 /// The rig in a rapier world, with the handles janus steers it by.
 pub struct RapierRig {
     world: PhysicsWorld,
-    settings: RapierSettings,
+    settings: RigSettings,
     array: BlockArray,
     slider: RigidBodyHandle,
     slider_collider: ColliderHandle,
@@ -72,10 +73,14 @@ pub struct RapierRig {
 }
 
 impl EngineRig for RapierRig {
-    fn new(array: &BlockArray, settings: &RapierSettings) -> RapierRig {
+    type Extras = RapierExtras;
+    const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 =
+        crate::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &RapierExtras) -> RapierRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        apply_settings(settings, &mut world.integration_parameters);
+        apply_settings(settings, extras, &mut world.integration_parameters);
 
         let slider = world.insert_body(RigidBodyBuilder::kinematic_position_based().build());
         let slider_collider = world.insert_collider(
@@ -256,7 +261,7 @@ impl EngineRig for RapierRig {
 
 /// The tilting platen's moment of inertia about the sliding axis [t mm^2]: its mass at the
 /// outermost block's distance, so that it tilts on the time scale it translates on.
-fn platen_inertia_t_mm2(array: &BlockArray, settings: &RapierSettings) -> f64 {
+fn platen_inertia_t_mm2(array: &BlockArray, settings: &RigSettings) -> f64 {
     let reach =
         array.positions_mm.iter().map(|d| d.abs()).fold(0.0, f64::max) + 0.5 * array.contact_area_mm2.sqrt();
     settings.platen_mass_t * reach * reach
@@ -417,7 +422,7 @@ fn friction_rule(faults: &EngineFaults) -> CoefficientCombineRule {
 
 /// Units mm / t / s / N, stiff contacts, friction solved in the stabilisation pass too (without
 /// it a sticking block creeps ~0.03 mm per stroke): docs/rapier-settings.md.
-pub fn apply_settings(settings: &RapierSettings, ip: &mut IntegrationParameters) {
+pub fn apply_settings(settings: &RigSettings, extras: &RapierExtras, ip: &mut IntegrationParameters) {
     ip.dt = real(settings.timestep_s);
     ip.length_unit = 1000.0;
     if !settings.faults.default_contact_softness {
@@ -426,5 +431,5 @@ pub fn apply_settings(settings: &RapierSettings, ip: &mut IntegrationParameters)
         ip.static_contact_softness = stiff;
     }
     ip.friction_in_bias_pass = !settings.faults.no_friction_in_bias_pass;
-    ip.num_solver_iterations = settings.solver_iterations;
+    ip.num_solver_iterations = extras.solver_iterations;
 }

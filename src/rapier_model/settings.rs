@@ -1,74 +1,24 @@
-//! How the rapier rig is run: defaults, and what each one was measured to do (see
-//! docs/rapier-settings.md for the measurements). A scenario overrides any of them with
-//! `rapier: Rapier(...)`.
+//! Rapier's own settings beside the engine-neutral ones (`rig::settings`): what a scenario's
+//! `rapier:` block sets that only rapier reads. Measured: docs/rapier-settings.md.
 
-use super::faults::EngineFaults;
-use crate::scenario::{rapier_defaults, RapierOverrides};
+use crate::scenario::RapierOverrides;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RapierSettings {
-    /// Physics step [s].
-    pub timestep_s: f64,
-    /// Duration of one stroke [s]; the slider's peak speed is 2 L / duration.
-    pub stroke_duration_s: f64,
-    /// Each block's mass [t] (scenario files give kg).
-    pub block_mass_t: f64,
-    /// The platen's mass [t].
-    pub platen_mass_t: f64,
-    /// Natural frequency of the contact constraint [Hz]: stiff, so that contact compliance does
-    /// not sit in series with kN.
-    pub contact_frequency_hz: f64,
+pub struct RapierExtras {
+    /// The contact solver's iterations per step.
     pub solver_iterations: usize,
-    /// Steps at rest after a stroke or a wear update, before measuring.
-    pub settle_steps: u64,
-    /// Budget for the estimated dH error that cycle jumping may accumulate over the run.
-    pub jump_error_budget: f64,
-    /// Faults injected on purpose (`janus sensitivity`); none by default.
-    pub faults: EngineFaults,
 }
 
-impl Default for RapierSettings {
+impl Default for RapierExtras {
     fn default() -> Self {
-        RapierSettings {
-            timestep_s: rapier_defaults::TIMESTEP_S,
-            stroke_duration_s: rapier_defaults::STROKE_DURATION_S,
-            block_mass_t: 1e-4,
-            platen_mass_t: 1e-3,
-            contact_frequency_hz: 1e4,
-            solver_iterations: 4,
-            settle_steps: rapier_defaults::SETTLE_STEPS,
-            jump_error_budget: rapier_defaults::JUMP_ERROR_BUDGET,
-            faults: EngineFaults::default(),
-        }
+        RapierExtras { solver_iterations: 4 }
     }
 }
 
-impl RapierSettings {
-    pub fn from_overrides(o: &RapierOverrides) -> RapierSettings {
-        let d = RapierSettings::default();
-        RapierSettings {
-            timestep_s: o.timestep.unwrap_or(d.timestep_s),
-            stroke_duration_s: o.stroke_duration.unwrap_or(d.stroke_duration_s),
-            block_mass_t: o.block_mass.map_or(d.block_mass_t, |kg| kg * 1e-3),
-            platen_mass_t: o.platen_mass.map_or(d.platen_mass_t, |kg| kg * 1e-3),
-            contact_frequency_hz: o.contact_frequency.unwrap_or(d.contact_frequency_hz),
-            solver_iterations: o.solver_iterations.unwrap_or(d.solver_iterations),
-            settle_steps: o.settle_steps.unwrap_or(d.settle_steps),
-            jump_error_budget: o.jump_error_budget.unwrap_or(d.jump_error_budget),
-            faults: d.faults,
+impl RapierExtras {
+    pub fn from_overrides(o: &RapierOverrides) -> RapierExtras {
+        RapierExtras {
+            solver_iterations: o.solver_iterations.unwrap_or(RapierExtras::default().solver_iterations),
         }
-    }
-
-    pub fn stroke_steps(&self) -> u64 {
-        (self.stroke_duration_s / self.timestep_s).round().max(1.0) as u64
-    }
-
-    pub fn peak_slider_speed_mm_per_s(&self, stroke_mm: f64) -> f64 {
-        2.0 * stroke_mm / self.stroke_duration_s
-    }
-
-    /// Critical damping 2 sqrt(k m) of a spring of stiffness k on a block [N s/mm].
-    pub fn damping(&self, stiffness_n_per_mm: f64) -> f64 {
-        2.0 * (stiffness_n_per_mm * self.block_mass_t).sqrt()
     }
 }

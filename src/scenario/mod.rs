@@ -44,7 +44,7 @@ pub struct Scenario {
     pub exact: bool,
     /// Overrides of the comparator's default tolerances.
     pub tolerances: Tolerances,
-    /// Overrides of the rapier rig's defaults (`rapier_model::RapierSettings`).
+    /// Overrides of the rapier rig's defaults (`rig::settings::RigSettings`, `rapier_model::settings::RapierExtras`).
     pub rapier: RapierOverrides,
 }
 
@@ -417,7 +417,7 @@ pub mod rapier_defaults {
     pub const JUMP_ERROR_BUDGET: f64 = 2e-3;
 }
 
-/// How the rapier rig is run; absent values take `RapierSettings::default()`.
+/// How the rapier rig is run; absent values take `RigSettings::default()` and `RapierExtras::default()`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Rapier", deny_unknown_fields, default)]
 pub struct RapierOverrides {

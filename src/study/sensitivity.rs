@@ -1,5 +1,5 @@
 //! `janus sensitivity`: the gate's power to say "disagree" when the engine is wrong. The rapier
-//! model runs under each named engine fault (`rapier_model::faults`, injected into the rig only,
+//! model runs under each named engine fault (`rig::faults`, injected into the rig only,
 //! never into the map) and the same comparison as `validate` says which checks catch it; the
 //! smallest relative error in the engine's friction and in kN that the gate detects is found by
 //! bisection on a log scale.
@@ -8,8 +8,8 @@ use crate::compare::{self, Verdict};
 use crate::execute::{execute, pool, Model, Runs, StopFlag};
 use crate::observe::Unobserved;
 use crate::outcome::{Check, CheckValue, ModelFailure, ToleranceSpec};
-use crate::rapier_model::faults::{self, EngineFaults};
 use crate::rapier_model::RapierModel;
+use crate::rig::faults::{self, EngineFaults};
 use crate::scenario::LoadedScenario;
 use crate::trajectory::ModelRun;
 use serde::Serialize;

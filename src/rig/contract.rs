@@ -1,8 +1,9 @@
-//! What the rig is to the rest of janus, whatever the engine's precision: the narrow interface
-//! ([`EngineRig`]) that the rapier model, its self-checks and the benchmark steer it through, what one
-//! stroke measures, and why a simulation stops. The rig itself is in `engine.rs`.
+//! What a rig is to the rest of janus, whatever the engine and its precision: the narrow interface
+//! ([`EngineRig`]) that the runner, the self-checks and the benchmark steer it through, what one
+//! stroke measures, and why a simulation stops. Each engine's rig is in its own folder
+//! (`rapier_model/engine.rs`).
 
-use super::settings::RapierSettings;
+use super::settings::RigSettings;
 use crate::analytic::array::BlockArray;
 use crate::observe::RigFrame;
 
@@ -29,11 +30,19 @@ pub enum RigFailure {
 }
 
 /// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral
-/// chain), built from the scenario's blocks and couplings ([`BlockArray`], the pair being N = 2)
-/// and the rapier settings, worn by setting block heights, driven one stroke at a time. Nothing in
-/// it is rapier's: a second engine implements the same calls.
+/// chain), built from the scenario's blocks and couplings ([`BlockArray`], the pair being N = 2),
+/// the settings every engine reads and the engine's own extras, worn by setting block heights,
+/// driven one stroke at a time. Nothing in it is rapier's: every engine implements the same calls.
 pub trait EngineRig: Send + Sized {
-    fn new(array: &BlockArray, settings: &RapierSettings) -> Self;
+    /// The engine's own settings beside [`RigSettings`] (rapier: its solver iterations), with its
+    /// defaults.
+    type Extras: Clone + Default + Send + Sync;
+
+    /// The rig's dH error without cycle jumping, relative to the largest |dH - dH(0)| of the run,
+    /// as measured for this engine (part of the run's dH error bound).
+    const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64;
+
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self;
 
     /// Physics steps taken so far.
     fn steps(&self) -> u64;
@@ -63,13 +72,13 @@ pub trait EngineRig: Send + Sized {
 
 /// Height of an unworn block's collider: room for the largest height difference the rig can
 /// reach (the whole load moved over, plus the offsets) three times over.
-pub(super) fn nominal_block_height_mm(array: &BlockArray) -> f64 {
+pub fn nominal_block_height_mm(array: &BlockArray) -> f64 {
     let k_min = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).fold(f64::INFINITY, f64::min);
     let offsets: f64 = array.blocks.iter().map(|b| b.height_offset_mm.abs()).sum();
     3.0 * (array.total_load_n / k_min + offsets)
 }
 
 /// Free length of each normal spring [mm], long enough to stay compressed.
-pub(super) fn spring_free_length_mm(array: &BlockArray) -> f64 {
+pub fn spring_free_length_mm(array: &BlockArray) -> f64 {
     nominal_block_height_mm(array)
 }

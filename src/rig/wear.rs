@@ -2,8 +2,8 @@
 //! of rapier's `PhysicsHooks`). It turns what the stroke measured into wear per cycle; the rig
 //! then shrinks that block's collider.
 
+use super::contract::StrokeMeasurement;
 use super::faults::EngineFaults;
-use super::rig::StrokeMeasurement;
 use crate::analytic::array::BlockArray;
 
 pub trait WearHook {

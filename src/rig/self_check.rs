@@ -1,10 +1,10 @@
 //! Checks that the engine is configured well enough to be compared at all, against the
-//! quasi-static formulas (Eqs. 1, 2, 5, 7), with the scenario's rapier settings: on the paper's
+//! quasi-static formulas (Eqs. 1, 2, 5, 7), with the scenario's rig settings: on the paper's
 //! Table 1 rig ([`run`]) and on the scenario's own rig ([`run_on_scenario`], its own mu, kN, kL
 //! and offsets). They go into the report and fail the verdict when violated.
 
-use super::rig::{EngineRig, RigFailure};
-use super::settings::RapierSettings;
+use super::contract::{EngineRig, RigFailure};
+use super::settings::RigSettings;
 use crate::analytic::array::{load, slip, BlockArray};
 use crate::outcome::{Check, ModelId, ToleranceSpec};
 use crate::scenario::Scenario;
@@ -24,7 +24,11 @@ fn check(model: ModelId, name: &str, expected: f64, actual: f64, tolerance: Tole
     Check::number(format!("{model}.self_check.{name}"), expected, actual, tolerance)
 }
 
-pub fn run<R: EngineRig>(model: ModelId, settings: &RapierSettings) -> Result<Vec<Check>, RigFailure> {
+pub fn run<R: EngineRig>(
+    model: ModelId,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Vec<Check>, RigFailure> {
     let check = |name: &str, expected, actual, tolerance| check(model, name, expected, actual, tolerance);
     let mut checks = Vec::new();
     let table1 = Scenario::table1();
@@ -32,7 +36,7 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RapierSettings) -> Result<Ve
         let mut s = table1.clone();
         (s.blocks[0].friction, s.blocks[1].friction) = (mu_a, mu_b);
         let p = s.params();
-        let mut rig = R::new(&BlockArray::of_pair(&p), settings);
+        let mut rig = R::new(&BlockArray::of_pair(&p), settings, extras);
         rig.set_worn_heights(&[0.0, 0.0])?;
         let stroke = rig.stroke(None)?;
         for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {
@@ -89,7 +93,8 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RapierSettings) -> Result<Ve
 pub fn run_on_scenario<R: EngineRig>(
     model: ModelId,
     scenario: &Scenario,
-    settings: &RapierSettings,
+    settings: &RigSettings,
+    extras: &R::Extras,
 ) -> Result<Vec<Check>, RigFailure> {
     let check = |name: &str, expected, actual, tolerance| check(model, name, expected, actual, tolerance);
     let array = BlockArray::from_scenario(scenario);
@@ -98,7 +103,7 @@ pub fn run_on_scenario<R: EngineRig>(
     let mut checks = Vec::new();
     let name = |what: &str| format!("scenario.{what}");
     let creep = ToleranceSpec::Absolute(CREEP_TOLERANCE * array.stroke_mm);
-    let mut rig = R::new(&array, settings);
+    let mut rig = R::new(&array, settings, extras);
     let unworn = vec![0.0; n];
     rig.set_worn_heights(&unworn)?;
     let stroke = rig.stroke(None)?;
