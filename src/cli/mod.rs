@@ -2,6 +2,7 @@
 //! -> executor -> comparison -> report, the recorder and progress bar watching) and maps what
 //! happened to an exit status (`exit`).
 
+mod conformance;
 mod error;
 pub mod exit;
 pub mod models;
@@ -43,7 +44,7 @@ pub struct ScenarioFiles {
     pub scenarios: Vec<PathBuf>,
 }
 
-/// `--report FILE.json` (`validate`, `sensitivity`, `replay`).
+/// `--report FILE.json` (`validate`, `sensitivity`, `replay`, `conformance`).
 #[derive(Debug, clap::Args)]
 pub struct JsonReport {
     /// Also write the results as JSON to this file (replaced atomically).
@@ -142,6 +143,22 @@ pub enum Command {
         #[arg(long)]
         no_rig: bool,
     },
+    /// Run the conformance routine on each engine built in: the cases every engine's rig must
+    /// pass (first-stroke slip, the load split under each coupling, the tilting platen's moment,
+    /// the chain, no creep, a held block, a height change applied in full), as one table.
+    ///
+    /// Exit status: 0 every engine passes every case, 1 some case fails, 2 bad usage, 3 a rig blew
+    /// up, 4 the report could not be written.
+    Conformance {
+        /// Engines to run, comma-separated (default: every engine built in).
+        #[arg(long, value_delimiter = ',')]
+        engines: Vec<ModelId>,
+        /// Print the table as Markdown.
+        #[arg(long)]
+        markdown: bool,
+        #[command(flatten)]
+        report: JsonReport,
+    },
     /// Run the rapier rig under each named engine fault (injected into the rig only) and report
     /// which checks catch it, and the smallest friction and kN errors the gate detects.
     ///
@@ -191,6 +208,9 @@ pub fn main() -> ExitCode {
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
         Command::Figures { out, jobs, no_rig } => figures(&out, jobs.jobs, !no_rig),
+        Command::Conformance { engines, markdown, report } => {
+            conformance::run(&engines, markdown, report.report.as_deref())
+        }
         Command::Sensitivity { scenarios, report } => {
             validate::sensitivity(&scenarios.scenarios, report.report.as_deref())
         }

@@ -6,6 +6,7 @@ use crate::analytic::map_model::IteratedMap;
 use crate::execute::Model;
 use crate::outcome::ModelId;
 use crate::rapier_model::{Precision, RapierModel};
+use crate::rig::conformance::Conformance;
 
 pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
@@ -13,6 +14,23 @@ pub fn model(id: ModelId) -> Box<dyn Model> {
         ModelId::ClosedForm => Box::new(ClosedForm),
         ModelId::Rapier => Box::new(RapierModel::default()),
         ModelId::RapierF32 => Box::new(RapierModel { precision: Precision::F32, ..RapierModel::default() }),
+    }
+}
+
+/// The engines built in: the models that simulate a rig, each with its conformance routine.
+pub fn engines() -> Vec<ModelId> {
+    ModelId::ALL.into_iter().filter(|&id| conformance(id).is_some()).collect()
+}
+
+/// How to run the conformance routine (`rig::conformance`) on engine `id`; `None` for a model
+/// that simulates no rig.
+pub fn conformance(id: ModelId) -> Option<fn() -> Conformance> {
+    match id {
+        ModelId::Map | ModelId::ClosedForm => None,
+        ModelId::Rapier => Some(|| RapierModel::default().conformance()),
+        ModelId::RapierF32 => {
+            Some(|| RapierModel { precision: Precision::F32, ..RapierModel::default() }.conformance())
+        }
     }
 }
 

@@ -9,6 +9,7 @@ pub mod settings;
 
 use crate::execute::{Model, Start};
 use crate::outcome::{ModelFailure, ModelId};
+use crate::rig::conformance::{self, Conformance};
 use crate::rig::contract::EngineRig;
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
@@ -54,6 +55,17 @@ impl Model for RapierModel {
 }
 
 impl RapierModel {
+    /// The conformance routine (`rig::conformance`) on this precision's rig, with the default
+    /// settings and the model's faults.
+    pub fn conformance(&self) -> Conformance {
+        let settings = RigSettings { faults: self.faults, ..RigSettings::default() };
+        let extras = RapierExtras::default();
+        match self.precision {
+            Precision::F64 => conformance::run::<engine_f64::RapierRig>(self.id(), &settings, &extras),
+            Precision::F32 => conformance::run::<engine_f32::RapierRig>(self.id(), &settings, &extras),
+        }
+    }
+
     fn start_with<R: EngineRig<Extras = RapierExtras> + 'static>(
         &self,
         scenario: &Scenario,

@@ -3,7 +3,8 @@
 //!   measures, why a simulation stops;
 //! - [`settings`]: the settings in physical terms every engine reads;
 //! - [`wear`]: the Archard wear hook; `jump`: cycle jumping with its error budget;
-//! - [`self_check`]: the engine self-checks against the quasi-static formulas;
+//! - [`self_check`]: the engine self-checks against the quasi-static formulas; [`conformance`]:
+//!   the one suite of named cases every engine must pass;
 //! - [`faults`]: engine faults injected on purpose (`janus sensitivity`);
 //! - [`start`] and the runner below: a rig's strokes turned into samples for the executor.
 //!
@@ -12,6 +13,7 @@
 //! of cycles that stroke stands for before the next stroke is simulated. An engine's folder
 //! (`rapier_model/`) holds its rig and picks it; it imports this layer, never the reverse.
 
+pub mod conformance;
 pub mod contract;
 pub mod faults;
 mod jump;

@@ -1,0 +1,176 @@
+//! The conformance routine: one suite of named cases that every engine's rig must pass, run on
+//! every engine built in (the shape of diffsol's `test_ode_solver`). Each case measures one thing
+//! the mechanics fixes, on a shipped scenario, against the quasi-static solution of the same
+//! coupling (`analytic::array`'s load and slip solves, which the map uses too):
+//! - `first_stroke_slip`: Eq. 7's slip on Table 1's rig at mu 0.40, 0.90 and 0.95;
+//! - `load_split_rigid`: the pair worn 1 mm (Eq. 5, 450/550 N) and four pads at known offsets
+//!   (`array4.ron`), every load within 1e-3 FT;
+//! - `load_split_tilting`: three blocks on a tilting platen at known offsets (`tilting_triple.ron`);
+//! - `tilting_moment_balance`: there, the platen's tilt against the spring solution's, as the
+//!   moment it leaves unbalanced, k_theta |theta - theta*|, within 1e-3 FT times the widest reach;
+//! - `chain_forces`: four chained pads (`chain4.ron`): the first stroke's slips (the chain's
+//!   event solution) and the split at offsets;
+//! - `no_creep`: a block under the whole load with mu FT > kL L, the other lifted clear, slips at
+//!   most 1e-4 L a stroke (Table 1's rig, and each such pad of `array4.ron`);
+//! - `held_block`: a constrained block (`constrained.ron`) is carried: its slip over a stroke at
+//!   most 1e-3 L;
+//! - `height_change_in_full`: the pair worn 2 mm, then 1 mm (from the 1 mm split already checked,
+//!   so a height change applied in part, rapier's `set_shape` finding, shows), every split within
+//!   its tolerance.
+//!
+//! Tolerances are the self-checks' (`self_check`), with their reasons there.
+
+use super::contract::{EngineRig, RigFailure};
+use super::self_check::{self, HeldBlockSlip, LOAD_SPLIT_TOLERANCE};
+use super::settings::RigSettings;
+use crate::analytic::array::{load, BlockArray, Platen};
+use crate::outcome::{Check, ModelId, ToleranceSpec};
+use crate::scenario::Scenario;
+
+const ARRAY4: &str = include_str!("../../scenarios/array4.ron");
+const TILTING_TRIPLE: &str = include_str!("../../scenarios/tilting_triple.ron");
+const CHAIN4: &str = include_str!("../../scenarios/chain4.ron");
+const CONSTRAINED: &str = include_str!("../../scenarios/constrained.ron");
+
+/// The cases in report order: (name, what it measures).
+pub const CASES: [(&str, &str); 8] = [
+    ("first_stroke_slip", "Eq. 7's slip, Table 1's rig, mu 0.40 / 0.90 / 0.95"),
+    ("load_split_rigid", "the pair at 1 mm (450/550 N) and four pads at offsets"),
+    ("load_split_tilting", "three blocks on a tilting platen at offsets"),
+    ("tilting_moment_balance", "the tilt against the spring solution's, as a moment"),
+    ("chain_forces", "four chained pads: first-stroke slips and the split"),
+    ("no_creep", "a block that should stick under the whole load"),
+    ("held_block", "a constrained block is carried through a stroke"),
+    ("height_change_in_full", "the pair worn 2 mm, then 1 mm"),
+];
+
+/// What running the routine on one engine gives: each case's checks, or why its rig stopped.
+pub type Conformance = Result<Vec<CaseResult>, RigFailure>;
+
+/// One case's checks on one engine.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    pub case: &'static str,
+    pub checks: Vec<Check>,
+}
+
+impl CaseResult {
+    pub fn passed(&self) -> bool {
+        !self.checks.is_empty() && self.checks.iter().all(|c| c.pass)
+    }
+
+    /// The largest fraction of its tolerance any check used (above 1: failed).
+    pub fn worst_fraction(&self) -> f64 {
+        self.checks.iter().filter_map(Check::tolerance_used).fold(0.0, f64::max)
+    }
+}
+
+fn shipped(text: &str, origin: &str) -> Scenario {
+    Scenario::from_ron(text, origin).expect("a shipped scenario is valid")
+}
+
+/// Runs every case on engine rig `R` as model `model`; the checks are named
+/// `<model>.conformance.<case>.<what>`.
+pub fn run<R: EngineRig>(model: ModelId, settings: &RigSettings, extras: &R::Extras) -> Conformance {
+    let renamed = |case: &'static str, checks: Vec<Check>| CaseResult {
+        case,
+        checks: checks
+            .into_iter()
+            .map(|c| {
+                let what =
+                    c.name.rsplit(".self_check.").next().unwrap_or(&c.name).trim_start_matches("scenario.");
+                Check { name: format!("{model}.conformance.{case}.{what}"), ..c.clone() }
+            })
+            .collect(),
+    };
+    let pick = |checks: &[Check], part: &str| -> Vec<Check> {
+        checks.iter().filter(|c| c.name.contains(part)).cloned().collect()
+    };
+    let table1 = self_check::run::<R>(model, settings, extras)?;
+    let array4 = self_check::run_on_scenario::<R>(model, &shipped(ARRAY4, "array4.ron"), settings, extras)?;
+    let tilting = shipped(TILTING_TRIPLE, "tilting_triple.ron");
+    let chain = self_check::run_on_scenario::<R>(model, &shipped(CHAIN4, "chain4.ron"), settings, extras)?;
+    let mut no_creep = pick(&table1, "creep");
+    no_creep.extend(pick(&array4, "creep"));
+    let mut rigid_split = pick(&table1, "load_split");
+    rigid_split.extend(pick(&array4, "load_split"));
+    Ok(vec![
+        renamed("first_stroke_slip", pick(&table1, "first_stroke_slip")),
+        renamed("load_split_rigid", rigid_split),
+        renamed(
+            "load_split_tilting",
+            pick(&self_check::run_on_scenario::<R>(model, &tilting, settings, extras)?, "load_split"),
+        ),
+        renamed("tilting_moment_balance", vec![moment_balance::<R>(model, &tilting, settings, extras)?]),
+        renamed("chain_forces", chain.into_iter().filter(|c| !c.name.contains("creep")).collect()),
+        renamed("no_creep", no_creep),
+        renamed("held_block", held_block::<R>(model, settings, extras)?),
+        renamed("height_change_in_full", height_change::<R>(model, settings, extras)?),
+    ])
+}
+
+/// `tilting_moment_balance`: the tilting triple worn 0, 0.5 and 1 mm; the moment the platen's
+/// tilt leaves against the spring solution's, k_theta |theta - theta*| [N mm], within 1e-3 FT
+/// times the widest reach max |d_i| (the moment a 1e-3 FT load error there makes).
+fn moment_balance<R: EngineRig>(
+    model: ModelId,
+    scenario: &Scenario,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Check, RigFailure> {
+    let array = BlockArray::from_scenario(scenario);
+    let Platen::Tilting { rotational_stiffness_n_mm_per_rad: k_theta } = array.platen else {
+        unreachable!("tilting_triple.ron tilts")
+    };
+    let worn: Vec<f64> = (0..array.len()).map(|i| 0.5 * (i % 3) as f64).collect();
+    let mut rig = R::new(&array, settings, extras);
+    rig.set_worn_heights(&worn)?;
+    let expected = load::split(&array, &worn).tilt_rad;
+    let reach = array.positions_mm.iter().map(|d| d.abs()).fold(0.0, f64::max);
+    Ok(Check::number(
+        format!("{model}.self_check.moment_n_mm_at_offsets"),
+        k_theta * expected,
+        k_theta * rig.frame().platen_tilt_rad,
+        ToleranceSpec::Absolute(LOAD_SPLIT_TOLERANCE * array.total_load_n * reach),
+    ))
+}
+
+/// `held_block`: one stroke of `constrained.ron`, block b held to the slider.
+fn held_block<R: EngineRig>(
+    model: ModelId,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Vec<Check>, RigFailure> {
+    let scenario = shipped(CONSTRAINED, "constrained.ron");
+    let array = BlockArray::from_scenario(&scenario);
+    let mut rig = R::new(&array, settings, extras);
+    rig.set_worn_heights(&[0.0, 0.0])?;
+    let mut held = HeldBlockSlip::new(&scenario);
+    held.observe(&array, &rig.stroke(None)?.slip_mm);
+    Ok(held.checks(model, &array))
+}
+
+/// `height_change_in_full`: Table 1's pair worn 1 mm, then 2 mm, then 1 mm again: each split
+/// as Eq. 5 gives it.
+fn height_change<R: EngineRig>(
+    model: ModelId,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Vec<Check>, RigFailure> {
+    let p = Scenario::table1().params();
+    let array = BlockArray::of_pair(&p);
+    let mut rig = R::new(&array, settings, extras);
+    let mut checks = Vec::new();
+    for (step, worn_a) in [1.0, 2.0, 1.0].into_iter().enumerate() {
+        rig.set_worn_heights(&[worn_a, 0.0])?;
+        let measured = rig.contact_load_n()[0];
+        let expected = load::split(&array, &[worn_a, 0.0]).load_n[0];
+        checks.push(Check::number(
+            format!("{model}.self_check.load_n_a_at_{worn_a}mm_step_{step}"),
+            expected,
+            measured,
+            ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE),
+        ));
+    }
+    Ok(checks)
+}

@@ -1,0 +1,122 @@
+//! The conformance routine (`rig::conformance`) on every engine built in, and on wrong rigs that
+//! must fail it: a contact solver that gives every contact FT/N, and a platen that does not tilt.
+
+use janus::analytic::array::{BlockArray, Platen};
+use janus::observe::RigFrame;
+use janus::outcome::ModelId;
+use janus::rapier_model::{engine_f32, engine_f64};
+use janus::rig::conformance::{self, CaseResult, CASES};
+use janus::rig::contract::{EngineRig, RigFailure, StrokeMeasurement};
+use janus::rig::faults::EngineFaults;
+use janus::rig::settings::RigSettings;
+
+fn failed(results: &[CaseResult]) -> Vec<&'static str> {
+    results.iter().filter(|r| !r.passed()).map(|r| r.case).collect()
+}
+
+/// Every engine passes every case, each case with checks.
+fn conforms<R: EngineRig>(model: ModelId) {
+    let results = conformance::run::<R>(model, &RigSettings::default(), &Default::default()).unwrap();
+    assert_eq!(results.iter().map(|r| r.case).collect::<Vec<_>>(), CASES.map(|c| c.0));
+    for r in &results {
+        assert!(
+            r.passed(),
+            "{model} fails {}: {:#?}",
+            r.case,
+            r.checks.iter().filter(|c| !c.pass).collect::<Vec<_>>()
+        );
+        assert!(r.checks.iter().all(|c| c.name.starts_with(&format!("{model}.conformance.{}.", r.case))));
+    }
+}
+
+#[test]
+fn rapier_f64_conforms() {
+    conforms::<engine_f64::RapierRig>(ModelId::Rapier);
+}
+
+#[test]
+fn rapier_f32_conforms() {
+    conforms::<engine_f32::RapierRig>(ModelId::RapierF32);
+}
+
+#[test]
+fn a_contact_solver_giving_every_contact_ft_over_n_fails_every_split_case() {
+    let settings = RigSettings {
+        faults: EngineFaults { uniform_load_split: true, ..EngineFaults::default() },
+        ..RigSettings::default()
+    };
+    let results =
+        conformance::run::<engine_f64::RapierRig>(ModelId::Rapier, &settings, &Default::default()).unwrap();
+    let failed = failed(&results);
+    for case in ["load_split_rigid", "load_split_tilting", "chain_forces", "height_change_in_full"] {
+        assert!(failed.contains(&case), "{case} passed: failed only {failed:?}");
+    }
+}
+
+/// Rapier's rig with every platen built rigid: the tilting cases must fail, the others pass.
+struct NoTilt(engine_f64::RapierRig);
+
+impl EngineRig for NoTilt {
+    type Extras = <engine_f64::RapierRig as EngineRig>::Extras;
+    const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = engine_f64::RapierRig::RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self {
+        NoTilt(engine_f64::RapierRig::new(
+            &BlockArray { platen: Platen::Rigid, ..array.clone() },
+            settings,
+            extras,
+        ))
+    }
+    fn steps(&self) -> u64 {
+        self.0.steps()
+    }
+    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure> {
+        self.0.set_worn_heights(worn_mm)
+    }
+    fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
+        self.0.settle(steps)
+    }
+    fn contact_load_n(&self) -> Vec<f64> {
+        self.0.contact_load_n()
+    }
+    fn frame(&self) -> RigFrame {
+        self.0.frame()
+    }
+    fn stroke(&mut self, watch: Option<&mut dyn FnMut(&RigFrame)>) -> Result<StrokeMeasurement, RigFailure> {
+        self.0.stroke(watch)
+    }
+    fn step_engine_only(&mut self) {
+        self.0.step_engine_only()
+    }
+}
+
+#[test]
+fn a_platen_that_does_not_tilt_fails_the_tilting_cases_only() {
+    let results =
+        conformance::run::<NoTilt>(ModelId::Rapier, &RigSettings::default(), &Default::default()).unwrap();
+    assert_eq!(failed(&results), ["load_split_tilting", "tilting_moment_balance"]);
+}
+
+#[test]
+fn janus_conformance_prints_every_case_for_every_engine_and_refuses_a_model_without_a_rig() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_janus")).args(args).output().expect("janus runs")
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("c.json");
+    let out = run(&["conformance", "--report", report.to_str().unwrap()]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{table}");
+    assert!(table.contains("rapier") && table.contains("rapier-f32"), "{table}");
+    for (case, _) in CASES {
+        let row = table
+            .lines()
+            .find(|l| l.trim_start().starts_with(case))
+            .unwrap_or_else(|| panic!("{case}: {table}"));
+        assert_eq!(row.matches("pass").count(), 2, "{row}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(json["engines"].as_array().unwrap().len(), 2);
+    let out = run(&["conformance", "--engines", "map"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the engines are rapier, rapier-f32"));
+}
