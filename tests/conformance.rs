@@ -97,13 +97,17 @@ fn a_platen_that_does_not_tilt_fails_the_tilting_cases_only() {
 }
 
 #[test]
-fn janus_conformance_prints_every_case_for_every_engine_and_refuses_a_model_without_a_rig() {
+fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses_a_model_without_a_rig() {
     let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_janus")).args(args).output().expect("janus runs")
+        std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("janus runs")
     };
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("c.json");
-    let out = run(&["conformance", "--report", report.to_str().unwrap()]);
+    let out = run(&["conformance", "tests/fixtures/fast_wear.ron", "--report", report.to_str().unwrap()]);
     let table = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{table}");
     assert!(table.contains("rapier") && table.contains("rapier-f32"), "{table}");
@@ -116,6 +120,17 @@ fn janus_conformance_prints_every_case_for_every_engine_and_refuses_a_model_with
     }
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(json["engines"].as_array().unwrap().len(), 2);
+    // The scenario on each engine against the map: agree, within its tolerances, at some speed.
+    let scenarios = json["scenarios"].as_array().unwrap();
+    assert_eq!(scenarios.len(), 2, "{scenarios:?}");
+    for s in scenarios {
+        assert_eq!(s["verdict"], "agree", "{s}");
+        let worst = s["worst_fraction_of_tolerance"].as_f64().unwrap();
+        assert!(worst > 0.0 && worst <= 1.0, "{s}");
+        assert!(s["strokes_per_second"].as_f64().unwrap() > 0.0, "{s}");
+    }
+    let row = table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
+    assert_eq!(row.matches("agree").count(), 2, "{row}");
     let out = run(&["conformance", "--engines", "map"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("the engines are rapier, rapier-f32"));

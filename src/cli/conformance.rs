@@ -1,15 +1,21 @@
 //! `janus conformance`: the conformance routine (`rig::conformance`) on each engine built in, as
-//! one table: case x engine -> pass or FAIL with the worst check's fraction of its tolerance.
+//! one table (case x engine -> pass or FAIL with the worst check's fraction of its tolerance),
+//! then every scenario on each engine against the map (scenario x engine -> verdict, the worst
+//! check's fraction of its tolerance, strokes simulated per second).
 
 use super::error::CliError;
-use super::{exit, models};
+use super::{exit_status, models, stop_on_signal, validate, writable_dir};
+use crate::compare::{judge, Verdict};
+use crate::execute::{pool, run_models, StopFlag};
+use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::rig::conformance::{CaseResult, CASES};
+use crate::scenario::LoadedScenario;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// One engine's run: its id, the routine's wall time [s], and its cases or why its rig failed.
+/// One engine's routine: its id, the routine's wall time [s], and its cases or why its rig failed.
 type EngineRun = (ModelId, f64, Result<Vec<CaseResult>, String>);
 
 #[derive(Serialize)]
@@ -30,71 +36,155 @@ struct CaseReport<'a> {
     checks: &'a [Check],
 }
 
-/// Runs the routine on `engines` (every engine built in when empty) and prints the table, as
-/// Markdown with `markdown`; `report`: the same as JSON. Exit status 0 when every engine passes
-/// every case, 1 when a case fails, 3 when a rig blew up, 4 when the report cannot be written.
-pub fn run(engines: &[ModelId], markdown: bool, report: Option<&Path>) -> Result<u8, CliError> {
+/// One scenario on one engine, checked against the map.
+#[derive(Debug, Clone, Serialize)]
+struct ScenarioRun {
+    scenario: String,
+    file: String,
+    engine: &'static str,
+    verdict: Verdict,
+    /// The largest fraction of its tolerance any of the engine's checks used (above 1: failed).
+    worst_fraction_of_tolerance: f64,
+    /// The engine's strokes simulated per second of its run (not in the checks).
+    strokes_per_second: Option<f64>,
+}
+
+/// Runs the routine on `engines` (every engine built in when empty), then every scenario in
+/// `paths` (the shipped ones when none is named) on each engine, on `jobs` threads, and prints
+/// both tables, as Markdown with `markdown`; `report`: the same as JSON. Exit status as
+/// `validate`'s: 0 when every engine passes every case and agrees on every scenario, 1 when a case
+/// fails or a scenario disagrees, 2 bad input, 3 a rig blew up, 4 the report cannot be written,
+/// 130 stopped.
+pub fn run(
+    engines: &[ModelId],
+    paths: &[PathBuf],
+    jobs: usize,
+    markdown: bool,
+    report: Option<&Path>,
+) -> Result<u8, CliError> {
     let engines = if engines.is_empty() { models::engines() } else { engines.to_vec() };
+    if let Some(id) = engines.iter().find(|&&id| models::conformance(id).is_none()) {
+        return Err(CliError::Usage(format!(
+            "--engines: {id} simulates no rig; the engines are {}",
+            models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let paths = if paths.is_empty() { shipped()? } else { paths.to_vec() };
+    let scenarios = validate::load_all(&paths)?;
+    if let Some(path) = report {
+        writable_dir(path)?;
+    }
     let mut runs: Vec<EngineRun> = Vec::new();
-    for id in engines {
-        let Some(routine) = models::conformance(id) else {
-            return Err(CliError::Usage(format!(
-                "--engines: {id} simulates no rig; the engines are {}",
-                models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-            )));
-        };
+    for &id in &engines {
+        let routine = models::conformance(id).expect("every engine has its routine (checked above)");
         let started = Instant::now();
         let result = routine().map_err(|e| e.to_string());
         runs.push((id, started.elapsed().as_secs_f64(), result));
     }
-    print!("{}", table(&runs, markdown));
-    let failed = runs.iter().any(|(_, _, r)| r.is_err());
-    let passed =
-        runs.iter().all(|(_, _, r)| r.as_ref().is_ok_and(|cases| cases.iter().all(CaseResult::passed)));
-    if let Some(path) = report {
-        let reports: Vec<EngineReport> = runs
-            .iter()
-            .map(|(id, seconds, result)| EngineReport {
-                engine: id.name(),
-                seconds: *seconds,
-                failure: result.as_ref().err().cloned(),
-                cases: result.as_ref().map_or(Vec::new(), |cases| {
-                    cases
-                        .iter()
-                        .map(|c| CaseReport {
-                            case: c.case,
-                            passed: c.passed(),
-                            worst_fraction_of_tolerance: c.worst_fraction(),
-                            checks: &c.checks,
-                        })
-                        .collect()
-                }),
-            })
-            .collect();
+    print!("{}", case_table(&runs, markdown));
+    let stop = stop_on_signal();
+    let pairs: Vec<(&LoadedScenario, ModelId)> =
+        scenarios.iter().flat_map(|s| engines.iter().map(move |&e| (s, e))).collect();
+    let scenario_runs = pool::map_in_order(jobs, &pairs, |&(s, engine)| on_engine(s, engine, &stop));
+    print!("{}", scenario_table(&engines, &scenario_runs, markdown));
+
+    let mut verdicts: Vec<Verdict> = scenario_runs.iter().map(|r| r.verdict).collect();
+    if runs.iter().any(|(_, _, r)| r.is_err()) {
+        verdicts.push(Verdict::SimulationFailed);
+    } else if !runs.iter().all(|(_, _, r)| r.as_ref().is_ok_and(|cases| cases.iter().all(CaseResult::passed)))
+    {
+        verdicts.push(Verdict::Disagree);
+    }
+    let write_failed = report.is_some_and(|path| {
         let written = crate::report::write_atomically(path, |out| {
-            serde_json::to_writer_pretty(&mut *out, &serde_json::json!({ "engines": reports }))?;
+            let json = serde_json::json!({ "engines": engine_reports(&runs), "scenarios": scenario_runs });
+            serde_json::to_writer_pretty(&mut *out, &json)?;
             writeln!(out)
         });
-        if let Err(e) = written {
-            eprintln!(
-                "janus: {}: cannot write the report: {e} (free space or fix permissions, then run again)",
-                path.display()
-            );
-            return Ok(exit::WRITE_FAILED);
-        }
-    }
-    Ok(if failed {
-        exit::SIMULATION_FAILED
-    } else if passed {
-        exit::AGREE
-    } else {
-        exit::DISAGREE
-    })
+        written
+            .map_err(|e| {
+                eprintln!(
+                    "janus: {}: cannot write the report: {e} (free space or fix permissions, then run again)",
+                    path.display()
+                )
+            })
+            .is_err()
+    });
+    Ok(exit_status(write_failed, stop.requested(), &verdicts))
 }
 
-/// The table: a row per case, a column per engine, each cell `pass` or `FAIL` with the worst
-/// check's fraction of its tolerance; then each engine's time.
-fn table(runs: &[EngineRun], markdown: bool) -> String {
+fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport<'_>> {
+    runs.iter()
+        .map(|(id, seconds, result)| EngineReport {
+            engine: id.name(),
+            seconds: *seconds,
+            failure: result.as_ref().err().cloned(),
+            cases: result.as_ref().map_or(Vec::new(), |cases| {
+                cases
+                    .iter()
+                    .map(|c| CaseReport {
+                        case: c.case,
+                        passed: c.passed(),
+                        worst_fraction_of_tolerance: c.worst_fraction(),
+                        checks: &c.checks,
+                    })
+                    .collect()
+            }),
+        })
+        .collect()
+}
+
+/// Every shipped scenario file (`scenarios/*.ron` but the sweeps), in name order.
+fn shipped() -> Result<Vec<PathBuf>, CliError> {
+    let dir = Path::new("scenarios");
+    let entries = std::fs::read_dir(dir).map_err(|e| {
+        CliError::Usage(format!(
+            "{}: {e}: name scenario files, or run from the repository root to take the shipped ones",
+            dir.display()
+        ))
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .filter(|p| std::fs::read_to_string(p).is_ok_and(|text| !is_sweep(&text)))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// A sweep file's first item is `Sweep(` (as `.ci/run` tells them apart).
+fn is_sweep(text: &str) -> bool {
+    text.lines().any(|l| l.trim_start().starts_with("Sweep("))
+}
+
+/// `scenario` on `engine` against the map: its verdict and how close it came.
+fn on_engine(scenario: &LoadedScenario, engine: ModelId, stop: &StopFlag) -> ScenarioRun {
+    let models = [models::model(ModelId::Map), models::model(engine)];
+    let result = judge(scenario, run_models(&scenario.scenario, &models, &mut Unobserved, stop));
+    let own = format!("{}.", engine.name());
+    let worst = result
+        .checks
+        .iter()
+        .filter(|c| c.name.starts_with(&own))
+        .filter_map(Check::tolerance_used)
+        .fold(0.0, f64::max);
+    let strokes_per_second = result.runs.iter().find(|r| r.model == engine).and_then(|r| {
+        let strokes = r.outcome.statistics?.strokes_simulated as f64;
+        Some(strokes / r.wall_time_s?)
+    });
+    ScenarioRun {
+        scenario: scenario.scenario.name.clone(),
+        file: scenario.origin.clone(),
+        engine: engine.name(),
+        verdict: result.verdict,
+        worst_fraction_of_tolerance: worst,
+        strokes_per_second,
+    }
+}
+
+/// A row per case, a column per engine, each cell `pass` or `FAIL` with the worst check's fraction
+/// of its tolerance; then each engine's time, and why a rig failed.
+fn case_table(runs: &[EngineRun], markdown: bool) -> String {
     let mut rows: Vec<Vec<String>> = vec![std::iter::once("case".to_string())
         .chain(runs.iter().map(|(id, ..)| id.name().to_string()))
         .collect()];
@@ -116,6 +206,37 @@ fn table(runs: &[EngineRun], markdown: bool) -> String {
             .chain(runs.iter().map(|(_, s, _)| format!("{s:.1}")))
             .collect(),
     );
+    let title =
+        "conformance (src/rig/conformance.rs): each case's worst check as a fraction of its tolerance";
+    let mut out = render(&rows, markdown, title);
+    for (id, _, result) in runs {
+        if let Err(e) = result {
+            out += &format!("{id}: the rig failed: {e}\n");
+        }
+    }
+    out
+}
+
+/// A row per scenario, a column per engine: verdict, worst fraction of tolerance, strokes per second.
+fn scenario_table(engines: &[ModelId], runs: &[ScenarioRun], markdown: bool) -> String {
+    let mut rows: Vec<Vec<String>> = vec![std::iter::once("scenario".to_string())
+        .chain(engines.iter().map(|e| e.name().to_string()))
+        .collect()];
+    for per_scenario in runs.chunks(engines.len().max(1)) {
+        let mut row = vec![per_scenario[0].scenario.clone()];
+        for r in per_scenario {
+            let verdict = serde_json::to_value(r.verdict).ok().and_then(|v| v.as_str().map(str::to_string));
+            let speed = r.strokes_per_second.map_or("-".into(), |s| format!("{s:.1}/s"));
+            row.push(format!("{} {:.3} {speed}", verdict.unwrap_or_default(), r.worst_fraction_of_tolerance));
+        }
+        rows.push(row);
+    }
+    let title = "scenarios against the map: verdict, the worst check as a fraction of its tolerance, strokes per second";
+    render(&rows, markdown, title)
+}
+
+/// Rows as a Markdown table, or as aligned text under `title`.
+fn render(rows: &[Vec<String>], markdown: bool, title: &str) -> String {
     let mut out = String::new();
     if markdown {
         for (i, row) in rows.iter().enumerate() {
@@ -124,20 +245,14 @@ fn table(runs: &[EngineRun], markdown: bool) -> String {
                 out += &format!("|{}\n", "---|".repeat(row.len()));
             }
         }
+        out += "\n";
     } else {
-        out +=
-            "conformance (src/rig/conformance.rs): each case's worst check as a fraction of its tolerance\n";
-        for row in &rows {
-            out += &format!(
-                "  {:<24}{}\n",
-                row[0],
-                row[1..].iter().map(|c| format!("{c:>14}")).collect::<String>()
-            );
-        }
-    }
-    for (id, _, result) in runs {
-        if let Err(e) = result {
-            out += &format!("{id}: the rig failed: {e}\n");
+        out += &format!("{title}\n");
+        let first = rows.iter().map(|r| r[0].len()).max().unwrap_or(0) + 2;
+        let width = rows.iter().flat_map(|r| r[1..].iter().map(String::len)).max().unwrap_or(0) + 2;
+        for row in rows {
+            let cells: String = row[1..].iter().map(|c| format!("{c:>width$}")).collect();
+            out += &format!("  {:<first$}{cells}\n", row[0]);
         }
     }
     out

@@ -52,12 +52,19 @@ pub struct JsonReport {
     pub report: Option<PathBuf>,
 }
 
-/// `--jobs N` (`sweep`, `figures`).
+/// `--jobs N` (`sweep`, `figures`, `conformance`).
 #[derive(Debug, clap::Args)]
 pub struct Jobs {
     /// Threads to run on [default: the number of cores].
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+}
+
+impl Jobs {
+    /// `--jobs N`, or the number of cores.
+    pub fn threads(&self) -> usize {
+        self.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -147,15 +154,20 @@ pub enum Command {
     /// pass (first-stroke slip, the load split under each coupling, the tilting platen's moment,
     /// the chain, no creep, a held block, a height change applied in full), as one table.
     ///
-    /// Exit status: 0 every engine passes every case, 1 some case fails, 2 bad usage, 3 a rig blew
-    /// up, 4 the report could not be written.
+    /// Then every scenario on each engine against the map: verdict, the worst check as a fraction
+    /// of its tolerance, strokes per second. Exit status as `validate`.
     Conformance {
+        /// Scenario files to run on each engine (default: every shipped scenario, `scenarios/*.ron`
+        /// but the sweeps, from the repository root).
+        scenarios: Vec<PathBuf>,
         /// Engines to run, comma-separated (default: every engine built in).
         #[arg(long, value_delimiter = ',')]
         engines: Vec<ModelId>,
-        /// Print the table as Markdown.
+        /// Print the tables as Markdown.
         #[arg(long)]
         markdown: bool,
+        #[command(flatten)]
+        jobs: Jobs,
         #[command(flatten)]
         report: JsonReport,
     },
@@ -207,9 +219,9 @@ pub fn main() -> ExitCode {
             &reports,
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
-        Command::Figures { out, jobs, no_rig } => figures(&out, jobs.jobs, !no_rig),
-        Command::Conformance { engines, markdown, report } => {
-            conformance::run(&engines, markdown, report.report.as_deref())
+        Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
+        Command::Conformance { scenarios, engines, markdown, jobs, report } => {
+            conformance::run(&engines, &scenarios, jobs.threads(), markdown, report.report.as_deref())
         }
         Command::Sensitivity { scenarios, report } => {
             validate::sensitivity(&scenarios.scenarios, report.report.as_deref())
@@ -345,8 +357,8 @@ fn stop_on_signal() -> StopFlag {
 }
 
 /// `janus figures`: every figure, with a progress line per figure on a terminal.
-fn figures(out: &Path, jobs: Option<usize>, with_rig: bool) -> Result<u8, CliError> {
-    let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+fn figures(out: &Path, jobs: Jobs, with_rig: bool) -> Result<u8, CliError> {
+    let threads = jobs.threads();
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(crate::figures::NAMES.len() as u64),
         indicatif::ProgressDrawTarget::stderr(),

@@ -71,7 +71,7 @@ pub(super) fn run(
 }
 
 /// Loads every scenario, reporting all bad files at once.
-fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, CliError> {
+pub(super) fn load_all(paths: &[PathBuf]) -> Result<Vec<LoadedScenario>, CliError> {
     if paths.is_empty() {
         return Ok(vec![LoadedScenario { origin: TABLE1_ORIGIN.into(), scenario: Scenario::table1() }]);
     }
