@@ -4,7 +4,8 @@
 mod common;
 
 use janus::cli::models::model;
-use janus::compare::{judge, Verdict};
+use janus::compare::expected::ExpectedFailure;
+use janus::compare::{judge, judge_expecting, Verdict};
 use janus::execute::{run_models, Model, Start, StopFlag};
 use janus::observe::Unobserved;
 use janus::outcome::{ModelFailure, ModelId};
@@ -88,4 +89,27 @@ fn every_contact_given_ft_over_n_fails_the_load_split_self_check() {
         let wrong = split_checks(EngineFaults { uniform_load_split: true, ..EngineFaults::default() });
         assert!(wrong.iter().any(|c| !c.pass), "{file}: FT/N everywhere passed {wrong:?}");
     }
+}
+
+/// An engine's disagreement named as an expected failure passes the gate with its finding; the
+/// same entry on an engine that agrees fails it until the entry is removed.
+#[test]
+fn an_expected_failure_passes_with_its_finding_and_an_outdated_one_fails() {
+    let scenario = common::scenario("scenarios/chain4.ron");
+    let expected =
+        [ExpectedFailure { engine: ModelId::Rapier, scenario: "chain4", finding: "a test's finding" }];
+    let judged = |engine: Box<dyn Model>| {
+        let models: Vec<Box<dyn Model>> = vec![model(ModelId::Map), engine];
+        judge_expecting(
+            &scenario,
+            run_models(&scenario.scenario, &models, &mut Unobserved, &StopFlag::new()),
+            &expected,
+        )
+    };
+    let wrong = judged(Box::new(MapOf(|s| s.chain = None)));
+    assert_eq!(wrong.verdict, Verdict::ExpectedFailure);
+    assert!(wrong.notes.iter().any(|n| n.contains("a test's finding")), "{:?}", wrong.notes);
+    let right = judged(Box::new(MapOf(|_| {})));
+    assert_eq!(right.verdict, Verdict::Disagree);
+    assert!(right.notes.iter().any(|n| n.contains("remove its entry")), "{:?}", right.notes);
 }

@@ -129,7 +129,8 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
         assert!(worst > 0.0 && worst <= 1.0, "{s}");
         assert!(s["strokes_per_second"].as_f64().unwrap() > 0.0, "{s}");
     }
-    let row = table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
+    let row =
+        table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
     assert_eq!(row.matches("agree").count(), 2, "{row}");
     let out = run(&["conformance", "--engines", "map"]);
     assert_eq!(out.status.code(), Some(2));

@@ -306,7 +306,16 @@ fn conclude(
         }
         parts.join("; ")
     } else {
-        format!("all {n} scenario(s) agree")
+        let expected = named(Verdict::ExpectedFailure);
+        if expected.is_empty() {
+            format!("all {n} scenario(s) agree")
+        } else {
+            format!(
+                "all {n} scenario(s) agree or fail as expected ({} expected failure(s), named findings: {})",
+                expected.len(),
+                expected.join(", ")
+            )
+        }
     };
     let verdicts: Vec<Verdict> = results.iter().map(|r| r.verdict).collect();
     let status = exit_status(!write_errors.is_empty(), !not_run.is_empty(), &verdicts);

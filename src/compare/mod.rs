@@ -5,6 +5,7 @@
 
 mod against_map;
 mod blocks;
+pub mod expected;
 pub mod tolerance;
 
 use crate::analytic::dimensionless::DimensionlessMap;
@@ -29,6 +30,9 @@ pub enum Verdict {
     /// agree or disagree with; [`ScenarioResult::unsettled`] estimates the cycles it would need.
     /// Not a pass: the exit status is 1, as for a disagreement.
     Unsettled,
+    /// Every failing check is of an engine whose disagreement on this scenario is a named finding
+    /// (`expected::EXPECTED_FAILURES`); the notes name it. Passes the gate.
+    ExpectedFailure,
 }
 
 /// How long the map would have needed to settle, for a [`Verdict::Unsettled`] result.
@@ -69,8 +73,18 @@ pub struct ScenarioResult {
     pub notes: Vec<String>,
 }
 
-/// The checks and the verdict for finished runs (also used to re-check a recording).
+/// The checks and the verdict for finished runs (also used to re-check a recording), with the
+/// shipped expected failures ([`expected::EXPECTED_FAILURES`]).
 pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
+    judge_expecting(scenario, runs, expected::EXPECTED_FAILURES)
+}
+
+/// [`judge`] with the expected failures `expected`.
+pub fn judge_expecting(
+    scenario: &LoadedScenario,
+    runs: Runs,
+    expected: &[expected::ExpectedFailure],
+) -> ScenarioResult {
     let Runs { runs, failure, stopped, not_applicable } = runs;
     let tolerances = &scenario.scenario.tolerances;
     let mut checks: Vec<Check> = runs.iter().flat_map(|r| r.self_checks.iter().cloned()).collect();
@@ -128,6 +142,18 @@ pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
         None if unsettled.is_some() => Verdict::Unsettled,
         None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
         None => Verdict::Disagree,
+    };
+    let engines_run: Vec<ModelId> = runs.iter().map(|r| r.model).collect();
+    let verdict = match expected::expectation(expected, &s.name, &engines_run, &checks) {
+        expected::Expectation::Met(findings) if verdict == Verdict::Disagree => {
+            notes.extend(findings);
+            Verdict::ExpectedFailure
+        }
+        expected::Expectation::Outdated(entries) if verdict == Verdict::Agree => {
+            notes.extend(entries);
+            Verdict::Disagree
+        }
+        _ => verdict,
     };
     let unsettled = unsettled.filter(|_| verdict == Verdict::Unsettled);
     if unsettled.is_some() {

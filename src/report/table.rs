@@ -212,6 +212,7 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         Verdict::SimulationFailed => "SIMULATION FAILED",
         Verdict::Interrupted => "INTERRUPTED",
         Verdict::Unsettled => "UNSETTLED",
+        Verdict::ExpectedFailure => "expected failure (a named finding, see the notes)",
     };
     if let Some(u) = r.unsettled {
         let needed = match (u.cycles_needed, u.estimate) {
