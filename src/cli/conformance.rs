@@ -63,7 +63,7 @@ pub fn run(
     report: Option<&Path>,
 ) -> Result<u8, CliError> {
     let engines = if engines.is_empty() { models::engines() } else { engines.to_vec() };
-    if let Some(id) = engines.iter().find(|&&id| models::conformance(id).is_none()) {
+    if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
         return Err(CliError::Usage(format!(
             "--engines: {id} simulates no rig; the engines are {}",
             models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
@@ -76,9 +76,8 @@ pub fn run(
     }
     let mut runs: Vec<EngineRun> = Vec::new();
     for &id in &engines {
-        let routine = models::conformance(id).expect("every engine has its routine (checked above)");
         let started = Instant::now();
-        let result = routine().map_err(|e| e.to_string());
+        let result = models::conformance(id).expect("an engine (checked above)").map_err(|e| e.to_string());
         runs.push((id, started.elapsed().as_secs_f64(), result));
     }
     print!("{}", case_table(&runs, markdown));

@@ -181,6 +181,9 @@ pub enum Command {
     Sensitivity {
         #[command(flatten)]
         scenarios: ScenarioFiles,
+        /// Engines to study, comma-separated (default: every engine built in).
+        #[arg(long, value_delimiter = ',')]
+        engines: Vec<ModelId>,
         #[command(flatten)]
         report: JsonReport,
     },
@@ -223,8 +226,8 @@ pub fn main() -> ExitCode {
         Command::Conformance { scenarios, engines, markdown, jobs, report } => {
             conformance::run(&engines, &scenarios, jobs.threads(), markdown, report.report.as_deref())
         }
-        Command::Sensitivity { scenarios, report } => {
-            validate::sensitivity(&scenarios.scenarios, report.report.as_deref())
+        Command::Sensitivity { scenarios, engines, report } => {
+            validate::sensitivity(&scenarios.scenarios, &engines, report.report.as_deref())
         }
         Command::Replay { recordings, report } => replay::run(&recordings, report.report.as_deref()),
     };

@@ -7,31 +7,44 @@ use crate::execute::Model;
 use crate::outcome::ModelId;
 use crate::rapier_model::{Precision, RapierModel};
 use crate::rig::conformance::Conformance;
+use crate::rig::faults::EngineFaults;
 
 pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
         ModelId::Map => Box::new(IteratedMap),
         ModelId::ClosedForm => Box::new(ClosedForm),
-        ModelId::Rapier => Box::new(RapierModel::default()),
-        ModelId::RapierF32 => Box::new(RapierModel { precision: Precision::F32, ..RapierModel::default() }),
-    }
-}
-
-/// The engines built in: the models that simulate a rig, each with its conformance routine.
-pub fn engines() -> Vec<ModelId> {
-    ModelId::ALL.into_iter().filter(|&id| conformance(id).is_some()).collect()
-}
-
-/// How to run the conformance routine (`rig::conformance`) on engine `id`; `None` for a model
-/// that simulates no rig.
-pub fn conformance(id: ModelId) -> Option<fn() -> Conformance> {
-    match id {
-        ModelId::Map | ModelId::ClosedForm => None,
-        ModelId::Rapier => Some(|| RapierModel::default().conformance()),
-        ModelId::RapierF32 => {
-            Some(|| RapierModel { precision: Precision::F32, ..RapierModel::default() }.conformance())
+        ModelId::Rapier | ModelId::RapierF32 => {
+            with_faults(id, EngineFaults::default()).expect("a rapier model")
         }
     }
+}
+
+/// The engines built in: the models that simulate a rig (each takes its faults through the rig
+/// layer and has its conformance routine).
+pub fn engines() -> Vec<ModelId> {
+    ModelId::ALL.into_iter().filter(|&id| rapier(id, EngineFaults::default()).is_some()).collect()
+}
+
+/// The conformance routine (`rig::conformance`) on engine `id`; `None` for a model that simulates
+/// no rig.
+pub fn conformance(id: ModelId) -> Option<Conformance> {
+    Some(rapier(id, EngineFaults::default())?.conformance())
+}
+
+/// Engine `id`'s rig model with `faults` injected (`janus sensitivity`); `None` for a model that
+/// simulates no rig.
+pub fn with_faults(id: ModelId, faults: EngineFaults) -> Option<Box<dyn Model>> {
+    Some(Box::new(rapier(id, faults)?))
+}
+
+/// The rapier model of `id`, if it is one.
+fn rapier(id: ModelId, faults: EngineFaults) -> Option<RapierModel> {
+    let precision = match id {
+        ModelId::Map | ModelId::ClosedForm => return None,
+        ModelId::Rapier => Precision::F64,
+        ModelId::RapierF32 => Precision::F32,
+    };
+    Some(RapierModel { precision, faults })
 }
 
 /// The models named by `--models`, in a fixed order, the map first: it is the reference.

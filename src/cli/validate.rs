@@ -118,8 +118,19 @@ fn timing(result: &ScenarioResult) -> String {
 }
 
 /// `janus sensitivity`: every scenario is loaded before anything runs.
-pub(super) fn sensitivity(paths: &[PathBuf], report_path: Option<&Path>) -> Result<u8, CliError> {
+pub(super) fn sensitivity(
+    paths: &[PathBuf],
+    engines: &[ModelId],
+    report_path: Option<&Path>,
+) -> Result<u8, CliError> {
     use crate::study::sensitivity;
+    let engines = if engines.is_empty() { models::engines() } else { engines.to_vec() };
+    if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
+        return Err(CliError::Usage(format!(
+            "--engines: {id} simulates no rig; the engines are {}",
+            models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
+        )));
+    }
     let scenarios = load_all(paths)?;
     if let Some(path) = report_path {
         writable_dir(path)?;
@@ -127,11 +138,12 @@ pub(super) fn sensitivity(paths: &[PathBuf], report_path: Option<&Path>) -> Resu
     let map = models::model(ModelId::Map);
     let mut out = Stdout::default();
     let mut studies = Vec::new();
-    for scenario in &scenarios {
+    for (engine, scenario) in engines.iter().flat_map(|&e| scenarios.iter().map(move |s| (e, s))) {
         let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
-        let name = scenario.scenario.name.clone();
+        let name = format!("{} on {engine}", scenario.scenario.name);
         let progress = move |step: &str| bar.set_message(format!("{name}: {step}"));
-        let study = match sensitivity::study(scenario, map.as_ref(), &progress) {
+        let faulted = |faults| models::with_faults(engine, faults).expect("an engine (checked above)");
+        let study = match sensitivity::study(scenario, map.as_ref(), &faulted, &progress) {
             Ok(study) => study,
             Err(e) => {
                 eprintln!("janus: {e}");

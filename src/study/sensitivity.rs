@@ -1,6 +1,6 @@
-//! `janus sensitivity`: the gate's power to say "disagree" when the engine is wrong. The rapier
-//! model runs under each named engine fault (`rig::faults`, injected into the rig only,
-//! never into the map) and the same comparison as `validate` says which checks catch it; the
+//! `janus sensitivity`: the gate's power to say "disagree" when the engine is wrong. An engine's
+//! rig model runs under each named engine fault (`rig::faults`, injected through the
+//! engine-neutral rig layer into the rig only, never into the map) and the same comparison as `validate` says which checks catch it; the
 //! smallest relative error in the engine's friction and in kN that the gate detects is found by
 //! bisection on a log scale.
 
@@ -8,11 +8,13 @@ use crate::compare::{self, Verdict};
 use crate::execute::{execute, pool, Model, Runs, StopFlag};
 use crate::observe::Unobserved;
 use crate::outcome::{Check, CheckValue, ModelFailure, ToleranceSpec};
-use crate::rapier_model::RapierModel;
 use crate::rig::faults::{self, EngineFaults};
 use crate::scenario::LoadedScenario;
 use crate::trajectory::ModelRun;
 use serde::Serialize;
+
+/// The engine under study: its rig model given the faults to inject (`cli::models::with_faults`).
+pub type Engine<'a> = &'a (dyn Fn(EngineFaults) -> Box<dyn Model> + Sync);
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FaultResult {
@@ -49,6 +51,8 @@ pub struct SensitivityError {
 #[derive(Debug, Clone, Serialize)]
 pub struct ScenarioSensitivity {
     pub name: String,
+    /// The engine studied (its model's name).
+    pub engine: String,
     /// The verdict without any fault: the study means something only if it agrees.
     pub baseline: Verdict,
     pub faults: Vec<FaultResult>,
@@ -63,15 +67,17 @@ pub struct ScenarioSensitivity {
 const ERROR_RANGE: (f64, f64) = (1e-4, 0.3);
 const BISECTION_STEPS: usize = 8;
 
-/// The rig with `faults` against `map_run`: the verdict, the failing checks' names, every check.
+/// The engine's rig with `faults` against `map_run`: the verdict, the failing checks' names,
+/// every check.
 fn judge_with(
     scenario: &LoadedScenario,
     map_run: &ModelRun,
+    engine: Engine,
     faults: EngineFaults,
 ) -> (Verdict, Vec<String>, Vec<Check>) {
-    let model = RapierModel { faults, ..RapierModel::default() };
+    let model = engine(faults);
     let stop = StopFlag::new();
-    let runs = match execute(&model, &scenario.scenario, &mut Unobserved, &stop) {
+    let runs = match execute(model.as_ref(), &scenario.scenario, &mut Unobserved, &stop) {
         Ok(rig) => Runs {
             runs: vec![map_run.clone(), rig],
             failure: None,
@@ -95,8 +101,8 @@ fn judge_with(
 }
 
 /// The clean rig against `map_run`: its verdict and checks, what each fault is measured against.
-pub fn baseline(scenario: &LoadedScenario, map_run: &ModelRun) -> (Verdict, Vec<Check>) {
-    let (verdict, _, checks) = judge_with(scenario, map_run, EngineFaults::default());
+pub fn baseline(scenario: &LoadedScenario, map_run: &ModelRun, engine: Engine) -> (Verdict, Vec<Check>) {
+    let (verdict, _, checks) = judge_with(scenario, map_run, engine, EngineFaults::default());
     (verdict, checks)
 }
 
@@ -158,13 +164,14 @@ fn smallest_caught(caught: impl Fn(f64) -> bool) -> Option<f64> {
 pub fn fault_rows(
     scenario: &LoadedScenario,
     map_run: &ModelRun,
+    engine: Engine,
     clean: Option<&[Check]>,
     progress: &(dyn Fn(&str) + Sync),
 ) -> Vec<FaultResult> {
     let named = faults::named();
     pool::map_in_order(2, &named, |(name, f)| {
         progress(name);
-        let (verdict, failed_checks, checks) = judge_with(scenario, map_run, *f);
+        let (verdict, failed_checks, checks) = judge_with(scenario, map_run, engine, *f);
         let caught = verdict != Verdict::Agree;
         let effect = clean.map(|clean| effect(&checks, clean));
         let inert = !caught && effect.is_some_and(|e| e <= INERT_FRACTION);
@@ -178,21 +185,23 @@ pub fn reference(scenario: &LoadedScenario, map: &dyn Model) -> Result<ModelRun,
         .map_err(|failure| SensitivityError { origin: scenario.origin.clone(), failure })
 }
 
-/// Runs the study on one scenario. `map` is the reference model; `progress` hears each step.
+/// Runs the study of `engine` on one scenario. `map` is the reference model; `progress` hears
+/// each step.
 pub fn study(
     scenario: &LoadedScenario,
     map: &dyn Model,
+    engine: Engine,
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<ScenarioSensitivity, SensitivityError> {
     let map_run = reference(scenario, map)?;
     progress("baseline");
-    let (verdict, clean) = baseline(scenario, &map_run);
-    let faults = fault_rows(scenario, &map_run, Some(&clean), progress);
+    let (verdict, clean) = baseline(scenario, &map_run, engine);
+    let faults = fault_rows(scenario, &map_run, engine, Some(&clean), progress);
     // The two bisections side by side.
     let caught_with = |faults: fn(f64) -> EngineFaults| {
         smallest_caught(|e| {
             progress(&format!("bisection at {e:.2e}"));
-            judge_with(scenario, &map_run, faults(e)).0 != Verdict::Agree
+            judge_with(scenario, &map_run, engine, faults(e)).0 != Verdict::Agree
         })
     };
     // The two bisections side by side.
@@ -202,6 +211,7 @@ pub fn study(
     );
     Ok(ScenarioSensitivity {
         name: scenario.scenario.name.clone(),
+        engine: engine(EngineFaults::default()).id().name().to_string(),
         baseline: verdict,
         faults,
         detectable_friction_error: friction,
@@ -213,7 +223,7 @@ pub fn study(
 pub fn table(studies: &[ScenarioSensitivity]) -> String {
     let mut out = String::new();
     for s in studies {
-        out += &format!("{} (without a fault: {:?})\n", s.name, s.baseline);
+        out += &format!("{} on {} (without a fault: {:?})\n", s.name, s.engine, s.baseline);
         out += &format!("  {:<34} {:<8} {}\n", "fault", "caught", "failed checks");
         for f in &s.faults {
             out += &format!(
