@@ -28,11 +28,10 @@ use super::Real;
 use crate::analytic::array::{BlockArray, Platen};
 use crate::observe::{BlockFrame, RigFrame};
 use crate::rapier_model::settings::RapierExtras;
-use crate::rig::contract::{
-    nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure, StrokeMeasurement,
-};
+use crate::rig::contract::{nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure};
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
+use crate::rig::springs::{self, Attachment, BlockState};
 use crate::scenario::default_block_name;
 
 /// A janus number (f64) as the engine's float.
@@ -128,7 +127,7 @@ impl EngineRig for RapierRig {
                 platen.enabled_rotations(true, false, false).additional_mass_properties(MassProperties::new(
                     Vector::ZERO,
                     real(settings.platen_mass_t),
-                    Vector::splat(real(platen_inertia_t_mm2(array, settings))),
+                    Vector::splat(real(springs::platen_inertia_t_mm2(array, settings))),
                 ))
             }
         };
@@ -184,7 +183,7 @@ impl EngineRig for RapierRig {
 
     fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
         for _ in 0..steps {
-            self.step(self.slider_x_mm)?;
+            self.step_slider_to(self.slider_x_mm)?;
         }
         Ok(())
     }
@@ -217,62 +216,6 @@ impl EngineRig for RapierRig {
         }
     }
 
-    fn stroke(
-        &mut self,
-        mut watch: Option<&mut dyn FnMut(&RigFrame)>,
-    ) -> Result<StrokeMeasurement, RigFailure> {
-        self.recentre();
-        let x0 = self.block_x_mm();
-        self.lateral_anchor_mm = x0.clone();
-        let slider_start = self.slider_x_mm;
-        let stroke = self.array.stroke_mm;
-        let steps = self.settings.stroke_steps();
-        let mut impulse_sum = vec![0.0; self.blocks.len()];
-        let mut peak_speed = 0.0f64;
-        for k in 1..=steps {
-            let tau = k as f64 / steps as f64;
-            let target =
-                slider_start + stroke * (tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU);
-            self.step(target)?;
-            if let Some(watch) = watch.as_mut() {
-                watch(&self.frame());
-            }
-            for (i, sum) in impulse_sum.iter_mut().enumerate() {
-                *sum += self.block_contact_load_n(i);
-            }
-            for &body in &self.blocks {
-                peak_speed = peak_speed.max(wide(self.world.bodies[body].linvel().length()));
-            }
-        }
-        self.slider_x_mm = slider_start + stroke;
-        self.settle(self.settings.settle_steps)?;
-        let x1 = self.block_x_mm();
-        Ok(StrokeMeasurement {
-            load_n: impulse_sum.iter().map(|s| s / steps as f64).collect(),
-            slip_mm: x0.iter().zip(&x1).map(|(a, b)| stroke - (b - a)).collect(),
-            peak_speed_mm_per_s: peak_speed,
-        })
-    }
-
-    fn step_engine_only(&mut self) {
-        self.world.step();
-    }
-}
-
-/// The tilting platen's moment of inertia about the sliding axis [t mm^2]: its mass at the
-/// outermost block's distance, so that it tilts on the time scale it translates on.
-fn platen_inertia_t_mm2(array: &BlockArray, settings: &RigSettings) -> f64 {
-    let reach =
-        array.positions_mm.iter().map(|d| d.abs()).fold(0.0, f64::max) + 0.5 * array.contact_area_mm2.sqrt();
-    settings.platen_mass_t * reach * reach
-}
-
-impl RapierRig {
-    /// Moves the slider and the blocks back along x so that the slider starts the stroke at the
-    /// origin. The rig is the same anywhere along the slider (a half-space), and the joints and
-    /// contacts see no change. Without it the slider's travel, L per stroke, reaches 1e4 mm within
-    /// 200 strokes, where f32 resolves only ~1e-3 mm and a block that should stick creeps by
-    /// rounding (measured on table1: enough to keep it wearing, FN_a/FT ending at 1e-3, not 0).
     fn recentre(&mut self) {
         let shift = self.slider_x_mm;
         if shift == 0.0 {
@@ -287,6 +230,41 @@ impl RapierRig {
         self.slider_x_mm = 0.0;
     }
 
+    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
+        self.slider_x_mm = slider_x_mm;
+        self.world.bodies[self.slider].set_next_kinematic_translation(vector(slider_x_mm, 0.0, 0.0));
+        self.apply_spring_forces();
+        self.world.step();
+        self.steps += 1;
+        self.check_health()
+    }
+
+    fn block_x_mm(&self) -> Vec<f64> {
+        self.blocks.iter().map(|&b| wide(self.world.bodies[b].translation().x)).collect()
+    }
+
+    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]) {
+        self.lateral_anchor_mm = anchors_mm.to_vec();
+    }
+
+    fn peak_block_speed_mm_per_s(&self) -> f64 {
+        self.blocks.iter().map(|&b| wide(self.world.bodies[b].linvel().length())).fold(0.0, f64::max)
+    }
+
+    fn array(&self) -> &BlockArray {
+        &self.array
+    }
+
+    fn settings(&self) -> &RigSettings {
+        &self.settings
+    }
+
+    fn step_engine_only(&mut self) {
+        self.world.step();
+    }
+}
+
+impl RapierRig {
     /// Block `i`'s normal force on the slider now [N], from the last step's contact impulse (or
     /// FT/N under the `uniform_load_split` fault).
     fn block_contact_load_n(&self, i: usize) -> f64 {
@@ -300,81 +278,75 @@ impl RapierRig {
             .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
     }
 
-    fn block_x_mm(&self) -> Vec<f64> {
-        self.blocks.iter().map(|&b| wide(self.world.bodies[b].translation().x)).collect()
-    }
-
-    fn step(&mut self, slider_x: f64) -> Result<(), RigFailure> {
-        self.world.bodies[self.slider].set_next_kinematic_translation(vector(slider_x, 0.0, 0.0));
-        self.apply_spring_forces();
-        self.world.step();
-        self.steps += 1;
-        self.check_health()
-    }
-
     /// Each normal spring pushes its block down and the platen up where it is attached: at the
     /// platen's centre on the rigid platen (which cannot tilt), at the block's point of the
-    /// tilted platen otherwise. Lateral springs tie each block to its anchor, chain springs each
-    /// block to its neighbours.
+    /// tilted platen otherwise (`rig::springs`).
     fn apply_spring_forces(&mut self) {
-        let free_length = spring_free_length_mm(&self.array);
         let tilting = !matches!(self.array.platen, Platen::Rigid);
-        let platen_body = &self.world.bodies[self.platen];
-        let platen_pose = *platen_body.position();
-        let (platen_y, platen_vy) = (wide(platen_body.translation().y), wide(platen_body.linvel().y));
-        let chain = self.array.chain_stiffness_n_per_mm.unwrap_or(0.0);
-        // The neighbours' x and speed before any block is pushed (only a chain needs them; an
-        // empty Vec allocates nothing).
-        let chained: Vec<(f64, f64)> = if chain > 0.0 {
-            let x_and_speed = |&b: &RigidBodyHandle| {
-                (wide(self.world.bodies[b].translation().x), wide(self.world.bodies[b].linvel().x))
-            };
-            self.blocks.iter().map(x_and_speed).collect()
-        } else {
-            Vec::new()
-        };
+        let platen = &self.world.bodies[self.platen];
+        let platen_pose = *platen.position();
+        let attach_points: Vec<Vector> = self
+            .array
+            .positions_mm
+            .iter()
+            .map(|&z| {
+                if tilting {
+                    platen_pose.transform_point(vector(0.0, 0.0, z))
+                } else {
+                    platen.translation()
+                }
+            })
+            .collect();
+        let attachments: Vec<Attachment> = attach_points
+            .iter()
+            .map(|&point| {
+                let vy = if tilting { platen.velocity_at_point(point).y } else { platen.linvel().y };
+                Attachment { y_mm: wide(point.y), vy_mm_per_s: wide(vy) }
+            })
+            .collect();
+        let states: Vec<BlockState> = self
+            .blocks
+            .iter()
+            .map(|&b| {
+                let body = &self.world.bodies[b];
+                let (pos, vel) = (body.translation(), body.linvel());
+                BlockState {
+                    x_mm: wide(pos.x),
+                    y_mm: wide(pos.y),
+                    vx_mm_per_s: wide(vel.x),
+                    vy_mm_per_s: wide(vel.y),
+                }
+            })
+            .collect();
+        let forces = springs::block_forces(
+            &self.array,
+            &self.settings,
+            &states,
+            &attachments,
+            &self.lateral_anchor_mm,
+        );
         let platen = &mut self.world.bodies[self.platen];
         platen.reset_forces(false);
         platen.reset_torques(false);
         let mut platen_force = -self.array.total_load_n;
-        for i in 0..self.blocks.len() {
-            let block = self.array.blocks[i];
-            // Where the spring meets the platen, and how fast that point moves vertically.
-            let (attach_y, attach_vy, attach) = if tilting {
-                let point = platen_pose.transform_point(vector(0.0, 0.0, self.array.positions_mm[i]));
-                let velocity = self.world.bodies[self.platen].velocity_at_point(point);
-                (wide(point.y), wide(velocity.y), Some(point))
-            } else {
-                (platen_y, platen_vy, None)
-            };
-            let body = &mut self.world.bodies[self.blocks[i]];
-            let (pos, vel) = (body.translation(), body.linvel());
-            let (x, y, vx, vy) = (wide(pos.x), wide(pos.y), wide(vel.x), wide(vel.y));
-            let compression = free_length + block.height_offset_mm - (attach_y - y);
-            let stiffness =
-                block.normal_stiffness_n_per_mm * (1.0 + self.settings.faults.normal_stiffness_error);
-            let normal = stiffness * compression + self.settings.damping(stiffness) * (vy - attach_vy);
-            let mut lateral = -block.lateral_stiffness_n_per_mm * (x - self.lateral_anchor_mm[i])
-                - self.settings.damping(block.lateral_stiffness_n_per_mm) * vx;
-            for j in [i.wrapping_sub(1), i + 1].into_iter().filter(|&j| j < chained.len()) {
-                let stretch = (x - chained[j].0) - (self.lateral_anchor_mm[i] - self.lateral_anchor_mm[j]);
-                lateral -= chain * stretch + self.settings.damping(chain) * (vx - chained[j].1);
-            }
+        for ((&body, force), &point) in self.blocks.iter().zip(&forces).zip(&attach_points) {
+            let body = &mut self.world.bodies[body];
             body.reset_forces(false);
-            body.add_force(vector(lateral, -normal, 0.0), true);
-            match attach {
-                Some(point) => {
-                    self.world.bodies[self.platen].add_force_at_point(vector(0.0, normal, 0.0), point, true)
-                }
-                None => platen_force += normal,
+            body.add_force(vector(force.lateral_n, -force.normal_n, 0.0), true);
+            if tilting {
+                self.world.bodies[self.platen].add_force_at_point(
+                    vector(0.0, force.normal_n, 0.0),
+                    point,
+                    true,
+                );
+            } else {
+                platen_force += force.normal_n;
             }
         }
         let platen = &mut self.world.bodies[self.platen];
         platen.add_force(vector(0.0, platen_force, 0.0), true);
-        if let Platen::Tilting { rotational_stiffness_n_mm_per_rad: k } = self.array.platen {
-            let (tilt, spin) = (wide(platen.rotation().to_scaled_axis().x), wide(platen.angvel().x));
-            let inertia = platen_inertia_t_mm2(&self.array, &self.settings);
-            let torque = -k * tilt - 2.0 * (k * inertia).sqrt() * spin;
+        let (tilt, spin) = (wide(platen.rotation().to_scaled_axis().x), wide(platen.angvel().x));
+        if let Some(torque) = springs::platen_torque_n_mm(&self.array, &self.settings, tilt, spin) {
             platen.add_torque(vector(torque, 0.0, 0.0), true);
         }
     }

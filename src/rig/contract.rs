@@ -4,6 +4,7 @@
 //! (`rapier_model/engine.rs`).
 
 use super::settings::RigSettings;
+use super::springs::slider_target_mm;
 use crate::analytic::array::BlockArray;
 use crate::observe::RigFrame;
 
@@ -61,9 +62,63 @@ pub trait EngineRig: Send + Sized {
     /// The geometry now.
     fn frame(&self) -> RigFrame;
 
+    /// Moves the slider and the blocks back along x so that the slider stands at the origin. The
+    /// rig is the same anywhere along the slider (a half-space), and the joints and contacts see
+    /// no change; without it the slider's travel, L per stroke, reaches 1e4 mm within 200 strokes,
+    /// where f32 resolves only ~1e-3 mm and a block that should stick creeps by rounding. The
+    /// frames add the distance back.
+    fn recentre(&mut self);
+
+    /// One physics step with the slider driven to `slider_x_mm` (engine frame) by its end, the
+    /// springs applied, and the bodies checked; later [`EngineRig::settle`] holds it there.
+    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure>;
+
+    /// Each block's position along x now (engine frame) [mm].
+    fn block_x_mm(&self) -> Vec<f64>;
+
+    /// Ties each block's lateral spring to ground at `anchors_mm` along x (engine frame).
+    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]);
+
+    /// The fastest block's speed now [mm/s].
+    fn peak_block_speed_mm_per_s(&self) -> f64;
+
+    /// The rig's blocks and couplings and its settings, as built.
+    fn array(&self) -> &BlockArray;
+    fn settings(&self) -> &RigSettings;
+
     /// One stroke: relax the lateral springs, drive the slider through L, let the rig come to
-    /// rest, and measure. `watch`, if given, sees the rig after every step.
-    fn stroke(&mut self, watch: Option<&mut dyn FnMut(&RigFrame)>) -> Result<StrokeMeasurement, RigFailure>;
+    /// rest, and measure. `watch`, if given, sees the rig after every step. The same for every
+    /// engine: the loads are the engine's contact forces ([`EngineRig::contact_load_n`]) averaged
+    /// over the stroke's steps, the slips the slider's travel minus each block's.
+    fn stroke(
+        &mut self,
+        mut watch: Option<&mut dyn FnMut(&RigFrame)>,
+    ) -> Result<StrokeMeasurement, RigFailure> {
+        self.recentre();
+        let x0 = self.block_x_mm();
+        self.set_lateral_anchors(&x0);
+        let stroke = self.array().stroke_mm;
+        let steps = self.settings().stroke_steps();
+        let mut load_sum = vec![0.0; x0.len()];
+        let mut peak_speed = 0.0f64;
+        for k in 1..=steps {
+            self.step_slider_to(slider_target_mm(stroke, k, steps))?;
+            if let Some(watch) = watch.as_mut() {
+                watch(&self.frame());
+            }
+            for (sum, load) in load_sum.iter_mut().zip(self.contact_load_n()) {
+                *sum += load;
+            }
+            peak_speed = peak_speed.max(self.peak_block_speed_mm_per_s());
+        }
+        self.settle(self.settings().settle_steps)?;
+        let x1 = self.block_x_mm();
+        Ok(StrokeMeasurement {
+            load_n: load_sum.iter().map(|s| s / steps as f64).collect(),
+            slip_mm: x0.iter().zip(&x1).map(|(a, b)| stroke - (b - a)).collect(),
+            peak_speed_mm_per_s: peak_speed,
+        })
+    }
 
     /// One engine step of the rig's bodies with nothing of the rig's own: no spring forces, no
     /// slider target, no health check. The baseline `benches/rig.rs` measures a rig step against.

@@ -1,7 +1,8 @@
 //! The engine-neutral rig layer: everything about a simulated Janus rig that is not one engine's.
 //! - [`contract`]: the rig contract every engine implements ([`EngineRig`]), what a stroke
 //!   measures, why a simulation stops;
-//! - [`settings`]: the settings in physical terms every engine reads;
+//! - [`settings`]: the settings in physical terms every engine reads; [`springs`]: the forces
+//!   janus's springs put on the bodies, and the slider's stroke profile;
 //! - [`wear`]: the Archard wear hook; `jump`: cycle jumping with its error budget;
 //! - [`self_check`]: the engine self-checks against the quasi-static formulas; [`conformance`]:
 //!   the one suite of named cases every engine must pass;
@@ -19,6 +20,7 @@ pub mod faults;
 mod jump;
 pub mod self_check;
 pub mod settings;
+pub mod springs;
 pub mod wear;
 
 use crate::analytic::array::BlockArray;
