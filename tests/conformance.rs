@@ -6,7 +6,7 @@ use janus::observe::RigFrame;
 use janus::outcome::ModelId;
 use janus::rapier_model::{engine_f32, engine_f64};
 use janus::rig::conformance::{self, CaseResult, CASES};
-use janus::rig::contract::{EngineRig, RigFailure, StrokeMeasurement};
+use janus::rig::contract::{EngineRig, RigFailure};
 use janus::rig::faults::EngineFaults;
 use janus::rig::settings::RigSettings;
 
@@ -81,8 +81,26 @@ impl EngineRig for NoTilt {
     fn frame(&self) -> RigFrame {
         self.0.frame()
     }
-    fn stroke(&mut self, watch: Option<&mut dyn FnMut(&RigFrame)>) -> Result<StrokeMeasurement, RigFailure> {
-        self.0.stroke(watch)
+    fn recentre(&mut self) {
+        self.0.recentre()
+    }
+    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
+        self.0.step_slider_to(slider_x_mm)
+    }
+    fn block_x_mm(&self) -> Vec<f64> {
+        self.0.block_x_mm()
+    }
+    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]) {
+        self.0.set_lateral_anchors(anchors_mm)
+    }
+    fn peak_block_speed_mm_per_s(&self) -> f64 {
+        self.0.peak_block_speed_mm_per_s()
+    }
+    fn array(&self) -> &BlockArray {
+        self.0.array()
+    }
+    fn settings(&self) -> &RigSettings {
+        self.0.settings()
     }
     fn step_engine_only(&mut self) {
         self.0.step_engine_only()
