@@ -6,6 +6,8 @@
 //! and imports nothing of the crate.
 
 pub mod analytic;
+#[cfg(feature = "avian")]
+pub mod avian_model;
 pub mod cli;
 pub mod compare;
 pub mod execute;

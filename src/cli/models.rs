@@ -3,6 +3,8 @@
 use super::error::CliError;
 use crate::analytic::closed_form::ClosedForm;
 use crate::analytic::map_model::IteratedMap;
+#[cfg(feature = "avian")]
+use crate::avian_model::AvianModel;
 use crate::execute::Model;
 use crate::outcome::ModelId;
 use crate::rapier_model::{Precision, RapierModel};
@@ -13,38 +15,53 @@ pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
         ModelId::Map => Box::new(IteratedMap),
         ModelId::ClosedForm => Box::new(ClosedForm),
-        ModelId::Rapier | ModelId::RapierF32 => {
-            with_faults(id, EngineFaults::default()).expect("a rapier model")
-        }
+        _ => with_faults(id, EngineFaults::default()).expect("an engine's rig model"),
     }
 }
 
 /// The engines built in: the models that simulate a rig (each takes its faults through the rig
 /// layer and has its conformance routine).
 pub fn engines() -> Vec<ModelId> {
-    ModelId::ALL.into_iter().filter(|&id| rapier(id, EngineFaults::default()).is_some()).collect()
+    ModelId::ALL.iter().copied().filter(|&id| engine(id, EngineFaults::default()).is_some()).collect()
 }
 
 /// The conformance routine (`rig::conformance`) on engine `id`; `None` for a model that simulates
 /// no rig.
 pub fn conformance(id: ModelId) -> Option<Conformance> {
-    Some(rapier(id, EngineFaults::default())?.conformance())
+    Some(match engine(id, EngineFaults::default())? {
+        Engine::Rapier(model) => model.conformance(),
+        #[cfg(feature = "avian")]
+        Engine::Avian(model) => model.conformance(),
+    })
 }
 
 /// Engine `id`'s rig model with `faults` injected (`janus sensitivity`); `None` for a model that
 /// simulates no rig.
 pub fn with_faults(id: ModelId, faults: EngineFaults) -> Option<Box<dyn Model>> {
-    Some(Box::new(rapier(id, faults)?))
+    Some(match engine(id, faults)? {
+        Engine::Rapier(model) => Box::new(model),
+        #[cfg(feature = "avian")]
+        Engine::Avian(model) => Box::new(model),
+    })
 }
 
-/// The rapier model of `id`, if it is one.
-fn rapier(id: ModelId, faults: EngineFaults) -> Option<RapierModel> {
-    let precision = match id {
-        ModelId::Map | ModelId::ClosedForm => return None,
-        ModelId::Rapier => Precision::F64,
-        ModelId::RapierF32 => Precision::F32,
-    };
-    Some(RapierModel { precision, faults })
+/// An engine's rig model.
+enum Engine {
+    Rapier(RapierModel),
+    #[cfg(feature = "avian")]
+    Avian(AvianModel),
+}
+
+/// The engine model of `id` with `faults`, if `id` is an engine.
+fn engine(id: ModelId, faults: EngineFaults) -> Option<Engine> {
+    let rapier = |precision| Some(Engine::Rapier(RapierModel { precision, faults }));
+    match id {
+        ModelId::Map | ModelId::ClosedForm => None,
+        ModelId::Rapier => rapier(Precision::F64),
+        ModelId::RapierF32 => rapier(Precision::F32),
+        #[cfg(feature = "avian")]
+        ModelId::Avian => Some(Engine::Avian(AvianModel { faults })),
+    }
 }
 
 /// The models named by `--models`, in a fixed order, the map first: it is the reference.

@@ -104,6 +104,12 @@ pub const RAPIER: PairTolerance = PairTolerance {
 /// needs no looser tolerance of its own.
 pub const RAPIER_F32: PairTolerance = RAPIER;
 
+/// The avian rig vs the map: the same rig, wear hook and cycle jumping as rapier's, held to the
+/// same tolerances for the same reasons as [`RAPIER`]; where avian cannot meet one, that is a
+/// finding (docs/engine-findings.md), not a looser value here.
+#[cfg(feature = "avian")]
+pub const AVIAN: PairTolerance = RAPIER;
+
 /// The default tolerances of `model` against the map (the reasons are on each constant); `None`
 /// for the map itself.
 pub fn default_for(model: ModelId) -> Option<PairTolerance> {
@@ -112,6 +118,8 @@ pub fn default_for(model: ModelId) -> Option<PairTolerance> {
         ModelId::ClosedForm => Some(CLOSED_FORM),
         ModelId::Rapier => Some(RAPIER),
         ModelId::RapierF32 => Some(RAPIER_F32),
+        #[cfg(feature = "avian")]
+        ModelId::Avian => Some(AVIAN),
     }
 }
 

@@ -12,12 +12,14 @@ pub enum ModelId {
     ClosedForm,
     Rapier,
     RapierF32,
+    #[cfg(feature = "avian")]
+    Avian,
 }
 
 /// The command line's values and their help, from [`ModelId::info`].
 impl clap::ValueEnum for ModelId {
     fn value_variants<'a>() -> &'a [Self] {
-        &ModelId::ALL
+        ModelId::ALL
     }
 
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
@@ -42,7 +44,15 @@ pub struct ModelInfo {
 }
 
 impl ModelId {
-    pub const ALL: [ModelId; 4] = [ModelId::Map, ModelId::ClosedForm, ModelId::Rapier, ModelId::RapierF32];
+    /// Every model built in, in report order (avian with the default cargo feature `avian`).
+    pub const ALL: &[ModelId] = &[
+        ModelId::Map,
+        ModelId::ClosedForm,
+        ModelId::Rapier,
+        ModelId::RapierF32,
+        #[cfg(feature = "avian")]
+        ModelId::Avian,
+    ];
 
     pub fn info(self) -> ModelInfo {
         match self {
@@ -67,6 +77,12 @@ impl ModelId {
                 summary: "the same rig in rapier3d (f32)",
                 tolerance_block: Some("rapier_f32"),
             },
+            #[cfg(feature = "avian")]
+            ModelId::Avian => ModelInfo {
+                name: "avian",
+                summary: "the same rig in avian3d (f64) with the same wear hook",
+                tolerance_block: Some("avian"),
+            },
         }
     }
 
@@ -76,7 +92,7 @@ impl ModelId {
 
     /// The models a scenario's `tolerances:` can override, with their block names.
     pub fn with_tolerance_blocks() -> impl Iterator<Item = (ModelId, &'static str)> {
-        ModelId::ALL.into_iter().filter_map(|id| Some((id, id.info().tolerance_block?)))
+        ModelId::ALL.iter().copied().filter_map(|id| Some((id, id.info().tolerance_block?)))
     }
 }
 
@@ -92,7 +108,7 @@ mod tests {
 
     #[test]
     fn reports_and_the_command_line_spell_every_model_by_its_name() {
-        for id in ModelId::ALL {
+        for &id in ModelId::ALL {
             assert_eq!(serde_json::to_value(id).unwrap(), id.name(), "serde");
             assert_eq!(<ModelId as clap::ValueEnum>::from_str(id.name(), false), Ok(id), "clap");
         }

@@ -398,7 +398,7 @@ pub fn apply_settings(settings: &RigSettings, extras: &RapierExtras, ip: &mut In
     ip.dt = real(settings.timestep_s);
     ip.length_unit = 1000.0;
     if !settings.faults.default_contact_softness {
-        let stiff = SpringCoefficients::new(real(settings.contact_frequency_hz), 1.0);
+        let stiff = SpringCoefficients::new(real(extras.contact_frequency_hz), 1.0);
         ip.contact_softness = stiff;
         ip.static_contact_softness = stiff;
     }

@@ -110,6 +110,8 @@ fn line_width(model: ModelId) -> f32 {
         ModelId::ClosedForm => 3.0,
         ModelId::Rapier => 2.0,
         ModelId::RapierF32 => 1.0,
+        #[cfg(feature = "avian")]
+        ModelId::Avian => 1.5,
     }
 }
 

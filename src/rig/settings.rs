@@ -1,7 +1,8 @@
 //! How a rig is run, in physical terms every engine reads: the time step, the stroke's duration
-//! (so the slider's speed), the masses, how stiff contacts are, the settling steps and cycle
-//! jumping's error budget. Each engine adds its own extras (`EngineRig::Extras`: rapier's solver
-//! iterations). Defaults and what each was measured to do: docs/rapier-settings.md. A scenario
+//! (so the slider's speed), the masses, the settling steps and cycle jumping's error budget. Each
+//! engine adds its own extras (`EngineRig::Extras`): how stiff its contacts are, in the engine's
+//! own terms (the same natural frequency is not the same stiffness in two solvers), rapier's
+//! solver iterations, avian's substeps. Defaults and what each was measured to do: docs/rapier-settings.md. A scenario
 //! overrides any of them with `rapier: Rapier(...)`.
 
 use super::faults::EngineFaults;
@@ -17,9 +18,6 @@ pub struct RigSettings {
     pub block_mass_t: f64,
     /// The platen's mass [t].
     pub platen_mass_t: f64,
-    /// Natural frequency of the contact constraint [Hz]: stiff, so that contact compliance does
-    /// not sit in series with kN.
-    pub contact_frequency_hz: f64,
     /// Steps at rest after a stroke or a wear update, before measuring.
     pub settle_steps: u64,
     /// Budget for the estimated dH error that cycle jumping may accumulate over the run.
@@ -35,7 +33,6 @@ impl Default for RigSettings {
             stroke_duration_s: rapier_defaults::STROKE_DURATION_S,
             block_mass_t: 1e-4,
             platen_mass_t: 1e-3,
-            contact_frequency_hz: 1e4,
             settle_steps: rapier_defaults::SETTLE_STEPS,
             jump_error_budget: rapier_defaults::JUMP_ERROR_BUDGET,
             faults: EngineFaults::default(),
@@ -53,7 +50,6 @@ impl RigSettings {
             stroke_duration_s: o.stroke_duration.unwrap_or(d.stroke_duration_s),
             block_mass_t: o.block_mass.map_or(d.block_mass_t, |kg| kg * 1e-3),
             platen_mass_t: o.platen_mass.map_or(d.platen_mass_t, |kg| kg * 1e-3),
-            contact_frequency_hz: o.contact_frequency.unwrap_or(d.contact_frequency_hz),
             settle_steps: o.settle_steps.unwrap_or(d.settle_steps),
             jump_error_budget: o.jump_error_budget.unwrap_or(d.jump_error_budget),
             faults: d.faults,

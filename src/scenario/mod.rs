@@ -44,8 +44,11 @@ pub struct Scenario {
     pub exact: bool,
     /// Overrides of the comparator's default tolerances.
     pub tolerances: Tolerances,
-    /// Overrides of the rapier rig's defaults (`rig::settings::RigSettings`, `rapier_model::settings::RapierExtras`).
+    /// Overrides of the rig's physical defaults (`rig::settings::RigSettings`, read by every
+    /// engine) and of rapier's own (`rapier_model::settings::RapierExtras`).
     pub rapier: RapierOverrides,
+    /// Overrides of avian's own settings (`avian_model::settings::AvianExtras`).
+    pub avian: AvianOverrides,
 }
 
 /// A scenario as written in a file: the blocks as `a:`/`b:` or as `blocks:`.
@@ -73,6 +76,8 @@ struct ScenarioFile {
     tolerances: Tolerances,
     #[serde(default)]
     rapier: RapierOverrides,
+    #[serde(default, skip_serializing_if = "AvianOverrides::is_default")]
+    avian: AvianOverrides,
 }
 
 /// Writes a present optional field as its value (`a: (friction: 0.9)`), as the files have it and
@@ -107,6 +112,7 @@ impl TryFrom<ScenarioFile> for Scenario {
             exact: f.exact,
             tolerances: f.tolerances,
             rapier: f.rapier,
+            avian: f.avian,
         };
         // Two blocks listed with the default names and positions are the paper's pair, the same
         // scenario as a:/b: (which leave both unset).
@@ -138,6 +144,7 @@ impl From<Scenario> for ScenarioFile {
             exact: s.exact,
             tolerances: s.tolerances,
             rapier: s.rapier,
+            avian: s.avian,
         }
     }
 }
@@ -338,6 +345,9 @@ pub struct Tolerances {
     pub rapier: ToleranceOverrides,
     /// the rapier rig in f32 vs the iterated map.
     pub rapier_f32: ToleranceOverrides,
+    /// the avian rig vs the iterated map (read only in a build with avian).
+    #[serde(skip_serializing_if = "ToleranceOverrides::is_empty")]
+    pub avian: ToleranceOverrides,
 }
 
 impl Tolerances {
@@ -349,6 +359,8 @@ impl Tolerances {
             ModelId::ClosedForm => Some(&self.closed_form),
             ModelId::Rapier => Some(&self.rapier),
             ModelId::RapierF32 => Some(&self.rapier_f32),
+            #[cfg(feature = "avian")]
+            ModelId::Avian => Some(&self.avian),
         }
     }
 }
@@ -376,6 +388,11 @@ pub struct ToleranceOverrides {
 }
 
 impl ToleranceOverrides {
+    /// Nothing overridden (such a block is left out when a scenario is written back).
+    pub fn is_empty(&self) -> bool {
+        *self == ToleranceOverrides::default()
+    }
+
     /// The overridable tolerances' field names, in the one order every list of them follows
     /// (`values` here, `compare::tolerance::PairTolerance`).
     pub const FIELDS: [&'static str; 7] = [
@@ -436,6 +453,25 @@ pub struct RapierOverrides {
     pub settle_steps: Option<u64>,
     /// Estimated dH error cycle jumping may accumulate over the run; 0 simulates every stroke.
     pub jump_error_budget: Option<f64>,
+}
+
+/// How the avian rig is run beyond the physical settings it shares with rapier's (`rapier:`);
+/// absent values take `AvianExtras::default()` (docs/avian-settings.md).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Avian", deny_unknown_fields, default)]
+pub struct AvianOverrides {
+    /// Solver substeps per physics step.
+    pub substeps: Option<u32>,
+    /// Natural frequency of the contacts [Hz].
+    pub contact_frequency: Option<f64>,
+    /// Damping ratio of the contacts.
+    pub contact_damping_ratio: Option<f64>,
+}
+
+impl AvianOverrides {
+    pub fn is_default(&self) -> bool {
+        *self == AvianOverrides::default()
+    }
 }
 
 /// A scenario together with where it came from (a path, or the built-in Table 1).

@@ -6,7 +6,7 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{
-    rapier_defaults, Block, BlockParams, Coupling, Problem, RapierOverrides, Scenario, Side,
+    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, Problem, RapierOverrides, Scenario, Side,
     ToleranceOverrides,
 };
 use crate::outcome::ModelId;
@@ -34,6 +34,9 @@ pub mod limits {
     pub const MAX_CYCLES: u64 = 1_000_000_000_000;
     /// Physics steps of one rapier stroke (stroke_duration / timestep) and of one settling.
     pub const MAX_STEPS: f64 = 1e7;
+    /// avian's solver substeps per physics step: each costs a full solve, and past a few dozen
+    /// they buy nothing at the rig's time step (docs/avian-settings.md).
+    pub const MAX_SUBSTEPS: f64 = 256.0;
 }
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
@@ -63,6 +66,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
         }
     }
     rapier(&mut out, &s.rapier);
+    avian(&mut out, &s.avian);
     if out.0.is_empty() {
         derived(&mut out, s);
     }
@@ -163,6 +167,20 @@ fn rapier(out: &mut Rules, r: &RapierOverrides) {
     }
     if r.solver_iterations == Some(0) {
         out.fail("rapier.solver_iterations", "must be >= 1", "0".into());
+    }
+}
+
+fn avian(out: &mut Rules, a: &AvianOverrides) {
+    if let Some(substeps) = a.substeps {
+        out.within("avian.substeps", f64::from(substeps), (1.0, limits::MAX_SUBSTEPS));
+    }
+    for (name, value) in [
+        ("avian.contact_frequency", a.contact_frequency),
+        ("avian.contact_damping_ratio", a.contact_damping_ratio),
+    ] {
+        if let Some(v) = value {
+            out.positive(name, v);
+        }
     }
 }
 
