@@ -1,5 +1,6 @@
 //! One physics step of the rig (spring forces, slider target, health check, engine step) against
-//! a bare engine step of the same bodies, in the same run, for both engine precisions; and one
+//! a bare engine step of the same bodies, in the same run, for both rapier precisions and avian
+//! (ids `table1_rig_avian_*`); and one
 //! whole stroke, whose rate is the rig's strokes per second; each for N = 2 (Table 1), 4 and 16
 //! blocks on the rigid platen (the pair's ids unsuffixed, as before N blocks).
 //! Run: `cargo bench --profile dev --bench rig`.
@@ -64,6 +65,8 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
 fn rig(c: &mut Criterion) {
     rig_in::<engine_f64::RapierRig>(c, "f64");
     rig_in::<engine_f32::RapierRig>(c, "f32");
+    #[cfg(feature = "avian")]
+    rig_in::<janus::avian_model::engine::AvianRig>(c, "avian");
 }
 
 criterion_group! {

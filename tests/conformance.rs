@@ -4,7 +4,7 @@
 use janus::analytic::array::{BlockArray, Platen};
 use janus::observe::RigFrame;
 use janus::outcome::ModelId;
-use janus::rapier_model::{engine_f32, engine_f64};
+use janus::rapier_model::engine_f64;
 use janus::rig::conformance::{self, CaseResult, CASES};
 use janus::rig::contract::{EngineRig, RigFailure};
 use janus::rig::faults::EngineFaults;
@@ -14,29 +14,48 @@ fn failed(results: &[CaseResult]) -> Vec<&'static str> {
     results.iter().filter(|r| !r.passed()).map(|r| r.case).collect()
 }
 
-/// Every engine passes every case, each case with checks.
-fn conforms<R: EngineRig>(model: ModelId) {
-    let results = conformance::run::<R>(model, &RigSettings::default(), &Default::default()).unwrap();
-    assert_eq!(results.iter().map(|r| r.case).collect::<Vec<_>>(), CASES.map(|c| c.0));
-    for r in &results {
-        assert!(
-            r.passed(),
-            "{model} fails {}: {:#?}",
-            r.case,
-            r.checks.iter().filter(|c| !c.pass).collect::<Vec<_>>()
-        );
-        assert!(r.checks.iter().all(|c| c.name.starts_with(&format!("{model}.conformance.{}.", r.case))));
+/// Every engine built in passes every case, each case with checks (the one suite run on every
+/// engine: a new engine in the registry is in this test).
+#[test]
+fn every_engine_built_in_conforms() {
+    let engines = janus::cli::models::engines();
+    assert!(engines.contains(&ModelId::Rapier) && engines.contains(&ModelId::RapierF32));
+    #[cfg(feature = "avian")]
+    assert!(engines.contains(&ModelId::Avian));
+    for model in engines {
+        let results = janus::cli::models::conformance(model).expect("an engine").unwrap();
+        assert_eq!(results.iter().map(|r| r.case).collect::<Vec<_>>(), CASES.map(|c| c.0), "{model}");
+        for r in &results {
+            assert!(
+                r.passed(),
+                "{model} fails {}: {:#?}",
+                r.case,
+                r.checks.iter().filter(|c| !c.pass).collect::<Vec<_>>()
+            );
+            assert!(r.checks.iter().all(|c| c.name.starts_with(&format!("{model}.conformance.{}.", r.case))));
+        }
     }
 }
 
+/// avian's `total_normal_impulse` reads twice the load (docs/engine-findings.md, avian 1): a rig
+/// that took its loads from it fails the routine on its own, with no case written for the defect.
+#[cfg(feature = "avian")]
 #[test]
-fn rapier_f64_conforms() {
-    conforms::<engine_f64::RapierRig>(ModelId::Rapier);
-}
-
-#[test]
-fn rapier_f32_conforms() {
-    conforms::<engine_f32::RapierRig>(ModelId::RapierF32);
+fn avian_loads_from_its_total_normal_impulse_fail_every_load_case() {
+    let settings = RigSettings {
+        faults: EngineFaults { load_from_total_normal_impulse: true, ..EngineFaults::default() },
+        ..RigSettings::default()
+    };
+    let results = conformance::run::<janus::avian_model::engine::AvianRig>(
+        ModelId::Avian,
+        &settings,
+        &Default::default(),
+    )
+    .unwrap();
+    let failed = failed(&results);
+    for case in ["load_split_rigid", "load_split_tilting", "chain_forces", "height_change_in_full"] {
+        assert!(failed.contains(&case), "{case} passed: failed only {failed:?}");
+    }
 }
 
 #[test]

@@ -24,6 +24,7 @@ use std::time::Duration;
 use avian3d::dynamics::solver::SolverConfig;
 use avian3d::math::Vector;
 use avian3d::prelude::*;
+use bevy::app::PluginGroup;
 use bevy::app::{App, SubApp, TaskPoolPlugin};
 use bevy::ecs::entity::Entity;
 use bevy::prelude::{Fixed, Time, TransformPlugin};
@@ -257,16 +258,21 @@ impl EngineRig for AvianRig {
     }
 }
 
-/// The headless app: bevy's task pool and clocks, transforms (avian's bodies require them) and
+/// The headless app: bevy's task pool and clocks, transforms (avian's colliders follow them) and
 /// avian's physics in mm, stepped one fixed step per update; gravity off, the load is FT alone.
 fn headless_app(settings: &RigSettings, extras: &AvianExtras) -> SubApp {
     let dt = Duration::from_secs_f64(settings.timestep_s);
     let mut app = App::new();
+    // Janus reads and sets positions itself: no interpolation, no spatial queries.
     app.add_plugins((
         TaskPoolPlugin::default(),
         TimePlugin,
         TransformPlugin,
-        PhysicsPlugins::default().with_length_unit(1000.0),
+        PhysicsPlugins::default()
+            .with_length_unit(1000.0)
+            .build()
+            .disable::<PhysicsInterpolationPlugin>()
+            .disable::<SpatialQueryPlugin>(),
     ))
     .insert_resource(Time::<Fixed>::from_duration(dt))
     .insert_resource(TimeUpdateStrategy::ManualDuration(dt))
@@ -331,23 +337,28 @@ impl AvianRig {
         self.platen_rotation().0.to_scaled_axis().x
     }
 
+    /// Block `i`'s contact with the slider as avian's narrow phase and solver left it, if they
+    /// touch.
+    pub fn slider_contact(&self, i: usize) -> Option<&ContactPair> {
+        self.app.world().resource::<ContactGraph>().get(self.blocks[i], self.slider).map(|(_, pair)| pair)
+    }
+
     /// Block `i`'s normal force on the slider now [N] (or FT/N under the `uniform_load_split`
     /// fault): the last substep's accumulated normal impulse at each contact point, over the
-    /// substep. Not `ContactPair::total_normal_impulse`, which reads twice the load
-    /// (docs/engine-findings.md).
+    /// substep. Not `ContactPair::total_normal_impulse`, which reads twice the load (the
+    /// `load_from_total_normal_impulse` fault; docs/engine-findings.md, avian 1).
     fn block_contact_load_n(&self, i: usize) -> f64 {
         if self.settings.faults.uniform_load_split {
             return self.array.total_load_n / self.array.len() as f64;
         }
+        let Some(pair) = self.slider_contact(i) else { return 0.0 };
+        if self.settings.faults.load_from_total_normal_impulse {
+            return pair.total_normal_impulse_magnitude() / self.settings.timestep_s;
+        }
         let substep_s = self.settings.timestep_s / f64::from(self.extras.substeps);
-        self.app.world().resource::<ContactGraph>().get(self.blocks[i], self.slider).map_or(
-            0.0,
-            |(_, pair)| {
-                let impulse: f64 =
-                    pair.manifolds.iter().flat_map(|m| &m.points).map(|p| p.warm_start_normal_impulse).sum();
-                impulse / substep_s
-            },
-        )
+        let impulse: f64 =
+            pair.manifolds.iter().flat_map(|m| &m.points).map(|p| p.warm_start_normal_impulse).sum();
+        impulse / substep_s
     }
 
     /// Janus's springs (`rig::springs`) as constant forces on the blocks and a force and torque

@@ -15,7 +15,7 @@ pub struct AvianExtras {
 
 impl Default for AvianExtras {
     fn default() -> Self {
-        AvianExtras { substeps: 1, contact_frequency_hz: 3e5, contact_damping_ratio: 10.0 }
+        AvianExtras { substeps: 2, contact_frequency_hz: 1e6, contact_damping_ratio: 10.0 }
     }
 }
 

@@ -62,7 +62,7 @@ pub fn run(
     markdown: bool,
     report: Option<&Path>,
 ) -> Result<u8, CliError> {
-    let engines = if engines.is_empty() { models::engines() } else { engines.to_vec() };
+    let engines = if engines.is_empty() { models::default_engines() } else { engines.to_vec() };
     if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
         return Err(CliError::Usage(format!(
             "--engines: {id} simulates no rig; the engines are {}",

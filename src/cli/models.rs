@@ -25,6 +25,11 @@ pub fn engines() -> Vec<ModelId> {
     ModelId::ALL.iter().copied().filter(|&id| engine(id, EngineFaults::default()).is_some()).collect()
 }
 
+/// The engines that run when none is named (`ModelInfo::runs_by_default`).
+pub fn default_engines() -> Vec<ModelId> {
+    engines().into_iter().filter(|id| id.info().runs_by_default).collect()
+}
+
 /// The conformance routine (`rig::conformance`) on engine `id`; `None` for a model that simulates
 /// no rig.
 pub fn conformance(id: ModelId) -> Option<Conformance> {

@@ -124,7 +124,7 @@ pub(super) fn sensitivity(
     report_path: Option<&Path>,
 ) -> Result<u8, CliError> {
     use crate::study::sensitivity;
-    let engines = if engines.is_empty() { models::engines() } else { engines.to_vec() };
+    let engines = if engines.is_empty() { models::default_engines() } else { engines.to_vec() };
     if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
         return Err(CliError::Usage(format!(
             "--engines: {id} simulates no rig; the engines are {}",

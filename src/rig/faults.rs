@@ -20,6 +20,10 @@ pub struct EngineFaults {
     /// splits the load evenly instead of solving for it (issue 14's wrong split). Not in
     /// [`named`]: the N-block gate's own test (`tests/arrays.rs`).
     pub uniform_load_split: bool,
+    /// avian: loads read as `ContactPair::total_normal_impulse_magnitude() / dt`, which counts
+    /// every substep's accumulated impulse twice (docs/engine-findings.md, avian 1). Not in
+    /// [`named`]: the conformance routine's own test (`tests/conformance.rs`).
+    pub load_from_total_normal_impulse: bool,
     /// Relative error in the friction coefficients the engine is given.
     pub friction_error: f64,
     /// Relative error in the normal springs' stiffness.

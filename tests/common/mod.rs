@@ -53,6 +53,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         exact: true,
         tolerances: Tolerances::default(),
         rapier: Default::default(),
+        avian: Default::default(),
     }
 }
 
