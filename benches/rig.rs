@@ -21,7 +21,9 @@ fn array_of(blocks: usize) -> BlockArray {
     BlockArray::from_scenario(&s)
 }
 
-fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
+/// `block_counts` beyond the pair: avian's rig blows up from 12 blocks on (docs/engine-findings.md,
+/// avian 6), so it is measured at 4 and 8.
+fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2]) {
     let array = array_of(2);
     let settings = RigSettings::default();
     let settled = |array: &BlockArray| {
@@ -31,7 +33,7 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
     };
     let mut group = c.benchmark_group(format!("table1_rig_{precision}_1000_steps"));
     group.throughput(Throughput::Elements(STEPS));
-    for blocks in [2, 4, 16] {
+    for blocks in std::iter::once(2).chain(block_counts) {
         let suffix = if blocks == 2 { String::new() } else { format!("_{blocks}_blocks") };
         let array = array_of(blocks);
         let mut with_rig = settled(&array);
@@ -53,7 +55,7 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
     group.throughput(Throughput::Elements(1));
     let mut stroking = settled(&array);
     group.bench_function("stroke", |b| b.iter(|| stroking.stroke(None).expect("the rig stays sound")));
-    for blocks in [4, 16] {
+    for blocks in block_counts {
         let mut stroking = settled(&array_of(blocks));
         group.bench_function(format!("stroke_{blocks}_blocks"), |b| {
             b.iter(|| stroking.stroke(None).expect("the rig stays sound"))
@@ -63,10 +65,10 @@ fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str) {
 }
 
 fn rig(c: &mut Criterion) {
-    rig_in::<engine_f64::RapierRig>(c, "f64");
-    rig_in::<engine_f32::RapierRig>(c, "f32");
+    rig_in::<engine_f64::RapierRig>(c, "f64", [4, 16]);
+    rig_in::<engine_f32::RapierRig>(c, "f32", [4, 16]);
     #[cfg(feature = "avian")]
-    rig_in::<janus::avian_model::engine::AvianRig>(c, "avian");
+    rig_in::<janus::avian_model::engine::AvianRig>(c, "avian", [4, 8]);
 }
 
 criterion_group! {

@@ -64,3 +64,25 @@ fn a_block_at_the_friction_limit_slides_back_and_avians_height_difference_falls_
         100.0 * shortfall
     );
 }
+
+/// Sixteen blocks on one rigid platen blow up in avian at the defaults: the outermost block runs
+/// away while the rig first settles. Eight settle and stroke; rapier runs 16 (`benches/rig.rs`)
+/// and 64 (`tests/arrays.rs`). Twelve settle and stroke here but blow up in `janus validate`'s
+/// self-checks.
+#[test]
+fn sixteen_blocks_on_one_platen_blow_up() {
+    let mut scenario = Scenario::table1();
+    let settled = |scenario: &Scenario| {
+        let array = BlockArray::from_scenario(scenario);
+        let mut rig = AvianRig::new(&array, &RigSettings::default(), &AvianExtras::default());
+        rig.set_worn_heights(&vec![0.0; array.len()]).map(|()| rig)
+    };
+    scenario.blocks.resize(16, scenario.blocks[0].clone());
+    let result = settled(&scenario).map(|_| ());
+    assert!(
+        matches!(result, Err(janus::rig::contract::RigFailure::RunawayVelocity(..))),
+        "sixteen blocks settle in avian ({result:?}): the blow-up is gone; measure N = 16 in benches/rig.rs"
+    );
+    scenario.blocks.truncate(8);
+    settled(&scenario).expect("eight blocks settle").stroke(None).expect("eight blocks make a stroke");
+}
