@@ -144,7 +144,15 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
     };
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("c.json");
-    let out = run(&["conformance", "tests/fixtures/fast_wear.ron", "--report", report.to_str().unwrap()]);
+    let figure = dir.path().join("figure");
+    let out = run(&[
+        "conformance",
+        "tests/fixtures/fast_wear.ron",
+        "--report",
+        report.to_str().unwrap(),
+        "--figure",
+        figure.to_str().unwrap(),
+    ]);
     let table = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{table}");
     assert!(table.contains("rapier") && table.contains("rapier-f32"), "{table}");
@@ -169,6 +177,20 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
     let row =
         table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
     assert_eq!(row.matches("agree").count(), 2, "{row}");
+    // The figure: the same cells as the JSON, one CSV row per scenario and engine.
+    let csv = std::fs::read_to_string(figure.join("conformance.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "scenario,engine,verdict,worst_fraction_of_tolerance,strokes_per_second");
+    assert_eq!(rows.len(), 3, "{csv}");
+    for (row, s) in rows[1..].iter().zip(scenarios) {
+        let fields: Vec<&str> = row.split(',').collect();
+        assert_eq!(fields[..3], ["fast_wear", s["engine"].as_str().unwrap(), "agree"], "{row}");
+        let fraction: f64 = fields[3].parse().unwrap();
+        assert!((fraction - s["worst_fraction_of_tolerance"].as_f64().unwrap()).abs() < 1e-6, "{row}");
+    }
+    for image in ["conformance.png", "conformance.svg"] {
+        assert!(std::fs::metadata(figure.join(image)).unwrap().len() > 1000, "{image}");
+    }
     let out = run(&["conformance", "--engines", "map"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("the engines are rapier, rapier-f32"));

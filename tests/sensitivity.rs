@@ -79,9 +79,12 @@ fn every_engine_takes_its_faults_through_the_rig_layer() {
         let rows = sensitivity::fault_rows(&scenario, &map_run, &faulted, Some(&clean), &|_| {});
         let other_load = rows.iter().find(|r| r.fault == "wear_from_the_other_blocks_load").unwrap();
         assert!(other_load.caught, "{engine}: {other_load:?}");
-        assert!(
-            other_load.failed_checks.iter().all(|c| c.starts_with(&format!("{engine}."))),
-            "{other_load:?}"
-        );
+        // Caught by the engine's own checks, or (avian: its rig blows up under this fault,
+        // docs/engine-findings.md, avian 7) by that engine's simulation failure.
+        let own = |c: &String| {
+            c.starts_with(&format!("{engine}."))
+                || c.starts_with(&format!("simulation failed: {engine} failed"))
+        };
+        assert!(other_load.failed_checks.iter().all(own), "{other_load:?}");
     }
 }

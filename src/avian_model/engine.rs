@@ -228,7 +228,7 @@ impl EngineRig for AvianRig {
         world.get_mut::<LinearVelocity>(self.slider).expect("the slider has a velocity").0 =
             Vector::new(slider_speed, 0.0, 0.0);
         self.apply_spring_forces();
-        self.app.update();
+        self.update()?;
         self.steps += 1;
         self.check_health()
     }
@@ -254,7 +254,7 @@ impl EngineRig for AvianRig {
     }
 
     fn step_engine_only(&mut self) {
-        self.app.update();
+        self.update().expect("avian steps the bare rig");
     }
 }
 
@@ -316,6 +316,19 @@ fn friction(mu: f64, faults: &EngineFaults) -> Friction {
 }
 
 impl AvianRig {
+    /// One physics step. avian panics where rapier would give NaN (an assertion on a collider's
+    /// bounds): that ends the run as a rig failure, reported like a blow-up, not as a crash.
+    fn update(&mut self) -> Result<(), RigFailure> {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.app.update())).map_err(|panic| {
+            let message = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            RigFailure::EnginePanicked(message)
+        })
+    }
+
     fn position(&self, body: Entity) -> Vector {
         self.app.world().get::<Position>(body).expect("a body has a position").0
     }

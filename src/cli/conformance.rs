@@ -7,6 +7,7 @@ use super::error::CliError;
 use super::{exit_status, models, stop_on_signal, validate, writable_dir};
 use crate::compare::{judge, Verdict};
 use crate::execute::{pool, run_models, StopFlag};
+use crate::figures::conformance::ConformanceCell;
 use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::rig::conformance::{CaseResult, CASES};
@@ -51,7 +52,8 @@ struct ScenarioRun {
 
 /// Runs the routine on `engines` (every engine built in when empty), then every scenario in
 /// `paths` (the shipped ones when none is named) on each engine, on `jobs` threads, and prints
-/// both tables, as Markdown with `markdown`; `report`: the same as JSON. Exit status as
+/// both tables, as Markdown with `markdown`; `report`: the same as JSON; `figure`: the scenario
+/// table as `conformance.png/.svg/.csv` in that folder. Exit status as
 /// `validate`'s: 0 when every engine passes every case and agrees on every scenario, 1 when a case
 /// fails or a scenario disagrees, 2 bad input, 3 a rig blew up, 4 the report cannot be written,
 /// 130 stopped.
@@ -61,6 +63,7 @@ pub fn run(
     jobs: usize,
     markdown: bool,
     report: Option<&Path>,
+    figure: Option<&Path>,
 ) -> Result<u8, CliError> {
     let engines = if engines.is_empty() { models::default_engines() } else { engines.to_vec() };
     if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
@@ -94,21 +97,49 @@ pub fn run(
     {
         verdicts.push(Verdict::Disagree);
     }
-    let write_failed = report.is_some_and(|path| {
-        let written = crate::report::write_atomically(path, |out| {
-            let json = serde_json::json!({ "engines": engine_reports(&runs), "scenarios": scenario_runs });
-            serde_json::to_writer_pretty(&mut *out, &json)?;
-            writeln!(out)
-        });
-        written
-            .map_err(|e| {
-                eprintln!(
+    let figure_failed = figure.is_some_and(|dir| {
+        let cells: Vec<ConformanceCell> = scenario_runs
+            .iter()
+            .map(|r| ConformanceCell {
+                scenario: r.scenario.clone(),
+                engine: r.engine,
+                verdict: verdict_name(r.verdict),
+                worst_fraction_of_tolerance: r.worst_fraction_of_tolerance,
+                strokes_per_second: r.strokes_per_second,
+            })
+            .collect();
+        let names: Vec<&str> = engines.iter().map(|e| e.name()).collect();
+        match crate::figures::conformance::conformance(dir, &names, &cells) {
+            Ok(written) => {
+                println!(
+                    "figure: {}",
+                    written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+                );
+                false
+            }
+            Err(e) => {
+                eprintln!("janus: {e}");
+                true
+            }
+        }
+    });
+    let write_failed = figure_failed
+        | report.is_some_and(|path| {
+            let written = crate::report::write_atomically(path, |out| {
+                let json =
+                    serde_json::json!({ "engines": engine_reports(&runs), "scenarios": scenario_runs });
+                serde_json::to_writer_pretty(&mut *out, &json)?;
+                writeln!(out)
+            });
+            written
+                .map_err(|e| {
+                    eprintln!(
                     "janus: {}: cannot write the report: {e} (free space or fix permissions, then run again)",
                     path.display()
                 )
-            })
-            .is_err()
-    });
+                })
+                .is_err()
+        });
     Ok(exit_status(write_failed, stop.requested(), &verdicts))
 }
 
@@ -216,6 +247,11 @@ fn case_table(runs: &[EngineRun], markdown: bool) -> String {
     out
 }
 
+/// A verdict as the JSON report spells it (`agree`, `expected_failure`, ...).
+fn verdict_name(verdict: Verdict) -> String {
+    serde_json::to_value(verdict).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+}
+
 /// A row per scenario, a column per engine: verdict, worst fraction of tolerance, strokes per second.
 fn scenario_table(engines: &[ModelId], runs: &[ScenarioRun], markdown: bool) -> String {
     let mut rows: Vec<Vec<String>> = vec![std::iter::once("scenario".to_string())
@@ -224,9 +260,8 @@ fn scenario_table(engines: &[ModelId], runs: &[ScenarioRun], markdown: bool) -> 
     for per_scenario in runs.chunks(engines.len().max(1)) {
         let mut row = vec![per_scenario[0].scenario.clone()];
         for r in per_scenario {
-            let verdict = serde_json::to_value(r.verdict).ok().and_then(|v| v.as_str().map(str::to_string));
             let speed = r.strokes_per_second.map_or("-".into(), |s| format!("{s:.1}/s"));
-            row.push(format!("{} {:.3} {speed}", verdict.unwrap_or_default(), r.worst_fraction_of_tolerance));
+            row.push(format!("{} {:.3} {speed}", verdict_name(r.verdict), r.worst_fraction_of_tolerance));
         }
         rows.push(row);
     }

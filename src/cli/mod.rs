@@ -170,6 +170,10 @@ pub enum Command {
         jobs: Jobs,
         #[command(flatten)]
         report: JsonReport,
+        /// Also draw the scenario table as DIR/conformance.png, .svg and .csv (engines x
+        /// scenarios, coloured by the worst check's fraction of its tolerance).
+        #[arg(long, value_name = "DIR")]
+        figure: Option<PathBuf>,
     },
     /// Run the rapier rig under each named engine fault (injected into the rig only) and report
     /// which checks catch it, and the smallest friction and kN errors the gate detects.
@@ -223,9 +227,14 @@ pub fn main() -> ExitCode {
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
         Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
-        Command::Conformance { scenarios, engines, markdown, jobs, report } => {
-            conformance::run(&engines, &scenarios, jobs.threads(), markdown, report.report.as_deref())
-        }
+        Command::Conformance { scenarios, engines, markdown, jobs, report, figure } => conformance::run(
+            &engines,
+            &scenarios,
+            jobs.threads(),
+            markdown,
+            report.report.as_deref(),
+            figure.as_deref(),
+        ),
         Command::Sensitivity { scenarios, engines, report } => {
             validate::sensitivity(&scenarios.scenarios, &engines, report.report.as_deref())
         }

@@ -5,6 +5,7 @@
 
 mod arrays;
 mod chart;
+pub mod conformance;
 
 use crate::analytic::constrained;
 use crate::analytic::dimensionless::{DimensionlessMap, MapState};

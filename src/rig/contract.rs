@@ -28,6 +28,9 @@ pub enum RigFailure {
     RunawayVelocity(String, f64),
     #[error("block {0} fell through the slider (its contact face is {1:.3} mm below the slider surface)")]
     FellThrough(String, f64),
+    /// The engine itself gave up (avian asserts on a collider whose bounds became NaN).
+    #[error("the engine panicked: {0}")]
+    EnginePanicked(String),
 }
 
 /// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral
