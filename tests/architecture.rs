@@ -146,14 +146,23 @@ fn the_leaf_types_import_nothing_of_the_crate() {
 }
 
 /// The engine-neutral rig layer (`src/rig/`: the contract, the wear hook, cycle jumping, the
-/// runner, the self-checks) imports no engine's folder and names no engine crate; only
-/// `src/rapier_model/` names rapier.
+/// runner, the self-checks) imports no engine's folder and names no engine crate; each engine's
+/// crates are named in its own folder only (rapier's in `src/rapier_model/`, avian's and bevy's in
+/// `src/avian_model/`).
 #[test]
-fn the_rig_layer_is_engine_neutral_and_only_rapier_model_names_rapier() {
+fn the_rig_layer_is_engine_neutral_and_each_engine_crate_is_named_in_its_folder_only() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let graph = import_graph(&src);
     let rig = graph.get("rig").expect("src/rig exists");
-    assert!(!rig.contains("rapier_model"), "src/rig imports {rig:?}");
+    // The crates by their paths (`rapier3d::`, `use avian3d::...`), not the models' descriptions
+    // that mention them.
+    let engines: [(&str, &[&str]); 2] = [
+        ("rapier_model", &["rapier3d::", "rapier3d_f64", "use rapier3d "]),
+        ("avian_model", &["avian3d::", "use bevy::", "bevy::"]),
+    ];
+    for (folder, _) in engines {
+        assert!(!rig.contains(folder), "src/rig imports {rig:?}");
+    }
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     for file in files {
@@ -163,10 +172,15 @@ fn the_rig_layer_is_engine_neutral_and_only_rapier_model_names_rapier() {
             .filter(|l| !l.trim_start().starts_with("//"))
             .collect::<Vec<_>>()
             .join("\n");
-        // The crates by their paths (`rapier3d::`, `rapier3d_f64`, `use rapier3d as ...`), not the
-        // models' descriptions that mention them.
-        if ["rapier3d::", "rapier3d_f64", "use rapier3d "].iter().any(|path| code.contains(path)) {
-            assert_eq!(top_level_module(&src, &file), "rapier_model", "{} names rapier", file.display());
+        for (folder, paths) in engines {
+            if paths.iter().any(|path| code.contains(path)) {
+                assert_eq!(
+                    top_level_module(&src, &file),
+                    folder,
+                    "{} names {folder}'s engine",
+                    file.display()
+                );
+            }
         }
     }
 }
