@@ -65,13 +65,7 @@ pub fn run(
     report: Option<&Path>,
     figure: Option<&Path>,
 ) -> Result<u8, CliError> {
-    let engines = if engines.is_empty() { models::default_engines() } else { engines.to_vec() };
-    if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
-        return Err(CliError::Usage(format!(
-            "--engines: {id} simulates no rig; the engines are {}",
-            models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-        )));
-    }
+    let engines = models::chosen_engines(engines)?;
     let paths = if paths.is_empty() { shipped()? } else { paths.to_vec() };
     let scenarios = validate::load_all(&paths)?;
     if let Some(path) = report {

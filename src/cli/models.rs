@@ -30,6 +30,21 @@ pub fn default_engines() -> Vec<ModelId> {
     engines().into_iter().filter(|id| id.info().runs_by_default).collect()
 }
 
+/// The engines `--engines` names, or the default ones when it names none; a model that
+/// simulates no rig is a usage error that lists the engines.
+pub fn chosen_engines(named: &[ModelId]) -> Result<Vec<ModelId>, CliError> {
+    if named.is_empty() {
+        return Ok(default_engines());
+    }
+    if let Some(id) = named.iter().find(|id| !engines().contains(id)) {
+        return Err(CliError::Usage(format!(
+            "--engines: {id} simulates no rig; the engines are {}",
+            engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    Ok(named.to_vec())
+}
+
 /// The conformance routine (`rig::conformance`) on engine `id`; `None` for a model that simulates
 /// no rig.
 pub fn conformance(id: ModelId) -> Option<Conformance> {

@@ -124,13 +124,7 @@ pub(super) fn sensitivity(
     report_path: Option<&Path>,
 ) -> Result<u8, CliError> {
     use crate::study::sensitivity;
-    let engines = if engines.is_empty() { models::default_engines() } else { engines.to_vec() };
-    if let Some(id) = engines.iter().find(|id| !models::engines().contains(id)) {
-        return Err(CliError::Usage(format!(
-            "--engines: {id} simulates no rig; the engines are {}",
-            models::engines().iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-        )));
-    }
+    let engines = models::chosen_engines(engines)?;
     let scenarios = load_all(paths)?;
     if let Some(path) = report_path {
         writable_dir(path)?;
