@@ -8,8 +8,10 @@ mod common;
 use janus::analytic::array::BlockArray;
 use janus::avian_model::engine::AvianRig;
 use janus::avian_model::settings::AvianExtras;
+use janus::avian_model::AvianModel;
 use janus::outcome::ModelId;
 use janus::rig::contract::EngineRig;
+use janus::rig::faults::EngineFaults;
 use janus::rig::settings::RigSettings;
 use janus::scenario::Scenario;
 
@@ -40,27 +42,38 @@ fn total_normal_impulse_over_dt_reads_twice_the_load() {
     }
 }
 
-/// A block that slips through every stroke ends it at the friction limit (kL x = mu FN), and
-/// avian's velocity-level friction lets it slide back by 0.2-0.5 mm once the slider stops, on
-/// some strokes and not others. On `above_criterion.ron` (both blocks slip) block b's slip runs
-/// ~1 % long from the fifth stroke, its wear with it, and the wear difference that drives dH
-/// ~10 % short: after 2000 cycles avian's dH is 14 % below the map's, rapier's within 0.1 %.
-/// avian is therefore left out of the default runs (`ModelInfo::runs_by_default`).
+/// A block that slips through a stroke ends it at the friction limit (kL x = mu FN); once it
+/// stands some hundred mm from the slider's origin, avian's friction lets it slide back by 0.1 to
+/// 0.6 mm on some strokes after the slider stops. The rig puts every block back at the origin
+/// before each stroke; with the `blocks_left_behind` fault it leaves them where they slipped, as
+/// it did before, and on `above_criterion.ron` (both blocks slip, ~25 mm a stroke) avian's dH
+/// after 2000 cycles falls more than 5 % short of the map's (14 % measured), where the rig as
+/// shipped is within 0.1 %.
 #[test]
-fn a_block_at_the_friction_limit_slides_back_and_avians_height_difference_falls_behind() {
+fn a_block_left_far_behind_the_sliders_origin_slides_back_at_the_friction_limit() {
     let mut s = common::scenario("scenarios/above_criterion.ron").scenario;
     s.cycles = 2000.into();
-    let dh = |model| common::run(model, &s).outcome.final_height_difference.expect("a pair has a dH");
-    let (map, rapier, avian) = (dh(ModelId::Map), dh(ModelId::Rapier), dh(ModelId::Avian));
+    let dh = |model: &dyn janus::execute::Model| {
+        janus::execute::execute(model, &s, &mut janus::observe::Unobserved, &janus::execute::StopFlag::new())
+            .unwrap()
+            .outcome
+            .final_height_difference
+            .expect("a pair has a dH")
+    };
+    let map = common::run(ModelId::Map, &s).outcome.final_height_difference.unwrap();
+    let shipped = dh(&AvianModel::default());
     assert!(
-        ((rapier - map) / map).abs() < 1e-3,
-        "the reference rig: rapier {rapier} against the map's {map}"
+        ((shipped - map) / map).abs() < 1e-3,
+        "the rig as shipped: avian {shipped} against the map's {map}"
     );
-    let shortfall = (map - avian) / map;
+    let left_behind =
+        dh(&AvianModel { faults: EngineFaults { blocks_left_behind: true, ..EngineFaults::default() } });
+    let shortfall = (map - left_behind) / map;
     assert!(
         shortfall > 0.05,
-        "avian's dH after 2000 cycles is {avian} against the map's {map} ({:.2} % short): the \
-         back-slide is gone; run avian by default and put it in the gate",
+        "with the blocks left where they slipped, avian's dH after 2000 cycles is {left_behind} \
+         against the map's {map} ({:.2} % short): the back-slide is gone, and the rig need not move \
+         each block back to the origin",
         100.0 * shortfall
     );
 }

@@ -58,6 +58,26 @@ fn avian_loads_from_its_total_normal_impulse_fail_every_load_case() {
     }
 }
 
+/// avian lets a block at the friction limit slide back once it stands far from the slider's
+/// origin (docs/engine-findings.md, avian 5): the rig that left each block where it slipped, as
+/// avian's did before the workaround, fails the worn-strokes case and that case alone, while the
+/// first-stroke case still passes.
+#[cfg(feature = "avian")]
+#[test]
+fn avian_blocks_left_behind_where_they_slipped_fail_the_worn_strokes_case_only() {
+    let settings = RigSettings {
+        faults: EngineFaults { blocks_left_behind: true, ..EngineFaults::default() },
+        ..RigSettings::default()
+    };
+    let results = conformance::run::<janus::avian_model::engine::AvianRig>(
+        ModelId::Avian,
+        &settings,
+        &Default::default(),
+    )
+    .unwrap();
+    assert_eq!(failed(&results), ["slip_over_worn_strokes"]);
+}
+
 #[test]
 fn a_contact_solver_giving_every_contact_ft_over_n_fails_every_split_case() {
     let settings = RigSettings {

@@ -55,8 +55,10 @@ pub struct AvianRig {
     lateral_anchor_mm: Vec<f64>,
     /// The slider's target in the engine [mm]: 0 at the start of every stroke.
     slider_x_mm: f64,
-    /// How far the rig has been moved back along x so far [mm] (`EngineRig::recentre`).
+    /// How far the slider, and each block, has been moved back along x so far [mm]
+    /// (`EngineRig::recentre`).
     origin_x_mm: f64,
+    block_origin_x_mm: Vec<f64>,
     steps: u64,
 }
 
@@ -143,6 +145,7 @@ impl EngineRig for AvianRig {
             lateral_anchor_mm: vec![0.0; n],
             slider_x_mm: 0.0,
             origin_x_mm: 0.0,
+            block_origin_x_mm: vec![0.0; n],
             steps: 0,
         };
         // The first update starts the clocks and takes no physics step.
@@ -189,10 +192,10 @@ impl EngineRig for AvianRig {
             .map(|i| {
                 let top = self.block_top(i);
                 BlockFrame {
-                    top_mm: [top.x + self.origin_x_mm, top.y, top.z],
+                    top_mm: [top.x + self.block_origin_x_mm[i], top.y, top.z],
                     height_mm: self.block_heights_mm[i],
                     half_side_mm: half_side,
-                    anchor_x_mm: self.lateral_anchor_mm[i] + self.origin_x_mm,
+                    anchor_x_mm: self.lateral_anchor_mm[i] + self.block_origin_x_mm[i],
                 }
             })
             .collect();
@@ -206,14 +209,20 @@ impl EngineRig for AvianRig {
         }
     }
 
+    /// Moves the slider back to the origin, and each block too: a block that slips stays behind by
+    /// its slip every stroke, and once it stands a few hundred mm from the origin avian's friction
+    /// lets it slide back at the friction limit (docs/engine-findings.md, avian 5). The rig is the
+    /// same for a block anywhere along the slider, and the lateral springs (the chain's too) are
+    /// tied afresh at each stroke's start (`EngineRig::stroke`), so no spring sees the move.
     fn recentre(&mut self) {
         let shift = self.slider_x_mm;
-        if shift == 0.0 {
-            return;
-        }
         let world = self.app.world_mut();
-        for &body in std::iter::once(&self.slider).chain(&self.blocks) {
-            world.get_mut::<Position>(body).expect("a body has a position").0.x -= shift;
+        world.get_mut::<Position>(self.slider).expect("the slider has a position").0.x -= shift;
+        for (&body, origin) in self.blocks.iter().zip(&mut self.block_origin_x_mm) {
+            let mut position = world.get_mut::<Position>(body).expect("a body has a position");
+            let back = if self.settings.faults.blocks_left_behind { shift } else { position.0.x };
+            *origin += back;
+            position.0.x -= back;
         }
         self.origin_x_mm += shift;
         self.slider_x_mm = 0.0;

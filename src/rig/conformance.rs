@@ -16,14 +16,20 @@
 //!   most 1e-3 L;
 //! - `height_change_in_full`: the pair worn 2 mm, then 1 mm (from the 1 mm split already checked,
 //!   so a height change applied in part, rapier's `set_shape` finding, shows), every split within
-//!   its tolerance.
+//!   its tolerance;
+//! - `slip_over_worn_strokes`: `above_criterion.ron`'s pair, where both blocks slip, run
+//!   [`WORN_STROKES`] strokes worn by Archard's law after each: every stroke's slips against the
+//!   quasi-static slips (Eq. 7) at that stroke's measured loads. One stroke is not all strokes: a
+//!   block that ends each stroke at the friction limit and slides back on some of them passes the
+//!   first-stroke case and fails this one (docs/engine-findings.md, avian 5).
 //!
 //! Tolerances are the self-checks' (`self_check`), with their reasons there.
 
 use super::contract::{EngineRig, RigFailure};
-use super::self_check::{self, HeldBlockSlip, LOAD_SPLIT_TOLERANCE};
+use super::self_check::{self, HeldBlockSlip, LOAD_SPLIT_TOLERANCE, SLIP_TOLERANCE};
 use super::settings::RigSettings;
-use crate::analytic::array::{load, BlockArray, Platen};
+use super::wear::{Archard, WearHook};
+use crate::analytic::array::{load, slip, BlockArray, Platen};
 use crate::outcome::{Check, ModelId, ToleranceSpec};
 use crate::scenario::Scenario;
 
@@ -31,9 +37,15 @@ const ARRAY4: &str = include_str!("../../scenarios/array4.ron");
 const TILTING_TRIPLE: &str = include_str!("../../scenarios/tilting_triple.ron");
 const CHAIN4: &str = include_str!("../../scenarios/chain4.ron");
 const CONSTRAINED: &str = include_str!("../../scenarios/constrained.ron");
+const ABOVE_CRITERION: &str = include_str!("../../scenarios/above_criterion.ron");
+
+/// Strokes of `slip_over_worn_strokes`: without its workaround, avian's rig let a slipping block
+/// slide back by 0.04 mm at stroke 18 and by 0.1 to 0.6 mm on a third of the strokes from the
+/// 144th on (where the block had drifted 3.5 m behind the slider's origin).
+pub const WORN_STROKES: u64 = 200;
 
 /// The cases in report order: (name, what it measures).
-pub const CASES: [(&str, &str); 8] = [
+pub const CASES: [(&str, &str); 9] = [
     ("first_stroke_slip", "Eq. 7's slip, Table 1's rig, mu 0.40 / 0.90 / 0.95"),
     ("load_split_rigid", "the pair at 1 mm (450/550 N) and four pads at offsets"),
     ("load_split_tilting", "three blocks on a tilting platen at offsets"),
@@ -42,6 +54,7 @@ pub const CASES: [(&str, &str); 8] = [
     ("no_creep", "a block that should stick under the whole load"),
     ("held_block", "a constrained block is carried through a stroke"),
     ("height_change_in_full", "the pair worn 2 mm, then 1 mm"),
+    ("slip_over_worn_strokes", "both blocks slip, 200 strokes worn by Archard's law"),
 ];
 
 /// What running the routine on one engine gives: each case's checks, or why its rig stopped.
@@ -106,6 +119,7 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RigSettings, extras: &R::Ext
         renamed("no_creep", no_creep),
         renamed("held_block", held_block::<R>(model, settings, extras)?),
         renamed("height_change_in_full", height_change::<R>(model, settings, extras)?),
+        renamed("slip_over_worn_strokes", slip_over_worn_strokes::<R>(model, settings, extras)?),
     ])
 }
 
@@ -173,4 +187,49 @@ fn height_change<R: EngineRig>(
         ));
     }
     Ok(checks)
+}
+
+/// `slip_over_worn_strokes`: `above_criterion.ron`'s pair (mu 0.47 / 0.52, both slip) for
+/// [`WORN_STROKES`] strokes, each block worn by Archard's law (the rig's own hook) after every
+/// stroke, every stroke simulated; for each block the stroke whose slip is furthest from the
+/// quasi-static slip at that stroke's measured loads (Eq. 7), within the first-stroke tolerance.
+fn slip_over_worn_strokes<R: EngineRig>(
+    model: ModelId,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Vec<Check>, RigFailure> {
+    let scenario = shipped(ABOVE_CRITERION, "above_criterion.ron");
+    let array = BlockArray::from_scenario(&scenario);
+    let hook = Archard::new(&array, &settings.faults);
+    let mut rig = R::new(&array, settings, extras);
+    let mut worn_mm = vec![0.0; array.len()];
+    rig.set_worn_heights(&worn_mm)?;
+    // Per block: (expected, measured) of the worst stroke so far.
+    let mut worst: Vec<Option<(f64, f64)>> = vec![None; array.len()];
+    for _ in 0..WORN_STROKES {
+        let stroke = rig.stroke(None)?;
+        let expected = slip::slips(&array, &stroke.load_n);
+        for (i, worst) in worst.iter_mut().enumerate() {
+            let error = |(expected, measured): (f64, f64)| ((measured - expected) / expected).abs();
+            let this = (expected[i], stroke.slip_mm[i]);
+            if worst.is_none_or(|w| error(this) > error(w)) {
+                *worst = Some(this);
+            }
+            worn_mm[i] += hook.wear_per_cycle_mm(i, &stroke);
+        }
+        rig.set_worn_heights(&worn_mm)?;
+    }
+    Ok(worst
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, w)| w.map(|w| (i, w)))
+        .map(|(i, (expected, measured))| {
+            Check::number(
+                format!("{model}.self_check.worst_slip_mm_{}", scenario.block_name(i)),
+                expected,
+                measured,
+                ToleranceSpec::Relative(SLIP_TOLERANCE),
+            )
+        })
+        .collect())
 }

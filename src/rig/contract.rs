@@ -68,8 +68,10 @@ pub trait EngineRig: Send + Sized {
     /// Moves the slider and the blocks back along x so that the slider stands at the origin. The
     /// rig is the same anywhere along the slider (a half-space), and the joints and contacts see
     /// no change; without it the slider's travel, L per stroke, reaches 1e4 mm within 200 strokes,
-    /// where f32 resolves only ~1e-3 mm and a block that should stick creeps by rounding. The
-    /// frames add the distance back.
+    /// where f32 resolves only ~1e-3 mm and a block that should stick creeps by rounding. An
+    /// engine may put each block back at the origin too (avian's rig does: a slipping block left
+    /// metres behind slides back there, docs/engine-findings.md, avian 5); the lateral springs
+    /// are tied afresh after this call, so no spring sees it. The frames add the distance back.
     fn recentre(&mut self);
 
     /// One physics step with the slider driven to `slider_x_mm` (engine frame) by its end, the

@@ -24,6 +24,10 @@ pub struct EngineFaults {
     /// every substep's accumulated impulse twice (docs/engine-findings.md, avian 1). Not in
     /// [`named`]: the conformance routine's own test (`tests/conformance.rs`).
     pub load_from_total_normal_impulse: bool,
+    /// avian: each block moved back along x with the slider only, not to the origin, so a block
+    /// that slips drifts behind by its slip every stroke (docs/engine-findings.md, avian 5). Not
+    /// in [`named`]: the conformance routine's own test (`tests/conformance.rs`).
+    pub blocks_left_behind: bool,
     /// Relative error in the friction coefficients the engine is given.
     pub friction_error: f64,
     /// Relative error in the normal springs' stiffness.
