@@ -162,6 +162,8 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
             .output()
             .expect("janus runs")
     };
+    // Every engine built in runs when none is named.
+    let engines = janus::cli::models::engines().len();
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("c.json");
     let figure = dir.path().join("figure");
@@ -181,13 +183,13 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
             .lines()
             .find(|l| l.trim_start().starts_with(case))
             .unwrap_or_else(|| panic!("{case}: {table}"));
-        assert_eq!(row.matches("pass").count(), 2, "{row}");
+        assert_eq!(row.matches("pass").count(), engines, "{row}");
     }
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    assert_eq!(json["engines"].as_array().unwrap().len(), 2);
+    assert_eq!(json["engines"].as_array().unwrap().len(), engines);
     // The scenario on each engine against the map: agree, within its tolerances, at some speed.
     let scenarios = json["scenarios"].as_array().unwrap();
-    assert_eq!(scenarios.len(), 2, "{scenarios:?}");
+    assert_eq!(scenarios.len(), engines, "{scenarios:?}");
     for s in scenarios {
         assert_eq!(s["verdict"], "agree", "{s}");
         let worst = s["worst_fraction_of_tolerance"].as_f64().unwrap();
@@ -196,12 +198,12 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
     }
     let row =
         table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
-    assert_eq!(row.matches("agree").count(), 2, "{row}");
+    assert_eq!(row.matches("agree").count(), engines, "{row}");
     // The figure: the same cells as the JSON, one CSV row per scenario and engine.
     let csv = std::fs::read_to_string(figure.join("conformance.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows[0], "scenario,engine,verdict,worst_fraction_of_tolerance,strokes_per_second");
-    assert_eq!(rows.len(), 3, "{csv}");
+    assert_eq!(rows.len(), 1 + engines, "{csv}");
     for (row, s) in rows[1..].iter().zip(scenarios) {
         let fields: Vec<&str> = row.split(',').collect();
         assert_eq!(fields[..3], ["fast_wear", s["engine"].as_str().unwrap(), "agree"], "{row}");

@@ -78,7 +78,7 @@ pub enum Command {
         #[command(flatten)]
         scenarios: ScenarioFiles,
         /// Models to run, comma-separated; the map is the reference and must be among them.
-        #[arg(long, value_delimiter = ',', default_values_t = ModelId::default_run())]
+        #[arg(long, value_delimiter = ',', default_values_t = ModelId::ALL.to_vec())]
         models: Vec<ModelId>,
         #[command(flatten)]
         report: JsonReport,
@@ -160,7 +160,7 @@ pub enum Command {
         /// Scenario files to run on each engine (default: every shipped scenario, `scenarios/*.ron`
         /// but the sweeps, from the repository root).
         scenarios: Vec<PathBuf>,
-        /// Engines to run, comma-separated (default: every engine built in that runs by default; avian only when named).
+        /// Engines to run, comma-separated (default: every engine built in).
         #[arg(long, value_delimiter = ',')]
         engines: Vec<ModelId>,
         /// Print the tables as Markdown.
@@ -185,7 +185,7 @@ pub enum Command {
     Sensitivity {
         #[command(flatten)]
         scenarios: ScenarioFiles,
-        /// Engines to study, comma-separated (default: every engine built in that runs by default; avian only when named).
+        /// Engines to study, comma-separated (default: every engine built in).
         #[arg(long, value_delimiter = ',')]
         engines: Vec<ModelId>,
         #[command(flatten)]

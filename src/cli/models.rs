@@ -25,16 +25,11 @@ pub fn engines() -> Vec<ModelId> {
     ModelId::ALL.iter().copied().filter(|&id| engine(id, EngineFaults::default()).is_some()).collect()
 }
 
-/// The engines that run when none is named (`ModelInfo::runs_by_default`).
-pub fn default_engines() -> Vec<ModelId> {
-    engines().into_iter().filter(|id| id.info().runs_by_default).collect()
-}
-
-/// The engines `--engines` names, or the default ones when it names none; a model that
+/// The engines `--engines` names, or every engine built in when it names none; a model that
 /// simulates no rig is a usage error that lists the engines.
 pub fn chosen_engines(named: &[ModelId]) -> Result<Vec<ModelId>, CliError> {
     if named.is_empty() {
-        return Ok(default_engines());
+        return Ok(engines());
     }
     if let Some(id) = named.iter().find(|id| !engines().contains(id)) {
         return Err(CliError::Usage(format!(

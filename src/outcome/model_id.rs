@@ -41,9 +41,6 @@ pub struct ModelInfo {
     /// The field of `tolerances:` in a scenario file that overrides its comparison with the map;
     /// `None` for the map, the reference.
     pub tolerance_block: Option<&'static str>,
-    /// Whether it runs when no model is named (`validate --models`, `conformance --engines`,
-    /// `sensitivity --engines`); a model left out says why in [`ModelInfo::summary`].
-    pub runs_by_default: bool,
 }
 
 impl ModelId {
@@ -63,42 +60,30 @@ impl ModelId {
                 name: "map",
                 summary: "the iterated per-cycle map (Eqs. 1-12): the reference",
                 tolerance_block: None,
-                runs_by_default: true,
             },
             ModelId::ClosedForm => ModelInfo {
                 name: "closed-form",
                 summary:
                     "the closed forms: terminal-state criterion and steady split (Sect. 2.3), Eqs. 23-24",
                 tolerance_block: Some("closed_form"),
-                runs_by_default: true,
             },
             ModelId::Rapier => ModelInfo {
                 name: "rapier",
                 summary: "the rig in rapier3d-f64 with an Archard wear hook",
                 tolerance_block: Some("rapier"),
-                runs_by_default: true,
             },
             ModelId::RapierF32 => ModelInfo {
                 name: "rapier-f32",
                 summary: "the same rig in rapier3d (f32)",
                 tolerance_block: Some("rapier_f32"),
-                runs_by_default: true,
             },
             #[cfg(feature = "avian")]
             ModelId::Avian => ModelInfo {
                 name: "avian",
-                summary: "the same rig in avian3d (f64); only when named: a block at the friction limit \
-                          slides back after a stroke, so its wear and cycle jumping drift \
-                          (docs/engine-findings.md, avian 5)",
+                summary: "the same rig in avian3d (f64)",
                 tolerance_block: Some("avian"),
-                runs_by_default: false,
             },
         }
-    }
-
-    /// The models that run when none is named, in report order.
-    pub fn default_run() -> Vec<ModelId> {
-        ModelId::ALL.iter().copied().filter(|id| id.info().runs_by_default).collect()
     }
 
     pub fn name(self) -> &'static str {
