@@ -2,11 +2,10 @@
 //! must fail it: a contact solver that gives every contact FT/N, and a platen that does not tilt.
 
 use janus::analytic::array::{BlockArray, Platen};
-use janus::observe::RigFrame;
 use janus::outcome::ModelId;
 use janus::rapier_model::engine_f64;
 use janus::rig::conformance::{self, CaseResult, CASES};
-use janus::rig::contract::{EngineRig, RigFailure};
+use janus::rig::contract::{BlockMotion, EngineRig, RigFailure, RigRecord};
 use janus::rig::faults::EngineFaults;
 use janus::rig::settings::RigSettings;
 
@@ -105,41 +104,32 @@ impl EngineRig for NoTilt {
             extras,
         ))
     }
-    fn steps(&self) -> u64 {
-        self.0.steps()
+    fn record(&self) -> &RigRecord {
+        self.0.record()
     }
-    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure> {
-        self.0.set_worn_heights(worn_mm)
+    fn record_mut(&mut self) -> &mut RigRecord {
+        self.0.record_mut()
     }
-    fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
-        self.0.settle(steps)
-    }
-    fn contact_load_n(&self) -> Vec<f64> {
-        self.0.contact_load_n()
-    }
-    fn frame(&self) -> RigFrame {
-        self.0.frame()
+    fn set_block_height(&mut self, i: usize, height_mm: f64) {
+        self.0.set_block_height(i, height_mm)
     }
     fn recentre(&mut self) {
         self.0.recentre()
     }
-    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
-        self.0.step_slider_to(slider_x_mm)
+    fn step_engine_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
+        self.0.step_engine_to(slider_x_mm)
     }
-    fn block_x_mm(&self) -> Vec<f64> {
-        self.0.block_x_mm()
+    fn block_motion(&self, i: usize) -> BlockMotion {
+        self.0.block_motion(i)
     }
-    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]) {
-        self.0.set_lateral_anchors(anchors_mm)
+    fn block_contact_load_n(&self, i: usize) -> f64 {
+        self.0.block_contact_load_n(i)
     }
-    fn peak_block_speed_mm_per_s(&self) -> f64 {
-        self.0.peak_block_speed_mm_per_s()
+    fn slider_position_mm(&self) -> f64 {
+        self.0.slider_position_mm()
     }
-    fn array(&self) -> &BlockArray {
-        self.0.array()
-    }
-    fn settings(&self) -> &RigSettings {
-        self.0.settings()
+    fn platen_pose(&self) -> (f64, f64) {
+        self.0.platen_pose()
     }
     fn step_engine_only(&mut self) {
         self.0.step_engine_only()

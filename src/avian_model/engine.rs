@@ -32,34 +32,23 @@ use bevy::time::{TimePlugin, TimeUpdateStrategy};
 
 use super::settings::AvianExtras;
 use crate::analytic::array::{BlockArray, Platen};
-use crate::observe::{BlockFrame, RigFrame};
-use crate::rig::contract::{nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure};
+use crate::rig::contract::{
+    nominal_block_height_mm, spring_free_length_mm, BlockMotion, EngineRig, RigFailure, RigRecord,
+};
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
 use crate::rig::springs::{self, Attachment, BlockState};
-use crate::scenario::default_block_name;
 
 /// The rig in an avian world, with the entities janus steers it by.
 pub struct AvianRig {
     /// The headless app's main world and schedules (an `App` without its runner, which is not
     /// `Send`); each `update` is one physics step.
     app: SubApp,
-    settings: RigSettings,
+    record: RigRecord,
     extras: AvianExtras,
-    array: BlockArray,
     slider: Entity,
     platen: Entity,
     blocks: Vec<Entity>,
-    /// Current collider height of each block [mm].
-    block_heights_mm: Vec<f64>,
-    lateral_anchor_mm: Vec<f64>,
-    /// The slider's target in the engine [mm]: 0 at the start of every stroke.
-    slider_x_mm: f64,
-    /// How far the slider, and each block, has been moved back along x so far [mm]
-    /// (`EngineRig::recentre`).
-    origin_x_mm: f64,
-    block_origin_x_mm: Vec<f64>,
-    steps: u64,
 }
 
 impl EngineRig for AvianRig {
@@ -132,81 +121,35 @@ impl EngineRig for AvianRig {
             ))
             .id();
 
-        let n = array.len();
         let mut rig = AvianRig {
             app,
-            settings: *settings,
+            record: RigRecord::new(array, settings),
             extras: *extras,
-            array: array.clone(),
             slider,
             platen,
             blocks,
-            block_heights_mm: vec![height; n],
-            lateral_anchor_mm: vec![0.0; n],
-            slider_x_mm: 0.0,
-            origin_x_mm: 0.0,
-            block_origin_x_mm: vec![0.0; n],
-            steps: 0,
         };
         // The first update starts the clocks and takes no physics step.
         rig.app.update();
         rig
     }
 
-    fn steps(&self) -> u64 {
-        self.steps
+    fn record(&self) -> &RigRecord {
+        &self.record
     }
 
-    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure> {
-        let common = worn_mm.iter().copied().fold(f64::INFINITY, f64::min);
-        let nominal = nominal_block_height_mm(&self.array);
-        for (i, &worn) in worn_mm.iter().enumerate() {
-            let height = nominal - (worn - common);
-            let change = self.block_heights_mm[i] - height;
-            if change == 0.0 {
-                continue;
-            }
-            let collider = block_collider(&self.array, height);
-            let mut block = self.app.world_mut().entity_mut(self.blocks[i]);
-            block.insert(collider);
-            block.get_mut::<Position>().expect("a block has a position").0.y += 0.5 * change;
-            self.block_heights_mm[i] = height;
-        }
-        self.settle(self.settings.settle_steps)
+    fn record_mut(&mut self) -> &mut RigRecord {
+        &mut self.record
     }
 
-    fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
-        for _ in 0..steps {
-            self.step_slider_to(self.slider_x_mm)?;
-        }
-        Ok(())
-    }
-
-    fn contact_load_n(&self) -> Vec<f64> {
-        (0..self.blocks.len()).map(|i| self.block_contact_load_n(i)).collect()
-    }
-
-    fn frame(&self) -> RigFrame {
-        let half_side = 0.5 * self.array.contact_area_mm2.sqrt();
-        let blocks = (0..self.blocks.len())
-            .map(|i| {
-                let top = self.block_top(i);
-                BlockFrame {
-                    top_mm: [top.x + self.block_origin_x_mm[i], top.y, top.z],
-                    height_mm: self.block_heights_mm[i],
-                    half_side_mm: half_side,
-                    anchor_x_mm: self.lateral_anchor_mm[i] + self.block_origin_x_mm[i],
-                }
-            })
-            .collect();
-        RigFrame {
-            step: self.steps,
-            slider_x_mm: self.position(self.slider).x + self.origin_x_mm,
-            platen_y_mm: self.position(self.platen).y,
-            platen_tilt_rad: self.platen_tilt_rad(),
-            blocks,
-            chained: self.array.is_chained(),
-        }
+    /// A new, shorter or taller collider, and the body moved by half the change so that its top
+    /// face stays.
+    fn set_block_height(&mut self, i: usize, height_mm: f64) {
+        let change = self.record.block_heights_mm[i] - height_mm;
+        let collider = block_collider(&self.record.array, height_mm);
+        let mut block = self.app.world_mut().entity_mut(self.blocks[i]);
+        block.insert(collider);
+        block.get_mut::<Position>().expect("a block has a position").0.y += 0.5 * change;
     }
 
     /// Moves the slider back to the origin, and each block too: a block that slips stays behind by
@@ -215,51 +158,60 @@ impl EngineRig for AvianRig {
     /// same for a block anywhere along the slider, and the lateral springs (the chain's too) are
     /// tied afresh at each stroke's start (`EngineRig::stroke`), so no spring sees the move.
     fn recentre(&mut self) {
-        let shift = self.slider_x_mm;
+        let shift = self.record.slider_x_mm;
         let world = self.app.world_mut();
         world.get_mut::<Position>(self.slider).expect("the slider has a position").0.x -= shift;
-        for (&body, origin) in self.blocks.iter().zip(&mut self.block_origin_x_mm) {
+        for (&body, origin) in self.blocks.iter().zip(&mut self.record.block_origin_x_mm) {
             let mut position = world.get_mut::<Position>(body).expect("a body has a position");
-            let back = if self.settings.faults.blocks_left_behind { shift } else { position.0.x };
+            let back = if self.record.settings.faults.blocks_left_behind { shift } else { position.0.x };
             *origin += back;
             position.0.x -= back;
         }
-        self.origin_x_mm += shift;
-        self.slider_x_mm = 0.0;
+        self.record.slider_origin_x_mm += shift;
+        self.record.slider_x_mm = 0.0;
     }
 
-    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
+    fn step_engine_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
         // A kinematic body moves by its velocity: the one that takes it to the target in a step.
-        let dt = self.settings.timestep_s;
+        let dt = self.record.settings.timestep_s;
         let slider_speed = (slider_x_mm - self.position(self.slider).x) / dt;
-        self.slider_x_mm = slider_x_mm;
         let world = self.app.world_mut();
         world.get_mut::<LinearVelocity>(self.slider).expect("the slider has a velocity").0 =
             Vector::new(slider_speed, 0.0, 0.0);
         self.apply_spring_forces();
-        self.update()?;
-        self.steps += 1;
-        self.check_health()
+        self.update()
     }
 
-    fn block_x_mm(&self) -> Vec<f64> {
-        self.blocks.iter().map(|&b| self.position(b).x).collect()
+    fn block_motion(&self, i: usize) -> BlockMotion {
+        let (top, velocity) = (self.block_top(i), self.velocity(self.blocks[i]));
+        BlockMotion { top_mm: top.to_array(), velocity_mm_per_s: velocity.to_array() }
     }
 
-    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]) {
-        self.lateral_anchor_mm = anchors_mm.to_vec();
+    /// The last substep's accumulated normal impulse at each contact point, over the substep (or
+    /// FT/N under the `uniform_load_split` fault). Not `ContactPair::total_normal_impulse`, which
+    /// reads twice the load (the `load_from_total_normal_impulse` fault;
+    /// docs/engine-findings.md, avian 1).
+    fn block_contact_load_n(&self, i: usize) -> f64 {
+        let (array, faults) = (&self.record.array, &self.record.settings.faults);
+        if faults.uniform_load_split {
+            return array.total_load_n / array.len() as f64;
+        }
+        let Some(pair) = self.slider_contact(i) else { return 0.0 };
+        if faults.load_from_total_normal_impulse {
+            return pair.total_normal_impulse_magnitude() / self.record.settings.timestep_s;
+        }
+        let substep_s = self.record.settings.timestep_s / f64::from(self.extras.substeps);
+        let impulse: f64 =
+            pair.manifolds.iter().flat_map(|m| &m.points).map(|p| p.warm_start_normal_impulse).sum();
+        impulse / substep_s
     }
 
-    fn peak_block_speed_mm_per_s(&self) -> f64 {
-        self.blocks.iter().map(|&b| self.velocity(b).length()).fold(0.0, f64::max)
+    fn slider_position_mm(&self) -> f64 {
+        self.position(self.slider).x
     }
 
-    fn array(&self) -> &BlockArray {
-        &self.array
-    }
-
-    fn settings(&self) -> &RigSettings {
-        &self.settings
+    fn platen_pose(&self) -> (f64, f64) {
+        (self.position(self.platen).y, self.platen_tilt_rad())
     }
 
     fn step_engine_only(&mut self) {
@@ -348,7 +300,7 @@ impl AvianRig {
 
     /// Block `i`'s top face, where its normal spring acts.
     fn block_top(&self, i: usize) -> Vector {
-        self.position(self.blocks[i]) + Vector::new(0.0, 0.5 * self.block_heights_mm[i], 0.0)
+        self.position(self.blocks[i]) + Vector::new(0.0, 0.5 * self.record.block_heights_mm[i], 0.0)
     }
 
     fn platen_rotation(&self) -> Rotation {
@@ -365,33 +317,16 @@ impl AvianRig {
         self.app.world().resource::<ContactGraph>().get(self.blocks[i], self.slider).map(|(_, pair)| pair)
     }
 
-    /// Block `i`'s normal force on the slider now [N] (or FT/N under the `uniform_load_split`
-    /// fault): the last substep's accumulated normal impulse at each contact point, over the
-    /// substep. Not `ContactPair::total_normal_impulse`, which reads twice the load (the
-    /// `load_from_total_normal_impulse` fault; docs/engine-findings.md, avian 1).
-    fn block_contact_load_n(&self, i: usize) -> f64 {
-        if self.settings.faults.uniform_load_split {
-            return self.array.total_load_n / self.array.len() as f64;
-        }
-        let Some(pair) = self.slider_contact(i) else { return 0.0 };
-        if self.settings.faults.load_from_total_normal_impulse {
-            return pair.total_normal_impulse_magnitude() / self.settings.timestep_s;
-        }
-        let substep_s = self.settings.timestep_s / f64::from(self.extras.substeps);
-        let impulse: f64 =
-            pair.manifolds.iter().flat_map(|m| &m.points).map(|p| p.warm_start_normal_impulse).sum();
-        impulse / substep_s
-    }
-
     /// Janus's springs (`rig::springs`) as constant forces on the blocks and a force and torque
     /// on the platen, renewed every step.
     fn apply_spring_forces(&mut self) {
-        let tilting = !matches!(self.array.platen, Platen::Rigid);
+        let tilting = !matches!(self.record.array.platen, Platen::Rigid);
         let platen_position = self.position(self.platen);
         let platen_rotation = self.platen_rotation();
         let platen_velocity = self.velocity(self.platen);
         let platen_spin = self.app.world().get::<AngularVelocity>(self.platen).expect("the platen spins").0;
         let attach_points: Vec<Vector> = self
+            .record
             .array
             .positions_mm
             .iter()
@@ -410,20 +345,15 @@ impl AvianRig {
                 Attachment { y_mm: point.y, vy_mm_per_s: velocity.y }
             })
             .collect();
-        let states: Vec<BlockState> = (0..self.blocks.len())
-            .map(|i| {
-                let (top, velocity) = (self.block_top(i), self.velocity(self.blocks[i]));
-                BlockState { x_mm: top.x, y_mm: top.y, vx_mm_per_s: velocity.x, vy_mm_per_s: velocity.y }
-            })
-            .collect();
+        let states: Vec<BlockState> = (0..self.blocks.len()).map(|i| self.block_motion(i).into()).collect();
         let forces = springs::block_forces(
-            &self.array,
-            &self.settings,
+            &self.record.array,
+            &self.record.settings,
             &states,
             &attachments,
-            &self.lateral_anchor_mm,
+            &self.record.lateral_anchor_mm,
         );
-        let mut platen_force = Vector::new(0.0, -self.array.total_load_n, 0.0);
+        let mut platen_force = Vector::new(0.0, -self.record.array.total_load_n, 0.0);
         let mut platen_torque = Vector::ZERO;
         let world = self.app.world_mut();
         for ((&body, force), &point) in self.blocks.iter().zip(&forces).zip(&attach_points) {
@@ -434,29 +364,12 @@ impl AvianRig {
             platen_torque += (point - platen_position).cross(up);
         }
         let tilt = platen_rotation.0.to_scaled_axis().x;
-        if let Some(torque) = springs::platen_torque_n_mm(&self.array, &self.settings, tilt, platen_spin.x) {
+        if let Some(torque) =
+            springs::platen_torque_n_mm(&self.record.array, &self.record.settings, tilt, platen_spin.x)
+        {
             platen_torque.x += torque;
         }
         world.get_mut::<ConstantForce>(self.platen).expect("the platen takes forces").0 = platen_force;
         world.get_mut::<ConstantTorque>(self.platen).expect("the platen takes torques").0 = platen_torque;
-    }
-
-    fn check_health(&self) -> Result<(), RigFailure> {
-        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.array.stroke_mm).max(1.0);
-        for i in 0..self.blocks.len() {
-            let (top, velocity) = (self.block_top(i), self.velocity(self.blocks[i]));
-            if !(top.is_finite() && velocity.is_finite()) {
-                return Err(RigFailure::NotFinite);
-            }
-            let speed = velocity.length();
-            if speed > speed_limit {
-                return Err(RigFailure::RunawayVelocity(default_block_name(i), speed));
-            }
-            let face = top.y - self.block_heights_mm[i];
-            if face < -0.5 * self.block_heights_mm[i] {
-                return Err(RigFailure::FellThrough(default_block_name(i), -face));
-            }
-        }
-        Ok(())
     }
 }

@@ -26,13 +26,13 @@
 use super::rapier::prelude::*;
 use super::Real;
 use crate::analytic::array::{BlockArray, Platen};
-use crate::observe::{BlockFrame, RigFrame};
 use crate::rapier_model::settings::RapierExtras;
-use crate::rig::contract::{nominal_block_height_mm, spring_free_length_mm, EngineRig, RigFailure};
+use crate::rig::contract::{
+    nominal_block_height_mm, spring_free_length_mm, BlockMotion, EngineRig, RigFailure, RigRecord,
+};
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
 use crate::rig::springs::{self, Attachment, BlockState};
-use crate::scenario::default_block_name;
 
 /// A janus number (f64) as the engine's float.
 #[allow(clippy::unnecessary_cast)] // a no-op in the f64 build
@@ -53,22 +53,12 @@ fn vector(x: f64, y: f64, z: f64) -> Vector {
 /// The rig in a rapier world, with the handles janus steers it by.
 pub struct RapierRig {
     world: PhysicsWorld,
-    settings: RigSettings,
-    array: BlockArray,
+    record: RigRecord,
     slider: RigidBodyHandle,
     slider_collider: ColliderHandle,
     platen: RigidBodyHandle,
     blocks: Vec<RigidBodyHandle>,
     block_colliders: Vec<ColliderHandle>,
-    /// Current collider height of each block [mm].
-    block_heights_mm: Vec<f64>,
-    lateral_anchor_mm: Vec<f64>,
-    /// The slider's position in the engine [mm]: 0 at the start of every stroke ([`RapierRig::recentre`]).
-    slider_x_mm: f64,
-    /// How far the rig has been moved back along x so far [mm]: engine x plus this is the slider's
-    /// travel since the start, which the frames show.
-    origin_x_mm: f64,
-    steps: u64,
 }
 
 impl EngineRig for RapierRig {
@@ -133,91 +123,43 @@ impl EngineRig for RapierRig {
         };
         let platen = world.insert_body(platen.build());
 
-        let n = array.len();
         RapierRig {
             world,
-            settings: *settings,
-            array: array.clone(),
+            record: RigRecord::new(array, settings),
             slider,
             slider_collider,
             platen,
             blocks,
             block_colliders,
-            block_heights_mm: vec![height; n],
-            lateral_anchor_mm: vec![0.0; n],
-            slider_x_mm: 0.0,
-            origin_x_mm: 0.0,
-            steps: 0,
         }
     }
 
-    fn steps(&self) -> u64 {
-        self.steps
+    fn record(&self) -> &RigRecord {
+        &self.record
     }
 
-    fn set_worn_heights(&mut self, worn_mm: &[f64]) -> Result<(), RigFailure> {
-        let common = worn_mm.iter().copied().fold(f64::INFINITY, f64::min);
-        let nominal = nominal_block_height_mm(&self.array);
-        for (i, &worn) in worn_mm.iter().enumerate() {
-            let height = nominal - (worn - common);
-            if height == self.block_heights_mm[i] {
-                continue;
-            }
-            if self.settings.faults.wear_through_set_shape {
-                let half_side = 0.5 * self.array.contact_area_mm2.sqrt();
-                let collider = &mut self.world.colliders[self.block_colliders[i]];
-                collider.set_shape(SharedShape::cuboid(real(half_side), real(0.5 * height), real(half_side)));
-                collider.set_translation_wrt_parent(vector(0.0, -0.5 * height, 0.0));
-            } else {
-                // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
-                // applies only half a `set_shape` height change to the contact
-                // (docs/engine-findings.md).
-                self.world.remove_collider(self.block_colliders[i]);
-                let collider = block_collider(&self.array, &self.settings.faults, i, height);
-                self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
-            }
-            self.block_heights_mm[i] = height;
-        }
-        self.settle(self.settings.settle_steps)
+    fn record_mut(&mut self) -> &mut RigRecord {
+        &mut self.record
     }
 
-    fn settle(&mut self, steps: u64) -> Result<(), RigFailure> {
-        for _ in 0..steps {
-            self.step_slider_to(self.slider_x_mm)?;
-        }
-        Ok(())
-    }
-
-    fn contact_load_n(&self) -> Vec<f64> {
-        (0..self.blocks.len()).map(|i| self.block_contact_load_n(i)).collect()
-    }
-
-    fn frame(&self) -> RigFrame {
-        let half_side = 0.5 * self.array.contact_area_mm2.sqrt();
-        let blocks = (0..self.blocks.len())
-            .map(|i| {
-                let t = self.world.bodies[self.blocks[i]].translation();
-                BlockFrame {
-                    top_mm: [wide(t.x) + self.origin_x_mm, wide(t.y), wide(t.z)],
-                    height_mm: self.block_heights_mm[i],
-                    half_side_mm: half_side,
-                    anchor_x_mm: self.lateral_anchor_mm[i] + self.origin_x_mm,
-                }
-            })
-            .collect();
-        let platen = &self.world.bodies[self.platen];
-        RigFrame {
-            step: self.steps,
-            slider_x_mm: wide(self.world.bodies[self.slider].translation().x) + self.origin_x_mm,
-            platen_y_mm: wide(platen.translation().y),
-            platen_tilt_rad: wide(platen.rotation().to_scaled_axis().x),
-            blocks,
-            chained: self.array.is_chained(),
+    fn set_block_height(&mut self, i: usize, height_mm: f64) {
+        if self.record.settings.faults.wear_through_set_shape {
+            let half_side = 0.5 * self.record.array.contact_area_mm2.sqrt();
+            let collider = &mut self.world.colliders[self.block_colliders[i]];
+            collider.set_shape(SharedShape::cuboid(real(half_side), real(0.5 * height_mm), real(half_side)));
+            collider.set_translation_wrt_parent(vector(0.0, -0.5 * height_mm, 0.0));
+        } else {
+            // Re-inserting the collider, not `set_shape`: with contact recycling on, rapier
+            // applies only half a `set_shape` height change to the contact
+            // (docs/engine-findings.md).
+            self.world.remove_collider(self.block_colliders[i]);
+            let collider = block_collider(&self.record.array, &self.record.settings.faults, i, height_mm);
+            self.block_colliders[i] = self.world.insert_collider(collider, Some(self.blocks[i]));
         }
     }
 
     fn recentre(&mut self) {
-        let shift = self.slider_x_mm;
+        let shift = self.record.slider_x_mm;
         if shift == 0.0 {
             return;
         }
@@ -226,50 +168,34 @@ impl EngineRig for RapierRig {
             let t = body.translation();
             body.set_translation(Vector::new(t.x - real(shift), t.y, t.z), false);
         }
-        self.origin_x_mm += shift;
-        self.slider_x_mm = 0.0;
+        self.record.slider_origin_x_mm += shift;
+        for origin in &mut self.record.block_origin_x_mm {
+            *origin += shift;
+        }
+        self.record.slider_x_mm = 0.0;
     }
 
-    fn step_slider_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
-        self.slider_x_mm = slider_x_mm;
+    fn step_engine_to(&mut self, slider_x_mm: f64) -> Result<(), RigFailure> {
         self.world.bodies[self.slider].set_next_kinematic_translation(vector(slider_x_mm, 0.0, 0.0));
         self.apply_spring_forces();
         self.world.step();
-        self.steps += 1;
-        self.check_health()
+        Ok(())
     }
 
-    fn block_x_mm(&self) -> Vec<f64> {
-        self.blocks.iter().map(|&b| wide(self.world.bodies[b].translation().x)).collect()
+    fn block_motion(&self, i: usize) -> BlockMotion {
+        let body = &self.world.bodies[self.blocks[i]];
+        let (t, v) = (body.translation(), body.linvel());
+        BlockMotion {
+            top_mm: [wide(t.x), wide(t.y), wide(t.z)],
+            velocity_mm_per_s: [wide(v.x), wide(v.y), wide(v.z)],
+        }
     }
 
-    fn set_lateral_anchors(&mut self, anchors_mm: &[f64]) {
-        self.lateral_anchor_mm = anchors_mm.to_vec();
-    }
-
-    fn peak_block_speed_mm_per_s(&self) -> f64 {
-        self.blocks.iter().map(|&b| wide(self.world.bodies[b].linvel().length())).fold(0.0, f64::max)
-    }
-
-    fn array(&self) -> &BlockArray {
-        &self.array
-    }
-
-    fn settings(&self) -> &RigSettings {
-        &self.settings
-    }
-
-    fn step_engine_only(&mut self) {
-        self.world.step();
-    }
-}
-
-impl RapierRig {
-    /// Block `i`'s normal force on the slider now [N], from the last step's contact impulse (or
-    /// FT/N under the `uniform_load_split` fault).
+    /// From the last step's contact impulse (or FT/N under the `uniform_load_split` fault).
     fn block_contact_load_n(&self, i: usize) -> f64 {
-        if self.settings.faults.uniform_load_split {
-            return self.array.total_load_n / self.array.len() as f64;
+        let array = &self.record.array;
+        if self.record.settings.faults.uniform_load_split {
+            return array.total_load_n / array.len() as f64;
         }
         let dt = wide(self.world.integration_parameters.dt);
         self.world
@@ -278,14 +204,30 @@ impl RapierRig {
             .map_or(0.0, |pair| wide(pair.total_impulse().y).abs() / dt)
     }
 
+    fn slider_position_mm(&self) -> f64 {
+        wide(self.world.bodies[self.slider].translation().x)
+    }
+
+    fn platen_pose(&self) -> (f64, f64) {
+        let platen = &self.world.bodies[self.platen];
+        (wide(platen.translation().y), wide(platen.rotation().to_scaled_axis().x))
+    }
+
+    fn step_engine_only(&mut self) {
+        self.world.step();
+    }
+}
+
+impl RapierRig {
     /// Each normal spring pushes its block down and the platen up where it is attached: at the
     /// platen's centre on the rigid platen (which cannot tilt), at the block's point of the
     /// tilted platen otherwise (`rig::springs`).
     fn apply_spring_forces(&mut self) {
-        let tilting = !matches!(self.array.platen, Platen::Rigid);
+        let tilting = !matches!(self.record.array.platen, Platen::Rigid);
         let platen = &self.world.bodies[self.platen];
         let platen_pose = *platen.position();
         let attach_points: Vec<Vector> = self
+            .record
             .array
             .positions_mm
             .iter()
@@ -304,31 +246,18 @@ impl RapierRig {
                 Attachment { y_mm: wide(point.y), vy_mm_per_s: wide(vy) }
             })
             .collect();
-        let states: Vec<BlockState> = self
-            .blocks
-            .iter()
-            .map(|&b| {
-                let body = &self.world.bodies[b];
-                let (pos, vel) = (body.translation(), body.linvel());
-                BlockState {
-                    x_mm: wide(pos.x),
-                    y_mm: wide(pos.y),
-                    vx_mm_per_s: wide(vel.x),
-                    vy_mm_per_s: wide(vel.y),
-                }
-            })
-            .collect();
+        let states: Vec<BlockState> = (0..self.blocks.len()).map(|i| self.block_motion(i).into()).collect();
         let forces = springs::block_forces(
-            &self.array,
-            &self.settings,
+            &self.record.array,
+            &self.record.settings,
             &states,
             &attachments,
-            &self.lateral_anchor_mm,
+            &self.record.lateral_anchor_mm,
         );
         let platen = &mut self.world.bodies[self.platen];
         platen.reset_forces(false);
         platen.reset_torques(false);
-        let mut platen_force = -self.array.total_load_n;
+        let mut platen_force = -self.record.array.total_load_n;
         for ((&body, force), &point) in self.blocks.iter().zip(&forces).zip(&attach_points) {
             let body = &mut self.world.bodies[body];
             body.reset_forces(false);
@@ -346,29 +275,11 @@ impl RapierRig {
         let platen = &mut self.world.bodies[self.platen];
         platen.add_force(vector(0.0, platen_force, 0.0), true);
         let (tilt, spin) = (wide(platen.rotation().to_scaled_axis().x), wide(platen.angvel().x));
-        if let Some(torque) = springs::platen_torque_n_mm(&self.array, &self.settings, tilt, spin) {
+        if let Some(torque) =
+            springs::platen_torque_n_mm(&self.record.array, &self.record.settings, tilt, spin)
+        {
             platen.add_torque(vector(torque, 0.0, 0.0), true);
         }
-    }
-
-    fn check_health(&self) -> Result<(), RigFailure> {
-        let speed_limit = 1e3 * self.settings.peak_slider_speed_mm_per_s(self.array.stroke_mm).max(1.0);
-        for (i, &handle) in self.blocks.iter().enumerate() {
-            let body = &self.world.bodies[handle];
-            let (pos, vel) = (body.translation(), body.linvel());
-            if !(pos.is_finite() && vel.is_finite()) {
-                return Err(RigFailure::NotFinite);
-            }
-            let speed = wide(vel.length());
-            if speed > speed_limit {
-                return Err(RigFailure::RunawayVelocity(default_block_name(i), speed));
-            }
-            let face = wide(pos.y) - self.block_heights_mm[i];
-            if face < -0.5 * self.block_heights_mm[i] {
-                return Err(RigFailure::FellThrough(default_block_name(i), -face));
-            }
-        }
-        Ok(())
     }
 }
 

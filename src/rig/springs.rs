@@ -3,7 +3,7 @@
 //! neighbours, the tilting platen's torsional spring), all critically damped. Each engine reads
 //! its bodies' state, calls these and applies the result; none of them holds a spring of its own.
 
-use super::contract::spring_free_length_mm;
+use super::contract::{spring_free_length_mm, BlockMotion};
 use super::settings::RigSettings;
 use crate::analytic::array::{BlockArray, Platen};
 
@@ -14,6 +14,13 @@ pub struct BlockState {
     pub y_mm: f64,
     pub vx_mm_per_s: f64,
     pub vy_mm_per_s: f64,
+}
+
+impl From<BlockMotion> for BlockState {
+    fn from(m: BlockMotion) -> BlockState {
+        let ([x_mm, y_mm, _], [vx_mm_per_s, vy_mm_per_s, _]) = (m.top_mm, m.velocity_mm_per_s);
+        BlockState { x_mm, y_mm, vx_mm_per_s, vy_mm_per_s }
+    }
 }
 
 /// Where a block's normal spring meets the platen: that point's height and vertical speed.
