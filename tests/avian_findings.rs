@@ -78,24 +78,35 @@ fn a_block_left_far_behind_the_sliders_origin_slides_back_at_the_friction_limit(
     );
 }
 
-/// Sixteen blocks on one rigid platen blow up in avian at the defaults: the outermost block runs
-/// away while the rig first settles. Eight settle and stroke; rapier runs 16 (`benches/rig.rs`)
-/// and 64 (`tests/arrays.rs`). Twelve settle and stroke here but blow up in `janus validate`'s
-/// self-checks.
+/// Sixteen blocks on one rigid platen blow up in avian at the defaults: the first block runs away
+/// while the rig first settles (at 416986 mm/s, whatever the spacing: 10, 20 or 40 mm). Eight,
+/// ten and twelve settle and stroke; rapier runs 16 (`benches/rig.rs`) and 64 (`tests/arrays.rs`).
+/// It lies in the platen's loop of N critically damped normal springs: a 10 kg platen instead of
+/// the 1 kg default settles and strokes all sixteen (a 0.1 kg platen or 1 kg blocks blow up
+/// sooner). That is no workaround: a platen that heavy needs more than the default 150 settle
+/// steps (Table 1's 1 mm split then read 452.2 N for 450 in rapier and 451.1 N in avian).
 #[test]
-fn sixteen_blocks_on_one_platen_blow_up() {
+fn sixteen_blocks_on_one_platen_blow_up_unless_the_platen_is_heavier() {
     let mut scenario = Scenario::table1();
-    let settled = |scenario: &Scenario| {
+    let settled = |scenario: &Scenario, settings: &RigSettings| {
         let array = BlockArray::from_scenario(scenario);
-        let mut rig = AvianRig::new(&array, &RigSettings::default(), &AvianExtras::default());
+        let mut rig = AvianRig::new(&array, settings, &AvianExtras::default());
         rig.set_worn_heights(&vec![0.0; array.len()]).map(|()| rig)
     };
     scenario.blocks.resize(16, scenario.blocks[0].clone());
-    let result = settled(&scenario).map(|_| ());
+    let result = settled(&scenario, &RigSettings::default()).map(|_| ());
     assert!(
         matches!(result, Err(janus::rig::contract::RigFailure::RunawayVelocity(..))),
         "sixteen blocks settle in avian ({result:?}): the blow-up is gone; measure N = 16 in benches/rig.rs"
     );
+    let heavy_platen = RigSettings { platen_mass_t: 1e-2, ..RigSettings::default() };
+    settled(&scenario, &heavy_platen)
+        .expect("sixteen blocks settle under a 10 kg platen")
+        .stroke(None)
+        .expect("and make a stroke");
     scenario.blocks.truncate(8);
-    settled(&scenario).expect("eight blocks settle").stroke(None).expect("eight blocks make a stroke");
+    settled(&scenario, &RigSettings::default())
+        .expect("eight blocks settle")
+        .stroke(None)
+        .expect("eight blocks make a stroke");
 }
