@@ -14,7 +14,9 @@ use engine::AvianRig;
 use settings::AvianExtras;
 
 /// The rig's dH error without cycle jumping, relative to the largest |dH - dH(0)| of the run
-/// (part of the run's dH error bound); measured as for rapier (tests/avian.rs).
+/// (part of the run's dH error bound); taken as rapier's. Measured: after 2000 cycles of
+/// `above_criterion.ron`, avian's dH is 6e-5 of its change away from the map's
+/// (tests/avian_findings.rs), and every shipped scenario agrees (docs/conformance.md).
 pub const AVIAN_RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = 1e-3;
 
 /// The avian rig as a model; `faults` is empty except in `janus sensitivity`.

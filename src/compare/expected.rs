@@ -2,7 +2,8 @@
 //! that is a named, documented finding (docs/engine-findings.md), in one place. The gate then
 //! shows the disagreement as `expected failure` with its finding instead of failing; and when
 //! the engine agrees again (a fix upstream), the entry fails the gate until it is removed, so the
-//! change is seen. No engine built in has one today: rapier agrees on every shipped scenario.
+//! change is seen. No engine built in has one today: rapier and avian agree on every shipped
+//! scenario.
 
 use crate::outcome::{Check, ModelId};
 
