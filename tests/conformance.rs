@@ -13,6 +13,12 @@ fn failed(results: &[CaseResult]) -> Vec<&'static str> {
     results.iter().filter(|r| !r.passed()).map(|r| r.case).collect()
 }
 
+/// The cases engine rig `R` fails with `faults` injected, at the default settings.
+fn failed_with<R: EngineRig>(model: ModelId, faults: EngineFaults) -> Vec<&'static str> {
+    let settings = RigSettings { faults, ..RigSettings::default() };
+    failed(&conformance::run::<R>(model, &settings, &Default::default()).unwrap())
+}
+
 /// Every engine built in passes every case, each case with checks (the one suite run on every
 /// engine: a new engine in the registry is in this test).
 #[test]
@@ -41,17 +47,10 @@ fn every_engine_built_in_conforms() {
 #[cfg(feature = "avian")]
 #[test]
 fn avian_loads_from_its_total_normal_impulse_fail_every_load_case() {
-    let settings = RigSettings {
-        faults: EngineFaults { load_from_total_normal_impulse: true, ..EngineFaults::default() },
-        ..RigSettings::default()
-    };
-    let results = conformance::run::<janus::avian_model::engine::AvianRig>(
+    let failed = failed_with::<janus::avian_model::engine::AvianRig>(
         ModelId::Avian,
-        &settings,
-        &Default::default(),
-    )
-    .unwrap();
-    let failed = failed(&results);
+        EngineFaults { load_from_total_normal_impulse: true, ..EngineFaults::default() },
+    );
     for case in ["load_split_rigid", "load_split_tilting", "chain_forces", "height_change_in_full"] {
         assert!(failed.contains(&case), "{case} passed: failed only {failed:?}");
     }
@@ -64,28 +63,19 @@ fn avian_loads_from_its_total_normal_impulse_fail_every_load_case() {
 #[cfg(feature = "avian")]
 #[test]
 fn avian_blocks_left_behind_where_they_slipped_fail_the_worn_strokes_case_only() {
-    let settings = RigSettings {
-        faults: EngineFaults { blocks_left_behind: true, ..EngineFaults::default() },
-        ..RigSettings::default()
-    };
-    let results = conformance::run::<janus::avian_model::engine::AvianRig>(
+    let failed = failed_with::<janus::avian_model::engine::AvianRig>(
         ModelId::Avian,
-        &settings,
-        &Default::default(),
-    )
-    .unwrap();
-    assert_eq!(failed(&results), ["slip_over_worn_strokes"]);
+        EngineFaults { blocks_left_behind: true, ..EngineFaults::default() },
+    );
+    assert_eq!(failed, ["slip_over_worn_strokes"]);
 }
 
 #[test]
 fn a_contact_solver_giving_every_contact_ft_over_n_fails_every_split_case() {
-    let settings = RigSettings {
-        faults: EngineFaults { uniform_load_split: true, ..EngineFaults::default() },
-        ..RigSettings::default()
-    };
-    let results =
-        conformance::run::<engine_f64::RapierRig>(ModelId::Rapier, &settings, &Default::default()).unwrap();
-    let failed = failed(&results);
+    let failed = failed_with::<engine_f64::RapierRig>(
+        ModelId::Rapier,
+        EngineFaults { uniform_load_split: true, ..EngineFaults::default() },
+    );
     for case in ["load_split_rigid", "load_split_tilting", "chain_forces", "height_change_in_full"] {
         assert!(failed.contains(&case), "{case} passed: failed only {failed:?}");
     }
@@ -138,9 +128,10 @@ impl EngineRig for NoTilt {
 
 #[test]
 fn a_platen_that_does_not_tilt_fails_the_tilting_cases_only() {
-    let results =
-        conformance::run::<NoTilt>(ModelId::Rapier, &RigSettings::default(), &Default::default()).unwrap();
-    assert_eq!(failed(&results), ["load_split_tilting", "tilting_moment_balance"]);
+    assert_eq!(
+        failed_with::<NoTilt>(ModelId::Rapier, EngineFaults::default()),
+        ["load_split_tilting", "tilting_moment_balance"]
+    );
 }
 
 #[test]
