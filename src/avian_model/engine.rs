@@ -153,7 +153,7 @@ impl EngineRig for AvianRig {
     }
 
     /// Moves the slider back to the origin, and each block too: a block that slips stays behind by
-    /// its slip every stroke, and once it stands a few hundred mm from the origin avian's friction
+    /// its slip every stroke, and once it stands 100 mm or more from the origin avian's friction
     /// lets it slide back at the friction limit (docs/engine-findings.md, avian 5). The rig is the
     /// same for a block anywhere along the slider, and the lateral springs (the chain's too) are
     /// tied afresh at each stroke's start (`EngineRig::stroke`), so no spring sees the move.
