@@ -54,11 +54,7 @@ fn a_block_left_far_behind_the_sliders_origin_slides_back_at_the_friction_limit(
     let mut s = common::scenario("scenarios/above_criterion.ron").scenario;
     s.cycles = 2000.into();
     let dh = |model: &dyn janus::execute::Model| {
-        janus::execute::execute(model, &s, &mut janus::observe::Unobserved, &janus::execute::StopFlag::new())
-            .unwrap()
-            .outcome
-            .final_height_difference
-            .expect("a pair has a dH")
+        common::run_model(model, &s).outcome.final_height_difference.expect("a pair has a dH")
     };
     let map = common::run(ModelId::Map, &s).outcome.final_height_difference.unwrap();
     let shipped = dh(&AvianModel::default());

@@ -11,8 +11,13 @@ use std::process::{Command, Output};
 
 /// Runs one model on the scenario through the executor, unobserved; panics on a failure.
 pub fn run(model: ModelId, scenario: &Scenario) -> ModelRun {
-    execute(janus::cli::models::model(model).as_ref(), scenario, &mut Unobserved, &StopFlag::new())
-        .unwrap_or_else(|e| panic!("{model} failed: {e}"))
+    run_model(janus::cli::models::model(model).as_ref(), scenario)
+}
+
+/// The same for a model built by hand (an engine with faults injected, say).
+pub fn run_model(model: &dyn janus::execute::Model, scenario: &Scenario) -> ModelRun {
+    execute(model, scenario, &mut Unobserved, &StopFlag::new())
+        .unwrap_or_else(|e| panic!("{} failed: {e}", model.id()))
 }
 
 /// A shipped scenario or test fixture by its path from the repository root.
