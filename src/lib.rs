@@ -12,6 +12,8 @@ pub mod cli;
 pub mod compare;
 pub mod execute;
 pub mod figures;
+#[cfg(feature = "mujoco")]
+pub mod mujoco_model;
 pub mod observe;
 pub mod outcome;
 pub mod rapier_model;

@@ -6,6 +6,8 @@ use crate::analytic::map_model::IteratedMap;
 #[cfg(feature = "avian")]
 use crate::avian_model::AvianModel;
 use crate::execute::Model;
+#[cfg(feature = "mujoco")]
+use crate::mujoco_model::MujocoModel;
 use crate::outcome::ModelId;
 use crate::rapier_model::{Precision, RapierModel};
 use crate::rig::conformance::Conformance;
@@ -47,6 +49,8 @@ pub fn conformance(id: ModelId) -> Option<Conformance> {
         Engine::Rapier(model) => model.conformance(),
         #[cfg(feature = "avian")]
         Engine::Avian(model) => model.conformance(),
+        #[cfg(feature = "mujoco")]
+        Engine::Mujoco(model) => model.conformance(),
     })
 }
 
@@ -57,6 +61,8 @@ pub fn with_faults(id: ModelId, faults: EngineFaults) -> Option<Box<dyn Model>> 
         Engine::Rapier(model) => Box::new(model),
         #[cfg(feature = "avian")]
         Engine::Avian(model) => Box::new(model),
+        #[cfg(feature = "mujoco")]
+        Engine::Mujoco(model) => Box::new(model),
     })
 }
 
@@ -65,6 +71,8 @@ enum Engine {
     Rapier(RapierModel),
     #[cfg(feature = "avian")]
     Avian(AvianModel),
+    #[cfg(feature = "mujoco")]
+    Mujoco(MujocoModel),
 }
 
 /// The engine model of `id` with `faults`, if `id` is an engine.
@@ -76,6 +84,8 @@ fn engine(id: ModelId, faults: EngineFaults) -> Option<Engine> {
         ModelId::RapierF32 => rapier(Precision::F32),
         #[cfg(feature = "avian")]
         ModelId::Avian => Some(Engine::Avian(AvianModel { faults })),
+        #[cfg(feature = "mujoco")]
+        ModelId::Mujoco => Some(Engine::Mujoco(MujocoModel { faults })),
     }
 }
 

@@ -110,6 +110,12 @@ pub const RAPIER_F32: PairTolerance = RAPIER;
 #[cfg(feature = "avian")]
 pub const AVIAN: PairTolerance = RAPIER;
 
+/// The MuJoCo rig vs the map: the same rig, wear hook and cycle jumping, held to the same
+/// tolerances as [`RAPIER`] for the same reasons; where MuJoCo cannot meet one, that is a finding
+/// (docs/engine-findings.md), not a looser value here.
+#[cfg(feature = "mujoco")]
+pub const MUJOCO: PairTolerance = RAPIER;
+
 /// The default tolerances of `model` against the map (the reasons are on each constant); `None`
 /// for the map itself.
 pub fn default_for(model: ModelId) -> Option<PairTolerance> {
@@ -120,6 +126,8 @@ pub fn default_for(model: ModelId) -> Option<PairTolerance> {
         ModelId::RapierF32 => Some(RAPIER_F32),
         #[cfg(feature = "avian")]
         ModelId::Avian => Some(AVIAN),
+        #[cfg(feature = "mujoco")]
+        ModelId::Mujoco => Some(MUJOCO),
     }
 }
 

@@ -14,6 +14,8 @@ pub enum ModelId {
     RapierF32,
     #[cfg(feature = "avian")]
     Avian,
+    #[cfg(feature = "mujoco")]
+    Mujoco,
 }
 
 /// The command line's values and their help, from [`ModelId::info`].
@@ -44,7 +46,7 @@ pub struct ModelInfo {
 }
 
 impl ModelId {
-    /// Every model built in, in report order (avian with the default cargo feature `avian`).
+    /// Every model built in, in report order (avian with the default cargo feature `avian`, mujoco with the feature `mujoco`).
     pub const ALL: &[ModelId] = &[
         ModelId::Map,
         ModelId::ClosedForm,
@@ -52,6 +54,8 @@ impl ModelId {
         ModelId::RapierF32,
         #[cfg(feature = "avian")]
         ModelId::Avian,
+        #[cfg(feature = "mujoco")]
+        ModelId::Mujoco,
     ];
 
     pub fn info(self) -> ModelInfo {
@@ -82,6 +86,12 @@ impl ModelId {
                 name: "avian",
                 summary: "the same rig in avian3d (f64)",
                 tolerance_block: Some("avian"),
+            },
+            #[cfg(feature = "mujoco")]
+            ModelId::Mujoco => ModelInfo {
+                name: "mujoco",
+                summary: "the same rig in MuJoCo 3.17 (soft contacts)",
+                tolerance_block: Some("mujoco"),
             },
         }
     }

@@ -112,6 +112,8 @@ fn line_width(model: ModelId) -> f32 {
         ModelId::RapierF32 => 1.0,
         #[cfg(feature = "avian")]
         ModelId::Avian => 1.5,
+        #[cfg(feature = "mujoco")]
+        ModelId::Mujoco => 2.0,
     }
 }
 

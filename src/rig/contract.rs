@@ -76,6 +76,9 @@ pub enum RigFailure {
     /// The engine itself gave up (avian asserts on a collider whose bounds became NaN).
     #[error("the engine panicked: {0}")]
     EnginePanicked(String),
+    /// The engine warned of a bad state and reset itself (MuJoCo does, instead of failing).
+    #[error("the engine warned of {0}")]
+    EngineWarning(String),
 }
 
 /// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral

@@ -348,6 +348,9 @@ pub struct Tolerances {
     /// the avian rig vs the iterated map (read only in a build with avian).
     #[serde(skip_serializing_if = "ToleranceOverrides::is_empty")]
     pub avian: ToleranceOverrides,
+    /// the MuJoCo rig vs the iterated map (read only in a build with mujoco).
+    #[serde(skip_serializing_if = "ToleranceOverrides::is_empty")]
+    pub mujoco: ToleranceOverrides,
 }
 
 impl Tolerances {
@@ -361,6 +364,8 @@ impl Tolerances {
             ModelId::RapierF32 => Some(&self.rapier_f32),
             #[cfg(feature = "avian")]
             ModelId::Avian => Some(&self.avian),
+            #[cfg(feature = "mujoco")]
+            ModelId::Mujoco => Some(&self.mujoco),
         }
     }
 }
