@@ -1,0 +1,105 @@
+//! What MuJoCo 3.17's soft, convex contacts do to the rig (docs/engine-findings.md, "MuJoCo
+//! 3.17.0"), each measured on the shipped rig and held by a test: when one fails, MuJoCo (or the
+//! rig's settings) changed and the finding and its settings must be measured again.
+#![cfg(feature = "mujoco")]
+
+use janus::analytic::array::BlockArray;
+use janus::mujoco_model::engine::MujocoRig;
+use janus::mujoco_model::settings::{Cone, MujocoExtras};
+use janus::outcome::{CheckValue, ModelId};
+use janus::rapier_model::engine_f64::RapierRig;
+use janus::rig::contract::{EngineRig, RigFailure};
+use janus::rig::self_check::{self, CREEP_TOLERANCE};
+use janus::rig::settings::RigSettings;
+use janus::rig::springs::slider_target_mm;
+use janus::scenario::Scenario;
+
+fn table1_rig<R: EngineRig>(extras: &R::Extras) -> R {
+    R::new(&BlockArray::of_pair(&Scenario::table1().params()), &RigSettings::default(), extras)
+}
+
+/// MuJoCo's own defaults (solref 0.02 s, damping ratio 1; solimp 0.9 / 0.95 over 0.001; the
+/// pyramidal cone; no noslip) are made for robots of a few kg: under Table 1's 500 N on a 0.1 kg
+/// block the contact gives way and the block sinks through the slider while the rig settles.
+#[test]
+fn mujocos_default_contacts_let_a_loaded_block_sink_through_the_slider() {
+    let defaults = MujocoExtras {
+        substeps: 1,
+        cone: Cone::Pyramidal,
+        impratio: 1.0,
+        noslip_iterations: 0,
+        contact_time_constant_s: 0.02,
+        contact_damping_ratio: 1.0,
+        contact_impedance_at_touch: 0.9,
+        contact_impedance_deep: 0.95,
+        contact_impedance_width_mm: 0.001,
+    };
+    let mut rig = table1_rig::<MujocoRig>(&defaults);
+    let settled = rig.set_worn_heights(&[0.0, 0.0]);
+    assert!(matches!(settled, Err(RigFailure::FellThrough(..))), "{settled:?}");
+}
+
+/// MuJoCo's friction is soft too: a block the mechanics holds (mu FT = 900 N > kL L = 500 N)
+/// creeps along the slider under the lateral spring, 4.9 mm of the 50 mm stroke (measured) where
+/// the self-check allows 5e-3 mm. The noslip solver (10 iterations, the rig's default) solves
+/// the friction again without that softness: 2e-9 mm.
+#[test]
+fn without_the_noslip_solver_a_block_that_should_stick_creeps() {
+    let creep = |extras: MujocoExtras| {
+        let checks = self_check::run::<MujocoRig>(ModelId::Mujoco, &RigSettings::default(), &extras).unwrap();
+        let check = checks.iter().find(|c| c.name.ends_with("sticking_block_creep_mm")).unwrap();
+        let CheckValue::Number(mm) = check.actual else { panic!("{check:?}") };
+        mm
+    };
+    let without = creep(MujocoExtras { noslip_iterations: 0, ..MujocoExtras::default() });
+    assert!(without > 1.0, "creep without noslip {without} mm: MuJoCo's friction holds now");
+    let with = creep(MujocoExtras::default());
+    assert!(with.abs() < CREEP_TOLERANCE * Scenario::table1().rig.stroke_mm, "creep with noslip {with} mm");
+}
+
+/// The stroke of Table 1's pair worn `difference_mm` apart (block a the shorter, and the one that
+/// slips), after a first stroke: the steps on which block a lost its contact with the slider and
+/// its stroke-mean load [N].
+fn contact_losses<R: EngineRig>(extras: &R::Extras, difference_mm: f64) -> (usize, f64) {
+    let mut rig = table1_rig::<R>(extras);
+    rig.set_worn_heights(&[difference_mm, 0.0]).unwrap();
+    rig.stroke(None).unwrap();
+    rig.recentre();
+    let start = rig.block_x_mm();
+    rig.set_lateral_anchors(&start);
+    let steps = rig.settings().stroke_steps();
+    let stroke_mm = rig.array().stroke_mm;
+    let (mut lost, mut load_sum) = (0, 0.0);
+    for k in 1..=steps {
+        rig.step_slider_to(slider_target_mm(stroke_mm, k, steps)).unwrap();
+        let load = rig.contact_load_n()[0];
+        lost += usize::from(load == 0.0);
+        load_sum += load;
+    }
+    (lost, load_sum / steps as f64)
+}
+
+/// A lightly loaded block that slips chatters: MuJoCo's convex contact model pushes a sliding
+/// contact apart along its normal, and once the block's load is too small for its penetration to
+/// absorb the push, the block leaves the slider for some steps and lands again harder. On Table 1's
+/// pair worn apart by 0 to 3 mm (block a at 500 to 350 N) it never lost its contact; at 4 mm
+/// (300 N) on 9 of the stroke's 1000 steps, at 9 mm (50 N) on 161 (measured), with a stroke-mean
+/// load 28 % above the spring's (64.26 N against 50.03 N in rapier, the spring solution to 1e-4).
+/// Archard wear follows the load: the slipping block wears faster than the map's as the pair
+/// nears the zero-wear state, and the chatter makes each stroke's wear rate differ from the
+/// last's by more than cycle jumping can tell from a trend (docs/engine-findings.md, MuJoCo 3).
+#[test]
+fn a_lightly_loaded_slipping_block_chatters_in_mujoco() {
+    let mujoco = MujocoExtras::default();
+    let (lost_at_3mm, _) = contact_losses::<MujocoRig>(&mujoco, 3.0);
+    assert_eq!(lost_at_3mm, 0, "at 3 mm block a lost its contact on {lost_at_3mm} steps");
+    let (lost_at_9mm, mujoco_load) = contact_losses::<MujocoRig>(&mujoco, 9.0);
+    let (rapier_lost, rapier_load) = contact_losses::<RapierRig>(&Default::default(), 9.0);
+    assert_eq!(rapier_lost, 0, "rapier's block stays on the slider");
+    assert!(
+        lost_at_9mm > 100,
+        "at 9 mm block a lost its contact on only {lost_at_9mm} steps: the finding is gone"
+    );
+    let excess = mujoco_load / rapier_load - 1.0;
+    assert!(excess > 0.1, "at 9 mm block a's mean load is {excess:+.3} off rapier's: the finding is gone");
+}
