@@ -1,6 +1,6 @@
 //! One physics step of the rig (spring forces, slider target, health check, engine step) against
 //! a bare engine step of the same bodies, in the same run, for both rapier precisions and avian
-//! (ids `table1_rig_avian_*`); and one
+//! (ids `table1_rig_avian_*`) and MuJoCo with `--features mujoco` (`table1_rig_mujoco_*`); and one
 //! whole stroke, whose rate is the rig's strokes per second; each for N = 2 (Table 1), 4 and 16
 //! blocks on the rigid platen (the pair's ids unsuffixed, as before N blocks).
 //! Run: `cargo bench --profile dev --bench rig`.
@@ -22,7 +22,8 @@ fn array_of(blocks: usize) -> BlockArray {
 }
 
 /// `block_counts` beyond the pair: avian's rig blows up from 12 blocks on (docs/engine-findings.md,
-/// avian 6), so it is measured at 4 and 8.
+/// avian 6), and in MuJoCo's sixteen blocks of 62.5 N one chatters through the slider (MuJoCo 3),
+/// so those two are measured at 4 and 8.
 fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2]) {
     let array = array_of(2);
     let settings = RigSettings::default();
@@ -69,6 +70,8 @@ fn rig(c: &mut Criterion) {
     rig_in::<engine_f32::RapierRig>(c, "f32", [4, 16]);
     #[cfg(feature = "avian")]
     rig_in::<janus::avian_model::engine::AvianRig>(c, "avian", [4, 8]);
+    #[cfg(feature = "mujoco")]
+    rig_in::<janus::mujoco_model::engine::MujocoRig>(c, "mujoco", [4, 8]);
 }
 
 criterion_group! {

@@ -148,7 +148,7 @@ fn the_leaf_types_import_nothing_of_the_crate() {
 /// The engine-neutral rig layer (`src/rig/`: the contract, the wear hook, cycle jumping, the
 /// runner, the self-checks) imports no engine's folder and names no engine crate; each engine's
 /// crates are named in its own folder only (rapier's in `src/rapier_model/`, avian's and bevy's in
-/// `src/avian_model/`).
+/// `src/avian_model/`, mujoco-rs's in `src/mujoco_model/`).
 #[test]
 fn the_rig_layer_is_engine_neutral_and_each_engine_crate_is_named_in_its_folder_only() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -156,9 +156,10 @@ fn the_rig_layer_is_engine_neutral_and_each_engine_crate_is_named_in_its_folder_
     let rig = graph.get("rig").expect("src/rig exists");
     // The crates by their paths (`rapier3d::`, `use avian3d::...`), not the models' descriptions
     // that mention them.
-    let engines: [(&str, &[&str]); 2] = [
+    let engines: [(&str, &[&str]); 3] = [
         ("rapier_model", &["rapier3d::", "rapier3d_f64", "use rapier3d "]),
         ("avian_model", &["avian3d::", "use bevy::", "bevy::"]),
+        ("mujoco_model", &["mujoco_rs::"]),
     ];
     for (folder, _) in engines {
         assert!(!rig.contains(folder), "src/rig imports {rig:?}");
