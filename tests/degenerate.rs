@@ -77,17 +77,58 @@ fn the_criterion_grid_has_no_disagreement_and_its_unsettled_member_names_its_cyc
 
 #[test]
 fn the_regime_maps_members_on_the_criterion_are_unsettled_with_the_laws_cycles() {
-    // The law: 1/f = 2 + c n with c = 2.5e-5 dmu / 0.05; settled when 2f is 1e-4 of the change so
-    // far, 1 - 2f(2e6) (at most 1e-4).
+    // The law: 1/f = 2 + c n with c = 2.5e-5 dmu / 0.05; settled when 2f = 1e-4, the final-value
+    // target (the time constant's, 5e-4 / e of the change so far, is looser: the change is above
+    // 0.8 for each).
     for dmu in [0.01, 0.05, 0.10] {
         let result = judged(table1(0.5 - dmu, 0.50, 2_000_000));
         assert_eq!(result.verdict, Verdict::Unsettled, "dmu {dmu}");
         let c = 2.5e-5 * dmu / 0.05;
-        let change = 1.0 - 2.0 / (2.0 + c * 2e6);
-        let law_cycles = (2.0 / (1e-4 * change) - 2.0) / c;
+        let law_cycles = (2.0 / 1e-4 - 2.0) / c;
         let needed = result.unsettled.unwrap().cycles_needed.unwrap() as f64;
         assert!((needed / law_cycles - 1.0).abs() < 0.02, "dmu {dmu}: {needed} against {law_cycles}");
     }
+}
+
+#[test]
+fn a_geometric_approach_is_settled_once_what_is_still_to_come_cannot_decide_a_check() {
+    // steady_wear.ron: tau = 6938 cycles. Settled when the remainder R moves the time constant by
+    // at most 5e-4 (a tenth of the tightest tolerance, 5e-3): (e - 1) R / C <= 5e-4, R / C =
+    // exp(-n / tau), so n >= 8.1 tau = 56400. The rule before (R <= 1e-4 C) needed 9.2 tau,
+    // 64915 cycles, and called a run of 9 tau unsettled.
+    let run = |cycles| {
+        let mut s = scenario("scenarios/steady_wear.ron").scenario;
+        s.cycles = Cycles::Fixed(cycles);
+        judged(s)
+    };
+    let nine = run(62_442);
+    assert_eq!(nine.verdict, Verdict::Agree, "{:#?}", nine.checks);
+    let map = &nine.runs[0].outcome;
+    assert_eq!(map.regime, Regime::SteadyWear);
+    // Its time constant is within the 5e-4 the rule allows of a run 29 tau long, where nothing
+    // is left to come.
+    let long = run(200_000).runs[0].outcome.time_constant_cycles.unwrap();
+    let tau = map.time_constant_cycles.unwrap();
+    assert!((tau / long - 1.0).abs() <= 5e-4, "{tau} against {long}");
+    // At 7.9 tau it is not settled yet, and says it needs about 8.3 tau.
+    let early = run(55_000);
+    assert_eq!(early.verdict, Verdict::Unsettled);
+    let needed = early.unsettled.unwrap().cycles_needed.unwrap() as f64;
+    assert!((needed / (8.1 * long) - 1.0).abs() < 0.05, "{needed}");
+}
+
+#[test]
+fn on_the_criterion_a_run_of_billions_of_cycles_resolves_its_own_approach() {
+    // b.friction 0.50, dmu 0.01 with Settle(max: 1e10): 1/f = 2 + 5e-6 n, settled when 2f = 1e-4,
+    // n = 4.0e9. Before issue 28 the map read its split off heights of H ~ 94, whose rounding
+    // (1e-14) exceeds the wear imbalance there (6e-15): it ran to 8.3e9 cycles and called the end
+    // steady wear, a DISAGREE with the closed forms' zero wear.
+    let result = judged(settling(table1(0.49, 0.50, 1), 10_000_000_000));
+    assert_eq!(result.verdict, Verdict::Agree, "{:#?}", result.checks);
+    let map = &result.runs[0].outcome;
+    assert_eq!((map.regime, map.approach), (Regime::ZeroWear, Some(Approach::Algebraic)));
+    let cycles = map.cycles.unwrap() as f64;
+    assert!((cycles / 4.0e9 - 1.0).abs() < 0.05, "{cycles}");
 }
 
 #[test]

@@ -27,9 +27,13 @@ pub fn load_split_n(p: &Params, worn_mm: [f64; 2]) -> [f64; 2] {
     [load_a, p.total_load_n - load_a]
 }
 
-/// Eqs. 1–3 for both blocks. A constrained block neither slips nor wears.
+/// Eqs. 1–5 for both blocks: the load split of the worn heights, then [`stroke_at_loads`].
 pub fn stroke(p: &Params, worn_mm: [f64; 2]) -> Stroke {
-    let load_n = load_split_n(p, worn_mm);
+    stroke_at_loads(p, load_split_n(p, worn_mm))
+}
+
+/// Eqs. 1–3 for both blocks at given loads. A constrained block neither slips nor wears.
+pub fn stroke_at_loads(p: &Params, load_n: [f64; 2]) -> Stroke {
     let mut slip_mm = [0.0; 2];
     let mut wear_mm = [0.0; 2];
     for side in Side::BOTH {

@@ -130,7 +130,7 @@ impl Stepper for MapRun {
             let Some(state) = states.next() else { return Ok(None) };
             self.state = state;
             self.sampled.push(state);
-            return Ok(Some(sample_of(&self.params, &state)));
+            return Ok(Some(sample_of(&self.params, &self.map, &state)));
         }
         // The first sample is the start.
         if !self.sampled.is_empty() {
@@ -145,7 +145,7 @@ impl Stepper for MapRun {
             };
         }
         self.sampled.push(self.state);
-        Ok(Some(sample_of(&self.params, &self.state)))
+        Ok(Some(sample_of(&self.params, &self.map, &self.state)))
     }
 
     fn finish(&mut self, trajectory: &mut Trajectory) -> Result<Finished, ModelFailure> {
@@ -183,10 +183,15 @@ impl Stepper for MapRun {
     }
 }
 
-/// The sample for a map state: heights as iterated, the stroke from Eqs. 1–5.
-fn sample_of(p: &Params, state: &MapState) -> Sample {
+/// The sample for a map state: heights as iterated; the stroke (Eqs. 1–3) at the load split of
+/// the carried height difference y (Eq. 5 through [`DimensionlessMap::load_fraction_a`]), not of
+/// the two heights. The heights grow with the run, so a split recomputed from them carries their
+/// rounding into the wear imbalance: 1e-16 of H ~ 94 after 8e9 cycles on the criterion, where
+/// the imbalance itself is 6e-15 (issue 28). From y it is resolved over any run.
+fn sample_of(p: &Params, map: &DimensionlessMap, state: &MapState) -> Sample {
     let scale_mm = p.height_scale_mm();
-    let stroke = dimensional::stroke(p, state.heights().map(|h| h * scale_mm));
+    let load_a_n = map.load_fraction_a(state.height_difference()) * p.total_load_n;
+    let stroke = dimensional::stroke_at_loads(p, [load_a_n, p.total_load_n - load_a_n]);
     Sample {
         cycle: state.cycle,
         height_difference: state.height_difference(),
@@ -227,7 +232,7 @@ impl MapRun {
             if self.sampled.get(at).is_none_or(|t| t.cycle != s.cycle) {
                 self.sampled.insert(at, s);
             }
-            trajectory.insert(sample_of(&self.params, &s));
+            trajectory.insert(sample_of(&self.params, &self.map, &s));
         }
     }
 }

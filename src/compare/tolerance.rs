@@ -239,6 +239,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_maps_settling_targets_are_a_tenth_of_the_tightest_default_tolerances() {
+        // trajectory::analysis settles the map where what is still to come cannot decide a check:
+        // a tenth of the tightest tolerance of each. Tightening a default here must move them.
+        let defaults: Vec<PairTolerance> = ModelId::ALL.iter().filter_map(|&m| default_for(m)).collect();
+        let tightest = |of: fn(&PairTolerance) -> f64| defaults.iter().map(of).fold(f64::INFINITY, f64::min);
+        let final_values = tightest(|t| t.load_fraction).min(tightest(|t| t.height_difference));
+        assert_eq!(crate::trajectory::SETTLE_HEIGHT_DIFFERENCE, 0.1 * final_values);
+        assert_eq!(crate::trajectory::SETTLE_TIME_CONSTANT_ERROR, 0.1 * tightest(|t| t.time_constant));
+    }
+
+    #[test]
     fn an_override_set_by_its_name_changes_that_tolerance_and_no_other() {
         // Ties the field names (FIELDS), the file's keys (serde) and both positional lists.
         for (i, name) in ToleranceOverrides::FIELDS.iter().enumerate() {

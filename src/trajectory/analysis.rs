@@ -6,7 +6,8 @@
 //!   fixed factor per cycle, a terminal state with a nonzero linear rate) or algebraic (the rate
 //!   falls as a power of the cycle count, as on the criterion, where the linear rate vanishes and
 //!   the distance left falls as 1/n). The fit estimates the change still to come; the run is
-//!   settled when that is small against the change so far and against the tolerances
+//!   settled when that can no longer decide a check: at most a tenth of the tightest tolerance
+//!   of each check the outcome is compared in, the final values' and the time constant's
 //!   ([`settle_target`]), or within the model's own dH error bound. Without a clean decay, a run
 //!   is settled only when its rate is below what the model resolves or dH has not moved over the
 //!   last tenth by more than the model's error bound.
@@ -41,18 +42,23 @@ pub fn has_run_away(load_fraction_a: f64) -> bool {
     (load_fraction_a - 0.5).abs() >= RUNAWAY_LOAD_FRACTION - 0.5
 }
 
-/// A run is settled when less than this much dH is estimated still to come (and less than
-/// [`SETTLE_FRACTION_OF_CHANGE`] of the change so far). It is ten times below the tightest default
-/// comparison tolerance (1e-3), so settling error cannot decide a check of a final value.
+/// A run is settled for the checks of its final values (FN/FT and the height coordinate, both
+/// absolute) when less than this much of the height coordinate is estimated still to come: a
+/// tenth of the tightest default tolerance of those checks (1e-3, the closed forms';
+/// `compare::tolerance`, where a test ties the two), so that what is still to come cannot decide
+/// them. FN_a/FT moves by g = kappa/kN (1/2 for equal springs) of it.
 pub const SETTLE_HEIGHT_DIFFERENCE: f64 = 1e-4;
 
-/// ... and when the change still to come is at most this fraction of the change so far. The time
-/// constant is the crossing of (1 - 1/e) of the whole change: a remainder rho of it moves that
-/// threshold by 0.632 rho of the change, where dH climbs at 0.368 of the change per time
-/// constant, so the time constant is off by at most 1.7 rho relative: 1.7e-4, thirty times below
-/// the tightest time-constant tolerance (5e-3, the closed forms'). Without it a run whose whole
-/// change is small (FT = 1e-6 N: dH moves by 2.5e-11) counted as settled at any length.
-pub const SETTLE_FRACTION_OF_CHANGE: f64 = 1e-4;
+/// ... and for its time constant when the change still to come can move the time constant by at
+/// most this, relative: a tenth of the tightest default time-constant tolerance (5e-3, the closed
+/// forms'). The time constant is the crossing of (1 - 1/e) of the change so far; a remainder R
+/// still to come moves that threshold by (1 - 1/e) R, so the crossing by (1 - 1/e) R / v(tau),
+/// v the rate of the height coordinate there, to first order and for any shape of approach
+/// ([`settle_target`]). Geometrically (v(tau) = C / (e tau), C the whole change) that is
+/// (e - 1) R / C relative; algebraically on the criterion (eps0 / (1 + G eps0 n)) e R / C. The
+/// rule replaced one that asked R <= 1e-4 C of every run, which needed 9.2 time constants of a
+/// geometric approach where 8.1 resolve the time constant to a tenth of its tolerance (issue 28).
+pub const SETTLE_TIME_CONSTANT_ERROR: f64 = 5e-4;
 
 /// Smaller-to-larger per-cycle wear ratio above which both blocks count as still wearing.
 const STEADY_WEAR_RATIO: f64 = 0.5;
@@ -244,14 +250,17 @@ enum Settling {
     },
 }
 
-/// The change of the height coordinate still to come at which a run counts as settled: at most
-/// [`SETTLE_HEIGHT_DIFFERENCE`] and [`SETTLE_FRACTION_OF_CHANGE`] of the change so far, but never
-/// below the model's own dH error bound (below it, nothing more can be resolved).
+/// The change of the height coordinate still to come at which a run counts as settled: small
+/// enough for every check the map's outcome is compared in. At most [`SETTLE_HEIGHT_DIFFERENCE`]
+/// (the final values) and, where the run has a time constant, at most what moves it by
+/// [`SETTLE_TIME_CONSTANT_ERROR`] relative: R <= E tau v(tau) / (1 - 1/e), with v(tau) the rate of
+/// the height coordinate over the two samples about the crossing. Never below the model's own dH
+/// error bound (below it, nothing more can be resolved).
 pub fn settle_target(trajectory: &Trajectory) -> f64 {
-    let change = height_difference_change(trajectory).unwrap_or(0.0);
-    SETTLE_HEIGHT_DIFFERENCE
-        .min(SETTLE_FRACTION_OF_CHANGE * change)
-        .max(trajectory.height_difference_resolution)
+    let time_constant = time_constant_crossing(trajectory).map_or(f64::INFINITY, |crossing| {
+        SETTLE_TIME_CONSTANT_ERROR * crossing.cycle * crossing.rate / (1.0 - (-1.0f64).exp())
+    });
+    SETTLE_HEIGHT_DIFFERENCE.min(time_constant).max(trajectory.height_difference_resolution)
 }
 
 fn settling(trajectory: &Trajectory) -> Settling {
@@ -262,7 +271,7 @@ fn settling(trajectory: &Trajectory) -> Settling {
         return if fit.remaining <= target {
             Settling::Settled { decay: Some(fit) }
         } else {
-            Settling::Unsettled { more_cycles: Some(fit.cycles_until(target)), approach: Some(fit.approach) }
+            Settling::Unsettled { more_cycles: fit.cycles_until(target), approach: Some(fit.approach) }
         };
     }
     // No clean decay: the rate is noise at the model's floor, constant, or growing.
@@ -311,11 +320,30 @@ struct DecayFit {
 /// approach the models show.
 const MAX_EXPONENT: f64 = 0.9;
 
-/// Rates within this many units of roundoff of the largest height (at least 1) times the largest
-/// wear per cycle are not fitted: the imbalance is a difference of two wear terms whose loads come
-/// from heights of that size (steady_wear.ron's noise after 2e5 cycles, H ~ 56: 6e-14 of the wear
-/// per cycle, here a floor of 1.2e-11).
+/// Rates within this many units of roundoff of the wear terms they are the difference of are
+/// noise and not fitted ([`rate_noise_floor`]).
 const FIT_NOISE_ULPS: f64 = 1000.0;
+
+/// [`FIT_NOISE_ULPS`] units of roundoff of the wear terms whose difference is the rate at
+/// `sample`, with the rounding of the height their loads are computed from.
+/// - The pair: its split follows from the carried height difference y (Eq. 5; the map's samples
+///   take it from y, the rigs measure their loads), which stays near [-1, 1] however long the
+///   run, so the terms round at the size of this stroke's wear. On the criterion that wear dies
+///   as 1/n and the rate as 1/n^2, and the floor follows it down: b.friction 0.50, dmu 0.01 is
+///   resolved up to 1e16 cycles (issue 28). Before, the floor was the N-block one below, under
+///   which the rate there fell long before the run had settled.
+/// - N blocks share the load through their heights themselves, which grow with the run: the
+///   largest height (at least 1) times the run's largest wear per cycle (steady_wear.ron's noise
+///   after 2e5 cycles when the pair's split was read so, H ~ 56: 6e-14 of the wear per cycle).
+fn rate_noise_floor(trajectory: &Trajectory, sample: &Sample) -> f64 {
+    let (height, wear) = if trajectory.block_names.is_none() {
+        let wear_now = sample.blocks.iter().map(|b| b.wear_per_cycle.abs()).fold(0.0, f64::max);
+        (sample.height_difference.abs(), wear_now)
+    } else {
+        (largest_height(sample), largest_wear_per_cycle(trajectory))
+    };
+    FIT_NOISE_ULPS * f64::EPSILON * height.max(1.0) * wear
+}
 
 /// A fit counts only if the distance it says was covered over the last stretch is within this
 /// fraction of the distance the height coordinate moved: noise that happens to fall three times
@@ -335,8 +363,7 @@ fn decay_fit(trajectory: &Trajectory) -> Option<DecayFit> {
         (s0.height_difference_rate(), s1.height_difference_rate(), s2.height_difference_rate());
     let same_sign = v0.signum() == v1.signum() && v1.signum() == v2.signum();
     // A rate this close to the rounding of the wear terms it is the difference of is noise.
-    let floor =
-        FIT_NOISE_ULPS * f64::EPSILON * largest_height(s2).max(1.0) * largest_wear_per_cycle(trajectory);
+    let floor = rate_noise_floor(trajectory, s2);
     if !(s0.cycle < s1.cycle
         && s1.cycle < s2.cycle
         && same_sign
@@ -405,7 +432,9 @@ fn decay_fit(trajectory: &Trajectory) -> Option<DecayFit> {
 impl DecayFit {
     /// Further cycles until the distance still to go is `target`: eps falls as u^-(1-q)/q, u
     /// growing linearly (geometrically, ln(eps / target) / k).
-    fn cycles_until(&self, target: f64) -> u64 {
+    /// `None` when the fit gives no finite count (a rate so slow that the quotient overflows):
+    /// no estimate rather than u64::MAX cycles.
+    fn cycles_until(&self, target: f64) -> Option<u64> {
         let ratio = self.remaining / target;
         let more = if self.exponent < GEOMETRIC_EXPONENT {
             ratio.ln() / self.slope
@@ -413,11 +442,7 @@ impl DecayFit {
             let q = self.exponent;
             (self.scaled_rate / (q * self.slope)) * (ratio.powf(q / (1.0 - q)) - 1.0)
         };
-        if more.is_finite() {
-            more.max(1.0).ceil() as u64
-        } else {
-            u64::MAX
-        }
+        (more.is_finite() && more < u64::MAX as f64).then(|| more.max(1.0).ceil() as u64)
     }
 
     /// Each block's wear per cycle carried to the end of the approach: linear in the distance
@@ -461,6 +486,18 @@ fn runaway_cycles(trajectory: &Trajectory) -> Option<u64> {
 }
 
 fn time_constant(trajectory: &Trajectory) -> Option<f64> {
+    time_constant_crossing(trajectory).map(|crossing| crossing.cycle.ceil())
+}
+
+/// Where |dH - dH(0)| crosses (1 - 1/e) of its change so far.
+struct Crossing {
+    /// Interpolated linearly between the samples about it (not rounded).
+    cycle: f64,
+    /// |d dH / dn| between those samples.
+    rate: f64,
+}
+
+fn time_constant_crossing(trajectory: &Trajectory) -> Option<Crossing> {
     let threshold = time_constant_threshold(trajectory)?;
     let samples = trajectory.samples();
     let start = samples[0].height_difference;
@@ -468,7 +505,11 @@ fn time_constant(trajectory: &Trajectory) -> Option<f64> {
     let k = samples.iter().position(|s| change(s) >= threshold)?;
     let (before, after) = (&samples[k - 1], &samples[k]);
     let fraction = (threshold - change(before)) / (change(after) - change(before));
-    Some((before.cycle as f64 + fraction * (after.cycle - before.cycle) as f64).ceil())
+    let cycles = (after.cycle - before.cycle) as f64;
+    Some(Crossing {
+        cycle: before.cycle as f64 + fraction * cycles,
+        rate: (change(after) - change(before)) / cycles,
+    })
 }
 
 #[cfg(test)]
@@ -549,6 +590,25 @@ mod tests {
         // 63.2 % of the change: eps = 1/e, n = (e - 1)/G = 17183.
         let tau = o.time_constant_cycles.unwrap();
         assert!((tau / 17183.0 - 1.0).abs() < 1e-3, "{tau}");
+    }
+
+    #[test]
+    fn a_slow_algebraic_approach_is_fitted_however_far_its_wear_has_died() {
+        // The criterion's law with G = 1e-9: at 2e13 cycles eps = 5e-5 and the rate G eps^2 =
+        // 2.5e-18, far below the roundoff of the run's first wear (1e-3: 2.2e-16 at 1000 ulps) but
+        // not of this stroke's (5e-8). Read against the first, the rate was noise, the run
+        // settled without a fit and both blocks' equal wear read as steady wear.
+        let g = 1e-9;
+        let mut t = Trajectory::new(1e-10);
+        let mut n = 0u64;
+        while n <= 20_000_000_000_000 {
+            let eps = 1.0 / (1.0 + g * n as f64);
+            let b = 1e-3 * eps;
+            t.insert(sample(n, 1.0 - eps, [g * eps * eps + b, b]));
+            n = SampleSchedule::default().next_after(n);
+        }
+        let o = outcome(&t);
+        assert_eq!((o.regime, o.approach), (Regime::ZeroWear, Some(Approach::Algebraic)));
     }
 
     #[test]

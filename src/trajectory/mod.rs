@@ -6,7 +6,7 @@ mod analysis;
 
 pub use analysis::{
     has_run_away, height_difference_change, outcome, resolved_change, settle_target, time_constant_threshold,
-    RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_FRACTION_OF_CHANGE, SETTLE_HEIGHT_DIFFERENCE,
+    RESOLVED_CHANGE_FACTOR, RUNAWAY_LOAD_FRACTION, SETTLE_HEIGHT_DIFFERENCE, SETTLE_TIME_CONSTANT_ERROR,
 };
 
 use crate::outcome::{Check, ModelId, Outcome};
