@@ -92,19 +92,33 @@ proptest! {
     }
 
     /// The height difference moves monotonically towards its terminal value and never past it,
-    /// to within one rounding of y: the map iterates y as an origin plus a finely rounded offset
-    /// (src/analytic/dimensionless.rs), and where the change per cycle is below ulp(y) the
-    /// rounded sum can fall back by one ulp. It never falls further behind its furthest value.
+    /// to within what the rounded iteration resolves there. The map iterates y as an origin plus a
+    /// finely rounded offset (src/analytic/dimensionless.rs): reading origin + offset rounds once
+    /// (an ulp of y), and near a fixed point the iteration comes to rest where the rounded
+    /// increment c0 + c1 y + c2 y^2 vanishes, off the exact zero by its rounding over the growth
+    /// rate g. That rounding is taken as two epsilons of the terms: two fused multiply-adds of
+    /// half an epsilon each, and as much again for the coefficients' re-expansion about each
+    /// origin. A steady state with g = -4.4e-3 and terms adding to 6.1e-3 (the regression case
+    /// cc 0b6b48...) rests 2 ulps of y behind the furthest value it reached, within the 7.0 ulps
+    /// this allows there; the claim before, one ulp of y, was wrong.
     #[test]
     fn the_approach_is_monotone(s in arbitrary_scenario(5e-3)) {
         let p = s.params();
+        let map = DimensionlessMap::new(&p);
         let terminal = terminal::terminal_state(&p);
         let ys: Vec<f64> = dimensionless_run(&p, 20_000).into_iter().map(|(_, _, y)| y).collect();
         let direction = terminal.height_difference.signum();
+        let resolved = |y: f64| {
+            let (increment, _) = map.cycle_at(y);
+            let terms = increment.c0.abs() + (increment.c1 * y).abs() + (increment.c2 * y * y).abs();
+            // Where the map is flat (a zero-wear state: both blocks stuck or unloaded) nothing moves.
+            let rest = if terms == 0.0 { 0.0 } else { 2.0 * f64::EPSILON * terms / map.growth_rate_per_cycle(y).abs() };
+            f64::EPSILON * y.abs().max(f64::MIN_POSITIVE) + rest
+        };
         let mut furthest = ys[0] * direction;
         for w in ys.windows(2) {
-            let (y, ulp) = (w[1] * direction, f64::EPSILON * w[1].abs().max(f64::MIN_POSITIVE));
-            prop_assert!(y >= furthest - ulp, "moved backwards: {} -> {}", w[0], w[1]);
+            let y = w[1] * direction;
+            prop_assert!(y >= furthest - resolved(w[1]), "moved backwards: {} -> {}", w[0], w[1]);
             furthest = furthest.max(y);
         }
         let last = *ys.last().unwrap();
