@@ -8,10 +8,10 @@ mod common;
 use janus::analytic::array::BlockArray;
 use janus::avian_model::engine::AvianRig;
 use janus::avian_model::settings::AvianExtras;
-use janus::avian_model::AvianModel;
 use janus::outcome::ModelId;
 use janus::rig::contract::EngineRig;
 use janus::rig::faults::EngineFaults;
+use janus::rig::model::RigModel;
 use janus::rig::settings::RigSettings;
 use janus::scenario::Scenario;
 
@@ -57,13 +57,13 @@ fn a_block_left_far_behind_the_sliders_origin_slides_back_at_the_friction_limit(
         common::run_model(model, &s).outcome.final_height_difference.expect("a pair has a dH")
     };
     let map = common::run(ModelId::Map, &s).outcome.final_height_difference.unwrap();
-    let shipped = dh(&AvianModel::default());
+    let avian = |faults| RigModel::<AvianRig>::new(ModelId::Avian, faults);
+    let shipped = dh(&avian(EngineFaults::default()));
     assert!(
         ((shipped - map) / map).abs() < 1e-3,
         "the rig as shipped: avian {shipped} against the map's {map}"
     );
-    let left_behind =
-        dh(&AvianModel { faults: EngineFaults { blocks_left_behind: true, ..EngineFaults::default() } });
+    let left_behind = dh(&avian(EngineFaults { blocks_left_behind: true, ..EngineFaults::default() }));
     let shortfall = (map - left_behind) / map;
     assert!(
         shortfall > 0.05,

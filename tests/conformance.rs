@@ -87,6 +87,9 @@ struct NoTilt(engine_f64::RapierRig);
 impl EngineRig for NoTilt {
     type Extras = <engine_f64::RapierRig as EngineRig>::Extras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = engine_f64::RapierRig::RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+    fn extras_for(scenario: &janus::scenario::Scenario) -> Self::Extras {
+        engine_f64::RapierRig::extras_for(scenario)
+    }
     fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self {
         NoTilt(engine_f64::RapierRig::new(
             &BlockArray { platen: Platen::Rigid, ..array.clone() },

@@ -38,6 +38,7 @@ use crate::rig::contract::{
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
 use crate::rig::springs::{self, Attachment, BlockState};
+use crate::scenario::Scenario;
 
 /// The rig in an avian world, with the entities janus steers it by.
 pub struct AvianRig {
@@ -54,6 +55,10 @@ pub struct AvianRig {
 impl EngineRig for AvianRig {
     type Extras = AvianExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = super::AVIAN_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+
+    fn extras_for(scenario: &Scenario) -> AvianExtras {
+        AvianExtras::from_overrides(&scenario.avian)
+    }
 
     fn new(array: &BlockArray, settings: &RigSettings, extras: &AvianExtras) -> AvianRig {
         let mut app = headless_app(settings, extras);

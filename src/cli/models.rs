@@ -3,15 +3,11 @@
 use super::error::CliError;
 use crate::analytic::closed_form::ClosedForm;
 use crate::analytic::map_model::IteratedMap;
-#[cfg(feature = "avian")]
-use crate::avian_model::AvianModel;
 use crate::execute::Model;
-#[cfg(feature = "mujoco")]
-use crate::mujoco_model::MujocoModel;
 use crate::outcome::ModelId;
-use crate::rapier_model::{Precision, RapierModel};
 use crate::rig::conformance::Conformance;
 use crate::rig::faults::EngineFaults;
+use crate::rig::model::{EngineModel, RigModel};
 
 pub fn model(id: ModelId) -> Box<dyn Model> {
     match id {
@@ -45,48 +41,29 @@ pub fn chosen_engines(named: &[ModelId]) -> Result<Vec<ModelId>, CliError> {
 /// The conformance routine (`rig::conformance`) on engine `id`; `None` for a model that simulates
 /// no rig.
 pub fn conformance(id: ModelId) -> Option<Conformance> {
-    Some(match engine(id, EngineFaults::default())? {
-        Engine::Rapier(model) => model.conformance(),
-        #[cfg(feature = "avian")]
-        Engine::Avian(model) => model.conformance(),
-        #[cfg(feature = "mujoco")]
-        Engine::Mujoco(model) => model.conformance(),
-    })
+    Some(engine(id, EngineFaults::default())?.conformance())
 }
 
 /// Engine `id`'s rig model with `faults` injected (`janus sensitivity`); `None` for a model that
 /// simulates no rig.
 pub fn with_faults(id: ModelId, faults: EngineFaults) -> Option<Box<dyn Model>> {
-    Some(match engine(id, faults)? {
-        Engine::Rapier(model) => Box::new(model),
+    Some(engine(id, faults)?)
+}
+
+/// The engine model of `id` with `faults`, if `id` is an engine: the rig each engine's folder
+/// builds, on the one model over the rig contract.
+fn engine(id: ModelId, faults: EngineFaults) -> Option<Box<dyn EngineModel>> {
+    Some(match id {
+        ModelId::Map | ModelId::ClosedForm => return None,
+        ModelId::Rapier => Box::new(RigModel::<crate::rapier_model::engine_f64::RapierRig>::new(id, faults)),
+        ModelId::RapierF32 => {
+            Box::new(RigModel::<crate::rapier_model::engine_f32::RapierRig>::new(id, faults))
+        }
         #[cfg(feature = "avian")]
-        Engine::Avian(model) => Box::new(model),
+        ModelId::Avian => Box::new(RigModel::<crate::avian_model::engine::AvianRig>::new(id, faults)),
         #[cfg(feature = "mujoco")]
-        Engine::Mujoco(model) => Box::new(model),
+        ModelId::Mujoco => Box::new(RigModel::<crate::mujoco_model::engine::MujocoRig>::new(id, faults)),
     })
-}
-
-/// An engine's rig model.
-enum Engine {
-    Rapier(RapierModel),
-    #[cfg(feature = "avian")]
-    Avian(AvianModel),
-    #[cfg(feature = "mujoco")]
-    Mujoco(MujocoModel),
-}
-
-/// The engine model of `id` with `faults`, if `id` is an engine.
-fn engine(id: ModelId, faults: EngineFaults) -> Option<Engine> {
-    let rapier = |precision| Some(Engine::Rapier(RapierModel { precision, faults }));
-    match id {
-        ModelId::Map | ModelId::ClosedForm => None,
-        ModelId::Rapier => rapier(Precision::F64),
-        ModelId::RapierF32 => rapier(Precision::F32),
-        #[cfg(feature = "avian")]
-        ModelId::Avian => Some(Engine::Avian(AvianModel { faults })),
-        #[cfg(feature = "mujoco")]
-        ModelId::Mujoco => Some(Engine::Mujoco(MujocoModel { faults })),
-    }
 }
 
 /// The models named by `--models`, in a fixed order, the map first: it is the reference.

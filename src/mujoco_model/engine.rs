@@ -32,6 +32,7 @@ use crate::rig::contract::{
 };
 use crate::rig::settings::RigSettings;
 use crate::rig::springs::{self, Attachment, BlockState};
+use crate::scenario::Scenario;
 
 /// The slider's mass against the rig's [t]: the blocks' friction (at most FT, ~1e3 N) moves it
 /// by ~1e-7 mm in a step of 5e-4 s before its velocity is set again.
@@ -70,6 +71,11 @@ pub struct MujocoRig {
 impl EngineRig for MujocoRig {
     type Extras = MujocoExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = super::MUJOCO_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+
+    /// MuJoCo's settings have no scenario block yet: its defaults.
+    fn extras_for(_scenario: &Scenario) -> MujocoExtras {
+        MujocoExtras::default()
+    }
 
     fn new(array: &BlockArray, settings: &RigSettings, extras: &MujocoExtras) -> MujocoRig {
         let height = nominal_block_height_mm(array);

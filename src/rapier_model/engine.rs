@@ -33,6 +33,7 @@ use crate::rig::contract::{
 use crate::rig::faults::EngineFaults;
 use crate::rig::settings::RigSettings;
 use crate::rig::springs::{self, Attachment, BlockState};
+use crate::scenario::Scenario;
 
 /// A janus number (f64) as the engine's float.
 #[allow(clippy::unnecessary_cast)] // a no-op in the f64 build
@@ -65,6 +66,10 @@ impl EngineRig for RapierRig {
     type Extras = RapierExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 =
         crate::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
+
+    fn extras_for(scenario: &Scenario) -> RapierExtras {
+        RapierExtras::from_overrides(&scenario.rapier)
+    }
 
     fn new(array: &BlockArray, settings: &RigSettings, extras: &RapierExtras) -> RapierRig {
         let mut world = PhysicsWorld::new();

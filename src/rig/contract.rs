@@ -7,7 +7,7 @@ use super::settings::RigSettings;
 use super::springs::slider_target_mm;
 use crate::analytic::array::BlockArray;
 use crate::observe::{BlockFrame, RigFrame};
-use crate::scenario::default_block_name;
+use crate::scenario::{default_block_name, Scenario};
 
 /// What one stroke measured, per block in the scenario's order.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +93,9 @@ pub trait EngineRig: Send + Sized {
     /// The rig's dH error without cycle jumping, relative to the largest |dH - dH(0)| of the run,
     /// as measured for this engine (part of the run's dH error bound).
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64;
+
+    /// The engine's own settings for `scenario`: its defaults with the scenario's overrides.
+    fn extras_for(scenario: &Scenario) -> Self::Extras;
 
     fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self;
 

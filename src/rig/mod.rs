@@ -7,7 +7,8 @@
 //! - [`self_check`]: the engine self-checks against the quasi-static formulas; [`conformance`]:
 //!   the one suite of named cases every engine must pass;
 //! - [`faults`]: engine faults injected on purpose (`janus sensitivity`);
-//! - [`start`] and the runner below: a rig's strokes turned into samples for the executor.
+//! - [`start`] and the runner below: a rig's strokes turned into samples for the executor;
+//!   [`model`]: the one model over the contract, which every engine runs as.
 //!
 //! Each sample is one simulated stroke: the rig measures every block's load and slip, the wear
 //! hook turns them into wear per cycle, and cycle jumping carries the worn heights over the batch
@@ -18,6 +19,7 @@ pub mod conformance;
 pub mod contract;
 pub mod faults;
 mod jump;
+pub mod model;
 pub mod self_check;
 pub mod settings;
 pub mod springs;

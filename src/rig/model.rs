@@ -1,0 +1,51 @@
+//! An engine's rig as a model: one [`RigModel`] over the rig contract serves every engine, so an
+//! engine's folder writes its rig (`EngineRig`) and nothing of the executor's.
+
+use super::conformance::{self, Conformance};
+use super::contract::EngineRig;
+use super::faults::EngineFaults;
+use super::settings::RigSettings;
+use crate::execute::{Model, Start};
+use crate::outcome::{ModelFailure, ModelId};
+use crate::scenario::Scenario;
+use std::marker::PhantomData;
+
+/// A model that simulates a rig: it runs on scenarios and has the conformance routine.
+pub trait EngineModel: Model {
+    /// The conformance routine (`rig::conformance`) on this rig, with the default settings and
+    /// the model's faults.
+    fn conformance(&self) -> Conformance;
+}
+
+/// Engine rig `R` run as model `id`; `faults` is empty except in `janus sensitivity`.
+pub struct RigModel<R> {
+    id: ModelId,
+    faults: EngineFaults,
+    rig: PhantomData<fn() -> R>,
+}
+
+impl<R> RigModel<R> {
+    pub fn new(id: ModelId, faults: EngineFaults) -> RigModel<R> {
+        RigModel { id, faults, rig: PhantomData }
+    }
+}
+
+impl<R: EngineRig + 'static> Model for RigModel<R> {
+    fn id(&self) -> ModelId {
+        self.id
+    }
+
+    /// The rig settings every engine reads (the scenario's `rapier:` block) and the engine's own
+    /// ([`EngineRig::extras_for`]).
+    fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
+        let settings = RigSettings { faults: self.faults, ..RigSettings::from_overrides(&scenario.rapier) };
+        super::start::<R>(self.id, scenario, &settings, &R::extras_for(scenario))
+    }
+}
+
+impl<R: EngineRig + 'static> EngineModel for RigModel<R> {
+    fn conformance(&self) -> Conformance {
+        let settings = RigSettings { faults: self.faults, ..RigSettings::default() };
+        conformance::run::<R>(self.id, &settings, &R::Extras::default())
+    }
+}
