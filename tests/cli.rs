@@ -372,3 +372,15 @@ fn cycles_settle_is_read_checked_and_named_like_any_field() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("cycles.max must be >= 1"), "{}", text(&out.stderr));
 }
+
+#[test]
+fn sensitivity_studies_the_reference_rig_unless_told_otherwise() {
+    // Every engine built in by default took past 15 minutes on table1 (issue 29); the default is
+    // rapier alone, and --engines names more. too_short.ron (2000 cycles) keeps this to seconds.
+    let out = janus(&["sensitivity", "tests/fixtures/too_short.ron"]);
+    let stdout = text(&out.stdout);
+    let studied: Vec<&str> = stdout.lines().filter(|l| l.starts_with("too_short on ")).collect();
+    assert_eq!(studied, ["too_short on rapier (without a fault: Unsettled)"], "{stdout}");
+    let out = janus(&["sensitivity", "tests/fixtures/too_short.ron", "--engines", "rapier-f32"]);
+    assert!(text(&out.stdout).contains("too_short on rapier-f32"), "{}", text(&out.stdout));
+}

@@ -185,7 +185,8 @@ pub enum Command {
     Sensitivity {
         #[command(flatten)]
         scenarios: ScenarioFiles,
-        /// Engines to study, comma-separated (default: every engine built in).
+        /// Engines to study, comma-separated (default: rapier, the reference rig; name others,
+        /// e.g. rapier,rapier-f32,avian, to study them too: each adds its rig's runs).
         #[arg(long, value_delimiter = ',')]
         engines: Vec<ModelId>,
         #[command(flatten)]

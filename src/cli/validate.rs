@@ -124,7 +124,10 @@ pub(super) fn sensitivity(
     report_path: Option<&Path>,
 ) -> Result<u8, CliError> {
     use crate::study::sensitivity;
-    let engines = models::chosen_engines(engines)?;
+    // The reference rig by default: the study asks which checks catch a wrong engine, and one
+    // rig answers it in about a minute per scenario, where every engine built in took over 15
+    // minutes on table1 alone (docs/sensitivity.md).
+    let engines = if engines.is_empty() { vec![ModelId::Rapier] } else { models::chosen_engines(engines)? };
     let scenarios = load_all(paths)?;
     if let Some(path) = report_path {
         writable_dir(path)?;
@@ -133,9 +136,19 @@ pub(super) fn sensitivity(
     let mut out = Stdout::default();
     let mut studies = Vec::new();
     for (engine, scenario) in engines.iter().flat_map(|&e| scenarios.iter().map(move |s| (e, s))) {
-        let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
-        let name = format!("{} on {engine}", scenario.scenario.name);
-        let progress = move |step: &str| bar.set_message(format!("{name}: {step}"));
+        let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr())
+            .with_style(
+                indicatif::ProgressStyle::with_template(
+                    "{prefix}: {pos} rig runs started, now {msg} ({elapsed})",
+                )
+                .expect("the template is valid"),
+            )
+            .with_prefix(format!("{} on {engine}", scenario.scenario.name));
+        bar.enable_steady_tick(std::time::Duration::from_millis(500));
+        let progress = |step: &str| {
+            bar.inc(1);
+            bar.set_message(step.to_string());
+        };
         let faulted = |faults| models::with_faults(engine, faults).expect("an engine (checked above)");
         let study = match sensitivity::study(scenario, map.as_ref(), &faulted, &progress) {
             Ok(study) => study,
@@ -144,6 +157,7 @@ pub(super) fn sensitivity(
                 return Ok(super::exit::SIMULATION_FAILED);
             }
         };
+        bar.finish_and_clear();
         out.print(&sensitivity::table(std::slice::from_ref(&study)));
         studies.push(study);
     }
