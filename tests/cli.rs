@@ -384,3 +384,30 @@ fn sensitivity_studies_the_reference_rig_unless_told_otherwise() {
     let out = janus(&["sensitivity", "tests/fixtures/too_short.ron", "--engines", "rapier-f32"]);
     assert!(text(&out.stdout).contains("too_short on rapier-f32"), "{}", text(&out.stdout));
 }
+
+#[test]
+fn a_scenarios_mujoco_block_is_validated_key_by_key() {
+    // Read in every build, as `avian:` is: a file means the same with or without MuJoCo built in.
+    let dir = tempfile::tempdir().unwrap();
+    let block = "mujoco: Mujoco(substeps: 0, cone: Pyramidal, contact_impedance_at_touch: 1.0, \
+                 contact_time_constant: -1e-3),\n    cycles:";
+    let bad = scenario_file(dir.path(), "bad.ron", &GOOD.replacen("cycles:", block, 1));
+    let out = janus(&["validate", &bad]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("mujoco.substeps must be within [1e0, 2.56e2], got 0e0"), "{stderr}");
+    assert!(
+        stderr.contains("mujoco.contact_impedance_at_touch must be within [1e-4, 9.999e-1], got 1e0"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("mujoco.contact_time_constant must be > 0, got -0.001"), "{stderr}");
+    let good = block.replace("substeps: 0", "substeps: 4").replace("at_touch: 1.0", "at_touch: 0.9");
+    let good = good.replace("constant: -1e-3", "constant: 1e-3");
+    let good = scenario_file(dir.path(), "good.ron", &GOOD.replacen("cycles:", &good, 1));
+    let out = janus(&["validate", &good, "--models", "map,closed-form"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let misspelt = GOOD.replacen("cycles:", "mujoco: Mujoco(cones: Elliptic),\n    cycles:", 1);
+    let out = janus(&["validate", &scenario_file(dir.path(), "misspelt.ron", &misspelt)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cones"), "{}", text(&out.stderr));
+}

@@ -103,3 +103,24 @@ fn a_lightly_loaded_slipping_block_chatters_in_mujoco() {
     let excess = mujoco_load / rapier_load - 1.0;
     assert!(excess > 0.1, "at 9 mm block a's mean load is {excess:+.3} off rapier's: the finding is gone");
 }
+
+/// A scenario's `mujoco:` block reaches the rig key by key; what it leaves out keeps the measured
+/// defaults (docs/mujoco-settings.md).
+#[test]
+fn a_scenarios_mujoco_block_sets_the_rigs_settings() {
+    let mut s = Scenario::table1();
+    assert_eq!(MujocoRig::extras_for(&s), MujocoExtras::default());
+    s.mujoco.substeps = Some(4);
+    s.mujoco.cone = Some(Cone::Pyramidal);
+    s.mujoco.contact_impedance_width = Some(0.1);
+    let extras = MujocoRig::extras_for(&s);
+    assert_eq!(
+        extras,
+        MujocoExtras {
+            substeps: 4,
+            cone: Cone::Pyramidal,
+            contact_impedance_width_mm: 0.1,
+            ..MujocoExtras::default()
+        }
+    );
+}

@@ -72,9 +72,8 @@ impl EngineRig for MujocoRig {
     type Extras = MujocoExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = super::MUJOCO_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
 
-    /// MuJoCo's settings have no scenario block yet: its defaults.
-    fn extras_for(_scenario: &Scenario) -> MujocoExtras {
-        MujocoExtras::default()
+    fn extras_for(scenario: &Scenario) -> MujocoExtras {
+        MujocoExtras::from_overrides(&scenario.mujoco)
     }
 
     fn new(array: &BlockArray, settings: &RigSettings, extras: &MujocoExtras) -> MujocoRig {

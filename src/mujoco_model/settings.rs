@@ -1,12 +1,9 @@
 //! MuJoCo's own settings beside the engine-neutral ones (`rig::settings`): how soft its contacts
-//! are and how its solver treats friction. Measured: docs/mujoco-settings.md.
+//! are and how its solver treats friction: what a scenario's `mujoco:` block sets that only MuJoCo
+//! reads. Measured: docs/mujoco-settings.md.
 
-/// MuJoCo's friction cone (`option/@cone`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Cone {
-    Pyramidal,
-    Elliptic,
-}
+pub use crate::scenario::Cone;
+use crate::scenario::MujocoOverrides;
 
 impl Cone {
     pub fn mjcf_name(self) -> &'static str {
@@ -56,6 +53,23 @@ impl Default for MujocoExtras {
             contact_impedance_at_touch: 0.7,
             contact_impedance_deep: 0.95,
             contact_impedance_width_mm: 0.05,
+        }
+    }
+}
+
+impl MujocoExtras {
+    pub fn from_overrides(o: &MujocoOverrides) -> MujocoExtras {
+        let d = MujocoExtras::default();
+        MujocoExtras {
+            substeps: o.substeps.unwrap_or(d.substeps),
+            cone: o.cone.unwrap_or(d.cone),
+            impratio: o.impratio.unwrap_or(d.impratio),
+            noslip_iterations: o.noslip_iterations.unwrap_or(d.noslip_iterations),
+            contact_time_constant_s: o.contact_time_constant.unwrap_or(d.contact_time_constant_s),
+            contact_damping_ratio: o.contact_damping_ratio.unwrap_or(d.contact_damping_ratio),
+            contact_impedance_at_touch: o.contact_impedance_at_touch.unwrap_or(d.contact_impedance_at_touch),
+            contact_impedance_deep: o.contact_impedance_deep.unwrap_or(d.contact_impedance_deep),
+            contact_impedance_width_mm: o.contact_impedance_width.unwrap_or(d.contact_impedance_width_mm),
         }
     }
 }

@@ -49,6 +49,8 @@ pub struct Scenario {
     pub rapier: RapierOverrides,
     /// Overrides of avian's own settings (`avian_model::settings::AvianExtras`).
     pub avian: AvianOverrides,
+    /// Overrides of MuJoCo's own settings (`mujoco_model::settings::MujocoExtras`).
+    pub mujoco: MujocoOverrides,
 }
 
 /// A scenario as written in a file: the blocks as `a:`/`b:` or as `blocks:`.
@@ -78,6 +80,8 @@ struct ScenarioFile {
     rapier: RapierOverrides,
     #[serde(default, skip_serializing_if = "AvianOverrides::is_default")]
     avian: AvianOverrides,
+    #[serde(default, skip_serializing_if = "MujocoOverrides::is_default")]
+    mujoco: MujocoOverrides,
 }
 
 /// Writes a present optional field as its value (`a: (friction: 0.9)`), as the files have it and
@@ -113,6 +117,7 @@ impl TryFrom<ScenarioFile> for Scenario {
             tolerances: f.tolerances,
             rapier: f.rapier,
             avian: f.avian,
+            mujoco: f.mujoco,
         };
         // Two blocks listed with the default names and positions are the paper's pair, the same
         // scenario as a:/b: (which leave both unset).
@@ -145,6 +150,7 @@ impl From<Scenario> for ScenarioFile {
             tolerances: s.tolerances,
             rapier: s.rapier,
             avian: s.avian,
+            mujoco: s.mujoco,
         }
     }
 }
@@ -477,6 +483,45 @@ impl AvianOverrides {
     pub fn is_default(&self) -> bool {
         *self == AvianOverrides::default()
     }
+}
+
+/// How the MuJoCo rig is run beyond the physical settings it shares with rapier's (`rapier:`);
+/// absent values take `MujocoExtras::default()` (docs/mujoco-settings.md, where each default is
+/// measured).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Mujoco", deny_unknown_fields, default)]
+pub struct MujocoOverrides {
+    /// MuJoCo steps per physics step of the rig.
+    pub substeps: Option<u32>,
+    /// The friction cone (`option/@cone`).
+    pub cone: Option<Cone>,
+    /// Frictional to normal impedance ratio (`option/@impratio`).
+    pub impratio: Option<f64>,
+    /// Iterations of the noslip solver (`option/@noslip_iterations`); 0 turns it off.
+    pub noslip_iterations: Option<u32>,
+    /// The contacts' time constant [s] (`solref`'s first value).
+    pub contact_time_constant: Option<f64>,
+    /// The contacts' damping ratio (`solref`'s second value).
+    pub contact_damping_ratio: Option<f64>,
+    /// The contacts' impedance where they touch, in (0, 1) (`solimp`'s dmin).
+    pub contact_impedance_at_touch: Option<f64>,
+    /// The impedance at `contact_impedance_width` deep and deeper, in (0, 1) (`solimp`'s dmax).
+    pub contact_impedance_deep: Option<f64>,
+    /// The penetration over which the impedance goes from one to the other [mm] (`solimp`'s width).
+    pub contact_impedance_width: Option<f64>,
+}
+
+impl MujocoOverrides {
+    pub fn is_default(&self) -> bool {
+        *self == MujocoOverrides::default()
+    }
+}
+
+/// MuJoCo's friction cone (`option/@cone`), as a scenario names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Cone {
+    Pyramidal,
+    Elliptic,
 }
 
 /// A scenario together with where it came from (a path, or the built-in Table 1).

@@ -6,8 +6,8 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{
-    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, Problem, RapierOverrides, Scenario, Side,
-    ToleranceOverrides,
+    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem, RapierOverrides,
+    Scenario, Side, ToleranceOverrides,
 };
 use crate::outcome::ModelId;
 
@@ -37,6 +37,11 @@ pub mod limits {
     /// avian's solver substeps per physics step: each costs a full solve, and past a few dozen
     /// they buy nothing at the rig's time step (docs/avian-settings.md).
     pub const MAX_SUBSTEPS: f64 = 256.0;
+    /// MuJoCo's noslip iterations after each solve: each costs a pass over the contacts, and the
+    /// rig's default of 10 already holds a sticking block to 2e-9 mm (docs/mujoco-settings.md).
+    pub const MAX_NOSLIP_ITERATIONS: f64 = 1000.0;
+    /// MuJoCo's constraint impedances: mjMINIMP to mjMAXIMP.
+    pub const MUJOCO_IMPEDANCE: (f64, f64) = (1e-4, 0.9999);
 }
 
 pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
@@ -67,6 +72,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     }
     rapier(&mut out, &s.rapier);
     avian(&mut out, &s.avian);
+    mujoco(&mut out, &s.mujoco);
     if out.0.is_empty() {
         derived(&mut out, s);
     }
@@ -180,6 +186,35 @@ fn avian(out: &mut Rules, a: &AvianOverrides) {
     ] {
         if let Some(v) = value {
             out.positive(name, v);
+        }
+    }
+}
+
+fn mujoco(out: &mut Rules, m: &MujocoOverrides) {
+    if let Some(substeps) = m.substeps {
+        out.within("mujoco.substeps", f64::from(substeps), (1.0, limits::MAX_SUBSTEPS));
+    }
+    if let Some(iterations) = m.noslip_iterations {
+        out.within("mujoco.noslip_iterations", f64::from(iterations), (0.0, limits::MAX_NOSLIP_ITERATIONS));
+    }
+    for (name, value) in [
+        ("mujoco.impratio", m.impratio),
+        ("mujoco.contact_time_constant", m.contact_time_constant),
+        ("mujoco.contact_damping_ratio", m.contact_damping_ratio),
+        ("mujoco.contact_impedance_width", m.contact_impedance_width),
+    ] {
+        if let Some(v) = value {
+            out.positive(name, v);
+        }
+    }
+    // MuJoCo keeps every impedance within [mjMINIMP, mjMAXIMP] (mjmodel.h): outside it a value
+    // would not be the one run.
+    for (name, value) in [
+        ("mujoco.contact_impedance_at_touch", m.contact_impedance_at_touch),
+        ("mujoco.contact_impedance_deep", m.contact_impedance_deep),
+    ] {
+        if let Some(v) = value {
+            out.within(name, v, limits::MUJOCO_IMPEDANCE);
         }
     }
 }

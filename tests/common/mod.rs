@@ -59,6 +59,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         tolerances: Tolerances::default(),
         rapier: Default::default(),
         avian: Default::default(),
+        mujoco: Default::default(),
     }
 }
 
