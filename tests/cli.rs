@@ -411,3 +411,37 @@ fn a_scenarios_mujoco_block_is_validated_key_by_key() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("cones"), "{}", text(&out.stderr));
 }
+
+#[test]
+fn reports_and_replays_name_each_engines_release() {
+    // The version Cargo.lock resolved, read here independently of build.rs.
+    let lock = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock")).unwrap();
+    let entry = lock.split("[[package]]").find(|e| e.contains("\nname = \"rapier3d-f64\"\n")).unwrap();
+    let version = entry.lines().find_map(|l| l.strip_prefix("version = \"")).unwrap().trim_end_matches('"');
+    let dir = tempfile::tempdir().unwrap();
+    let (report, rrd, replayed) =
+        (dir.path().join("r.json"), dir.path().join("r.rrd"), dir.path().join("p.json"));
+    let path = |p: &Path| p.to_str().unwrap().to_string();
+    janus(&[
+        "validate",
+        "tests/fixtures/too_short.ron",
+        "--models",
+        "map,rapier",
+        "--report",
+        &path(&report),
+        "--rrd",
+        &path(&rrd),
+    ]);
+    janus(&["replay", &path(&rrd), "--report", &path(&replayed)]);
+    for file in [&report, &replayed] {
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+        let models = &json["scenarios"][0]["models"];
+        assert_eq!(
+            models["rapier"]["engine_version"],
+            format!("rapier3d-f64 {version}"),
+            "{}",
+            file.display()
+        );
+        assert!(models["map"].get("engine_version").is_none(), "the map runs no engine");
+    }
+}

@@ -90,6 +90,9 @@ impl EngineRig for NoTilt {
     fn extras_for(scenario: &janus::scenario::Scenario) -> Self::Extras {
         engine_f64::RapierRig::extras_for(scenario)
     }
+    fn engine_version() -> String {
+        engine_f64::RapierRig::engine_version()
+    }
     fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self {
         NoTilt(engine_f64::RapierRig::new(
             &BlockArray { platen: Platen::Rigid, ..array.clone() },

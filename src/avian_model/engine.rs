@@ -60,6 +60,10 @@ impl EngineRig for AvianRig {
         AvianExtras::from_overrides(&scenario.avian)
     }
 
+    fn engine_version() -> String {
+        concat!("avian3d ", env!("JANUS_VERSION_AVIAN3D")).into()
+    }
+
     fn new(array: &BlockArray, settings: &RigSettings, extras: &AvianExtras) -> AvianRig {
         let mut app = headless_app(settings, extras);
         let world = app.world_mut();

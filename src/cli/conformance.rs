@@ -22,6 +22,8 @@ type EngineRun = (ModelId, f64, Result<Vec<CaseResult>, String>);
 #[derive(Serialize)]
 struct EngineReport<'a> {
     engine: &'static str,
+    /// The engine release the routine ran on (`EngineRig::engine_version`).
+    engine_version: String,
     /// Whole-routine wall time [s], not in the checks.
     seconds: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -78,6 +80,7 @@ pub fn run(
         runs.push((id, started.elapsed().as_secs_f64(), result));
     }
     print!("{}", case_table(&runs, markdown));
+    println!("{}", engine_versions(&engines, markdown));
     let stop = stop_on_signal();
     let pairs: Vec<(&LoadedScenario, ModelId)> =
         scenarios.iter().flat_map(|s| engines.iter().map(move |&e| (s, e))).collect();
@@ -141,6 +144,7 @@ fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport<'_>> {
     runs.iter()
         .map(|(id, seconds, result)| EngineReport {
             engine: id.name(),
+            engine_version: models::engine_version(*id).expect("an engine"),
             seconds: *seconds,
             failure: result.as_ref().err().cloned(),
             cases: result.as_ref().map_or(Vec::new(), |cases| {
@@ -239,6 +243,15 @@ fn case_table(runs: &[EngineRun], markdown: bool) -> String {
         }
     }
     out
+}
+
+/// Which release each engine is: a line under the case table.
+fn engine_versions(engines: &[ModelId], markdown: bool) -> String {
+    let each: Vec<String> = engines
+        .iter()
+        .map(|&id| format!("{} = {}", id.name(), models::engine_version(id).expect("an engine")))
+        .collect();
+    format!("{}engines: {}\n", if markdown { "" } else { "  " }, each.join(", "))
 }
 
 /// A verdict as the JSON report spells it (`agree`, `expected_failure`, ...).

@@ -44,6 +44,11 @@ pub fn conformance(id: ModelId) -> Option<Conformance> {
     Some(engine(id, EngineFaults::default())?.conformance())
 }
 
+/// The engine release engine `id` runs; `None` for a model that simulates no rig.
+pub fn engine_version(id: ModelId) -> Option<String> {
+    Some(engine(id, EngineFaults::default())?.engine_version())
+}
+
 /// Engine `id`'s rig model with `faults` injected (`janus sensitivity`); `None` for a model that
 /// simulates no rig.
 pub fn with_faults(id: ModelId, faults: EngineFaults) -> Option<Box<dyn Model>> {

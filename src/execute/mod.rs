@@ -68,6 +68,8 @@ pub trait Stepper {
 #[derive(Debug, Clone, Default)]
 pub struct Finished {
     pub statistics: Option<RunStatistics>,
+    /// The engine release a rig ran (`rig::contract::EngineRig::engine_version`).
+    pub engine_version: Option<String>,
     pub macro_steps: Option<MacroStepStatistics>,
     pub self_checks: Vec<Check>,
 }
@@ -134,6 +136,7 @@ pub fn execute(
             let finished = stepper.finish(&mut trajectory)?;
             let mut outcome = trajectory::outcome(&trajectory);
             outcome.statistics = finished.statistics;
+            outcome.engine_version = finished.engine_version;
             outcome.macro_steps = finished.macro_steps;
             outcome.termination = termination;
             let growth = stepper.fixed_point_growth_rate(&outcome);

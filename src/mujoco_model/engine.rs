@@ -76,6 +76,11 @@ impl EngineRig for MujocoRig {
         MujocoExtras::from_overrides(&scenario.mujoco)
     }
 
+    /// The library's version as MuJoCo reports it (`mj_versionString`), and the binding's.
+    fn engine_version() -> String {
+        format!("MuJoCo {} (mujoco-rs {})", mujoco_rs::mujoco_version(), env!("JANUS_VERSION_MUJOCO_RS"))
+    }
+
     fn new(array: &BlockArray, settings: &RigSettings, extras: &MujocoExtras) -> MujocoRig {
         let height = nominal_block_height_mm(array);
         let spring_length = spring_free_length_mm(array);

@@ -151,6 +151,10 @@ pub struct Outcome {
     /// What a simulated run cost and how far cycle jumping may have taken it off course.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub statistics: Option<RunStatistics>,
+    /// For a rig: the engine release it ran on ("rapier3d-f64 0.36.1", "MuJoCo 3.17.0 (mujoco-rs
+    /// ...)"), so that a result is tied to a release.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_version: Option<String>,
     /// For the map with `exact: false`: its steps and their estimated error.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub macro_steps: Option<MacroStepStatistics>,
@@ -211,6 +215,7 @@ impl Outcome {
             algebraic_rate_per_cycle: None,
             spread_growth_per_cycle: None,
             statistics: None,
+            engine_version: None,
             macro_steps: None,
             termination: Termination::Completed,
             blocks: Vec::new(),

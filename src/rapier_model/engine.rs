@@ -71,6 +71,10 @@ impl EngineRig for RapierRig {
         RapierExtras::from_overrides(&scenario.rapier)
     }
 
+    fn engine_version() -> String {
+        super::ENGINE_VERSION.into()
+    }
+
     fn new(array: &BlockArray, settings: &RigSettings, extras: &RapierExtras) -> RapierRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;

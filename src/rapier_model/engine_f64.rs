@@ -2,6 +2,8 @@
 
 pub use rapier3d_f64 as rapier;
 pub type Real = f64;
+/// The crate and version this precision's rig runs (`EngineRig::engine_version`).
+const ENGINE_VERSION: &str = concat!("rapier3d-f64 ", env!("JANUS_VERSION_RAPIER3D_F64"));
 
 // The same source as the other precision's on purpose: one rig, two float types.
 #[allow(clippy::duplicate_mod)]

@@ -107,6 +107,7 @@ pub fn replay(path: &Path) -> Result<ScenarioResult, ReplayError> {
                 let t = trajectory.insert(t);
                 let mut outcome = trajectory::outcome(t);
                 outcome.statistics = m.statistics;
+                outcome.engine_version.clone_from(&m.engine_version);
                 outcome.termination = m.termination;
                 let growth = crate::analytic::fixed_point_growth_rate(map.as_ref(), &array, &outcome);
                 outcome.set_fixed_point_growth_rate(growth);

@@ -166,6 +166,9 @@ pub struct RecordedModel {
     #[serde(default)]
     pub height_difference_resolution: Option<f64>,
     pub statistics: Option<RunStatistics>,
+    /// For a rig: the engine release it ran on (absent in recordings made before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_version: Option<String>,
     pub termination: Termination,
     pub self_checks: Vec<Check>,
     /// Only for models without a trajectory (the closed forms): their outcome as computed.
@@ -191,6 +194,7 @@ impl RecordedModel {
             relative_rate_resolution: run.trajectory.as_ref().map(|t| t.relative_rate_resolution),
             height_difference_resolution: run.trajectory.as_ref().map(|t| t.height_difference_resolution),
             statistics: run.outcome.statistics,
+            engine_version: run.outcome.engine_version.clone(),
             termination: run.outcome.termination,
             self_checks: run.self_checks.clone(),
             outcome: run.trajectory.is_none().then(|| run.outcome.clone()),

@@ -151,12 +151,13 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         if let Some(st) = &o.statistics {
             writeln!(
                 out,
-                "  {:<12} {} strokes simulated for {} cycles ({} physics steps), estimated jump error {:.1e} in dH",
+                "  {:<12} {} strokes simulated for {} cycles ({} physics steps), estimated jump error {:.1e} in dH{}",
                 "",
                 st.strokes_simulated,
                 o.cycles.unwrap_or(0),
                 st.physics_steps,
                 st.estimated_jump_error,
+                o.engine_version.as_ref().map_or(String::new(), |v| format!(", on {v}")),
             )?;
         }
     }

@@ -97,6 +97,10 @@ pub trait EngineRig: Send + Sized {
     /// The engine's own settings for `scenario`: its defaults with the scenario's overrides.
     fn extras_for(scenario: &Scenario) -> Self::Extras;
 
+    /// The engine release this rig runs, as reports name it: its crate and version as Cargo.lock
+    /// resolved them (`build.rs`), and a linked library's own version where there is one.
+    fn engine_version() -> String;
+
     fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self;
 
     /// What the rig keeps beside its bodies ([`RigRecord`]).

@@ -193,6 +193,7 @@ impl<R: EngineRig> Stepper for RigRun<R> {
                 physics_steps: self.rig.steps(),
                 estimated_jump_error: self.jumper.estimated_error(),
             }),
+            engine_version: Some(R::engine_version()),
             self_checks: {
                 // Cycle jumping's total estimated dH error against its budget.
                 let budget = ToleranceSpec::Absolute(self.jumper.budget());

@@ -15,6 +15,9 @@ pub trait EngineModel: Model {
     /// The conformance routine (`rig::conformance`) on this rig, with the default settings and
     /// the model's faults.
     fn conformance(&self) -> Conformance;
+
+    /// The engine release the rig runs ([`EngineRig::engine_version`]).
+    fn engine_version(&self) -> String;
 }
 
 /// Engine rig `R` run as model `id`; `faults` is empty except in `janus sensitivity`.
@@ -47,5 +50,9 @@ impl<R: EngineRig + 'static> EngineModel for RigModel<R> {
     fn conformance(&self) -> Conformance {
         let settings = RigSettings { faults: self.faults, ..RigSettings::default() };
         conformance::run::<R>(self.id, &settings, &R::Extras::default())
+    }
+
+    fn engine_version(&self) -> String {
+        R::engine_version()
     }
 }
