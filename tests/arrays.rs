@@ -4,7 +4,6 @@
 mod common;
 
 use janus::cli::models::model;
-use janus::compare::expected::ExpectedFailure;
 use janus::compare::{judge, judge_expecting, Verdict};
 use janus::execute::{run_models, Model, Start, StopFlag};
 use janus::observe::Unobserved;
@@ -96,20 +95,26 @@ fn every_contact_given_ft_over_n_fails_the_load_split_self_check() {
 #[test]
 fn an_expected_failure_passes_with_its_finding_and_an_outdated_one_fails() {
     let scenario = common::scenario("scenarios/chain4.ron");
-    let expected =
-        [ExpectedFailure { engine: ModelId::Rapier, scenario: "chain4", finding: "a test's finding" }];
-    let judged = |engine: Box<dyn Model>| {
+    let expected = janus::compare::expected::parse(
+        r#"[ExpectedFailure(engine: "rapier", engine_version: "test 1.0", scenario: "chain4",
+            finding: "a test's finding", worst_check: "rapier.regime", worst_fraction_of_tolerance: 1.5)]"#,
+    )
+    .unwrap();
+    // The map posing as rapier, at the release `version`.
+    let judged = |engine: Box<dyn Model>, version: &str| {
         let models: Vec<Box<dyn Model>> = vec![model(ModelId::Map), engine];
-        judge_expecting(
-            &scenario,
-            run_models(&scenario.scenario, &models, &mut Unobserved, &StopFlag::new()),
-            &expected,
-        )
+        let mut runs = run_models(&scenario.scenario, &models, &mut Unobserved, &StopFlag::new());
+        runs.runs[1].outcome.engine_version = Some(version.into());
+        judge_expecting(&scenario, runs, &expected)
     };
-    let wrong = judged(Box::new(MapOf(|s| s.chain = None)));
+    let wrong = judged(Box::new(MapOf(|s| s.chain = None)), "test 1.0");
     assert_eq!(wrong.verdict, Verdict::ExpectedFailure);
     assert!(wrong.notes.iter().any(|n| n.contains("a test's finding")), "{:?}", wrong.notes);
-    let right = judged(Box::new(MapOf(|_| {})));
+    let right = judged(Box::new(MapOf(|_| {})), "test 1.0");
     assert_eq!(right.verdict, Verdict::Disagree);
     assert!(right.notes.iter().any(|n| n.contains("remove its entry")), "{:?}", right.notes);
+    // Another release: the entry does not apply, the disagreement fails the gate and says why.
+    let newer = judged(Box::new(MapOf(|s| s.chain = None)), "test 2.0");
+    assert_eq!(newer.verdict, Verdict::Disagree);
+    assert!(newer.notes.iter().any(|n| n.contains("measure this release")), "{:?}", newer.notes);
 }

@@ -31,7 +31,8 @@ pub enum Verdict {
     /// Not a pass: the exit status is 1, as for a disagreement.
     Unsettled,
     /// Every failing check is of an engine whose disagreement on this scenario is a named finding
-    /// (`expected::EXPECTED_FAILURES`); the notes name it. Passes the gate.
+    /// (`compare/expected_failures.ron`, keyed by engine, engine version and scenario); the notes
+    /// name it. Passes the gate.
     ExpectedFailure,
 }
 
@@ -76,7 +77,7 @@ pub struct ScenarioResult {
 /// The checks and the verdict for finished runs (also used to re-check a recording), with the
 /// shipped expected failures ([`expected::EXPECTED_FAILURES`]).
 pub fn judge(scenario: &LoadedScenario, runs: Runs) -> ScenarioResult {
-    judge_expecting(scenario, runs, expected::EXPECTED_FAILURES)
+    judge_expecting(scenario, runs, &expected::EXPECTED_FAILURES)
 }
 
 /// [`judge`] with the expected failures `expected`.
@@ -143,7 +144,8 @@ pub fn judge_expecting(
         None if !checks.is_empty() && checks.iter().all(|c| c.pass) => Verdict::Agree,
         None => Verdict::Disagree,
     };
-    let engines_run: Vec<ModelId> = runs.iter().map(|r| r.model).collect();
+    let engines_run: Vec<expected::EngineRun> =
+        runs.iter().map(|r| (r.model, r.outcome.engine_version.as_deref())).collect();
     let verdict = match expected::expectation(expected, &s.name, &engines_run, &checks) {
         expected::Expectation::Met(findings) if verdict == Verdict::Disagree => {
             notes.extend(findings);
@@ -152,6 +154,10 @@ pub fn judge_expecting(
         expected::Expectation::Outdated(entries) if verdict == Verdict::Agree => {
             notes.extend(entries);
             Verdict::Disagree
+        }
+        expected::Expectation::OtherRelease(entries) => {
+            notes.extend(entries);
+            verdict
         }
         _ => verdict,
     };
