@@ -157,17 +157,13 @@ fn derived(out: &mut Rules, s: &Scenario) {
 }
 
 fn rapier(out: &mut Rules, r: &RapierOverrides) {
-    for (name, value) in [
+    out.positive_where_set(&[
         ("rapier.timestep", r.timestep),
         ("rapier.stroke_duration", r.stroke_duration),
         ("rapier.block_mass", r.block_mass),
         ("rapier.platen_mass", r.platen_mass),
         ("rapier.contact_frequency", r.contact_frequency),
-    ] {
-        if let Some(v) = value {
-            out.positive(name, v);
-        }
-    }
+    ]);
     if let Some(v) = r.jump_error_budget {
         out.non_negative("rapier.jump_error_budget", v);
     }
@@ -180,14 +176,10 @@ fn avian(out: &mut Rules, a: &AvianOverrides) {
     if let Some(substeps) = a.substeps {
         out.within("avian.substeps", f64::from(substeps), (1.0, limits::MAX_SUBSTEPS));
     }
-    for (name, value) in [
+    out.positive_where_set(&[
         ("avian.contact_frequency", a.contact_frequency),
         ("avian.contact_damping_ratio", a.contact_damping_ratio),
-    ] {
-        if let Some(v) = value {
-            out.positive(name, v);
-        }
-    }
+    ]);
 }
 
 fn mujoco(out: &mut Rules, m: &MujocoOverrides) {
@@ -197,16 +189,12 @@ fn mujoco(out: &mut Rules, m: &MujocoOverrides) {
     if let Some(iterations) = m.noslip_iterations {
         out.within("mujoco.noslip_iterations", f64::from(iterations), (0.0, limits::MAX_NOSLIP_ITERATIONS));
     }
-    for (name, value) in [
+    out.positive_where_set(&[
         ("mujoco.impratio", m.impratio),
         ("mujoco.contact_time_constant", m.contact_time_constant),
         ("mujoco.contact_damping_ratio", m.contact_damping_ratio),
         ("mujoco.contact_impedance_width", m.contact_impedance_width),
-    ] {
-        if let Some(v) = value {
-            out.positive(name, v);
-        }
-    }
+    ]);
     // MuJoCo keeps every impedance within [mjMINIMP, mjMAXIMP] (mjmodel.h): outside it a value
     // would not be the one run.
     for (name, value) in [
@@ -321,6 +309,14 @@ impl Rules {
     fn within(&mut self, quantity: &str, v: f64, (low, high): (f64, f64)) {
         if !(v.is_finite() && (low..=high).contains(&v)) {
             self.fail(quantity, &format!("must be within [{low:e}, {high:e}]"), format!("{v:e}"));
+        }
+    }
+    /// [`Rules::positive`] on each of `fields` that the scenario sets.
+    fn positive_where_set(&mut self, fields: &[(&str, Option<f64>)]) {
+        for &(field, value) in fields {
+            if let Some(v) = value {
+                self.positive(field, v);
+            }
         }
     }
     fn non_negative(&mut self, field: &str, v: f64) {
