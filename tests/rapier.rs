@@ -23,8 +23,8 @@ fn a_jumped_run_matches_an_unjumped_run_within_its_error_estimate() {
     let (js, us) = (jumped.outcome.statistics.unwrap(), unjumped.outcome.statistics.unwrap());
     assert_eq!(
         us.strokes_simulated,
-        every_stroke.cycles.count() + 1,
-        "one stroke per cycle, plus the last state"
+        every_stroke.cycles.count() + janus::rig::FINAL_STATE_STROKES,
+        "one stroke per cycle, plus the last state's, which measure the scatter"
     );
     assert_eq!(us.estimated_jump_error, 0.0);
     assert!(
@@ -209,4 +209,76 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
         assert!(slip.abs() <= limit_mm, "stroke {stroke}: block b crept {slip:e} mm");
     }
     assert!(rig.frame().slider_x_mm > 12_000.0, "the slider's travel is still reported in full");
+}
+
+/// A clean rig with each measured load scaled by a seeded factor 1 + 0.02 z on every stroke: the
+/// scatter of an engine with soft contacts (MuJoCo, finding 4), in an engine without it. Table 1
+/// over 5000 cycles, against the clean rig simulated stroke by stroke (5000 strokes, hence
+/// ignored: `.ci/run` runs it). The budget is the largest the dH tolerance allows (half of it):
+/// averaging a 2 % scatter down costs strokes as (scatter x wear over the run / budget)^2 (the
+/// Monte Carlo rate, `rig::jump`), about 200 here.
+#[test]
+#[ignore]
+fn cycle_jumping_finishes_through_a_seeded_per_stroke_load_scatter() {
+    let mut s = common::scenario("scenarios/table1.ron");
+    s.scenario.cycles = 5_000.into();
+    s.scenario.rapier.jump_error_budget = Some(5e-3);
+    let mut every_stroke = s.scenario.clone();
+    every_stroke.rapier.jump_error_budget = Some(0.0);
+    let scattered = janus::rig::faults::EngineFaults {
+        load_scatter: 0.02,
+        load_scatter_seed: 7,
+        ..janus::rig::faults::EngineFaults::default()
+    };
+    let noisy_model = janus::cli::models::with_faults(ModelId::Rapier, scattered).unwrap();
+    let (clean, reference, noisy) = std::thread::scope(|threads| {
+        let reference = threads.spawn(|| run(ModelId::Rapier, &every_stroke));
+        let noisy = threads.spawn(|| common::run_model(noisy_model.as_ref(), &s.scenario));
+        (run(ModelId::Rapier, &s.scenario), reference.join().unwrap(), noisy.join().unwrap())
+    });
+    let (cs, ns) = (clean.outcome.statistics.unwrap(), noisy.outcome.statistics.unwrap());
+    assert!(
+        ns.strokes_simulated <= 10 * cs.strokes_simulated,
+        "{} strokes with the scatter, {} without",
+        ns.strokes_simulated,
+        cs.strokes_simulated
+    );
+    // The scatter measured is the one injected (the largest block's wear scatters as its load),
+    // and the clean rig's is roundoff.
+    assert!(
+        (0.015..0.025).contains(&ns.relative_wear_scatter),
+        "scatter {}: {ns:?}",
+        ns.relative_wear_scatter
+    );
+    assert!(cs.relative_wear_scatter < 1e-6, "clean scatter {}", cs.relative_wear_scatter);
+
+    let reference = reference.trajectory.unwrap();
+    let mut worst: f64 = 0.0;
+    for n in noisy.trajectory.as_ref().unwrap().samples() {
+        let r = reference.samples().iter().find(|r| r.cycle == n.cycle).unwrap();
+        worst = worst.max((n.height_difference - r.height_difference).abs());
+    }
+    assert!(
+        worst <= ns.estimated_jump_error,
+        "largest dH difference {worst:.3e} from the clean trajectory exceeds the estimate {:.3e} \
+         ({:.1e} systematic, {:.1e} statistical)",
+        ns.estimated_jump_error,
+        ns.systematic_jump_error,
+        ns.statistical_jump_error
+    );
+    // The verdict against the map, with the scatter and without.
+    let verdict = |rig: Box<dyn janus::execute::Model>| {
+        let models = [janus::cli::models::model(ModelId::Map), rig];
+        let runs = janus::execute::run_models(
+            &s.scenario,
+            &models,
+            &mut janus::observe::Unobserved,
+            &janus::execute::StopFlag::new(),
+        );
+        janus::compare::judge(&s, runs).verdict
+    };
+    assert_eq!(
+        verdict(janus::cli::models::with_faults(ModelId::Rapier, scattered).unwrap()),
+        verdict(janus::cli::models::model(ModelId::Rapier))
+    );
 }

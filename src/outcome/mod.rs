@@ -257,8 +257,20 @@ impl MacroStepStatistics {
 pub struct RunStatistics {
     pub strokes_simulated: u64,
     pub physics_steps: u64,
-    /// Sum of the cycle-jumping local error estimates, in dH.
+    /// Cycle jumping's error bound in dH: the systematic part plus the statistical part.
     pub estimated_jump_error: f64,
+    /// Its systematic part: the sum of the local (curvature) estimates, in dH (`rig::jump`).
+    #[serde(default)]
+    pub systematic_jump_error: f64,
+    /// Its statistical part: three standard deviations of the jumped cycles' scatter, in dH.
+    #[serde(default)]
+    pub statistical_jump_error: f64,
+    /// The per-stroke scatter of the blocks' wear per cycle, relative to the largest block's
+    /// mean wear per cycle, pooled over the windows of single-cycle strokes the run averaged and
+    /// the strokes repeated at its final state (`rig::jump`). Recordings written before it read
+    /// zero.
+    #[serde(default)]
+    pub relative_wear_scatter: f64,
 }
 
 /// A model run that could not finish because its simulation blew up. It is reported, never

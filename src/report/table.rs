@@ -151,12 +151,16 @@ fn scenario(r: &ScenarioResult, out: &mut dyn Write) -> io::Result<()> {
         if let Some(st) = &o.statistics {
             writeln!(
                 out,
-                "  {:<12} {} strokes simulated for {} cycles ({} physics steps), estimated jump error {:.1e} in dH{}",
+                "  {:<12} {} strokes simulated for {} cycles ({} physics steps), estimated jump error {:.1e} in dH \
+                 ({:.1e} systematic, {:.1e} statistical), per-stroke wear scatter {:.1e}{}",
                 "",
                 st.strokes_simulated,
                 o.cycles.unwrap_or(0),
                 st.physics_steps,
                 st.estimated_jump_error,
+                st.systematic_jump_error,
+                st.statistical_jump_error,
+                st.relative_wear_scatter,
                 o.engine_version.as_ref().map_or(String::new(), |v| format!(", on {v}")),
             )?;
         }

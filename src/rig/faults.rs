@@ -28,6 +28,12 @@ pub struct EngineFaults {
     /// that slips drifts behind by its slip every stroke (docs/engine-findings.md, avian 5). Not
     /// in [`named`]: the conformance routine's own test (`tests/conformance.rs`).
     pub blocks_left_behind: bool,
+    /// The relative standard deviation of a seeded, normal factor that scales each block's
+    /// measured load on every stroke: the per-stroke scatter of an engine with soft contacts,
+    /// injected into a clean one (cycle jumping's own test, `tests/rapier.rs`). Not in [`named`].
+    pub load_scatter: f64,
+    /// The seed of `load_scatter`'s factors.
+    pub load_scatter_seed: u64,
     /// Relative error in the friction coefficients the engine is given.
     pub friction_error: f64,
     /// Relative error in the normal springs' stiffness.

@@ -43,6 +43,11 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RIG_RATE_RESOLUTION: f64 = 2e-3;
 
+/// The strokes at a run's final state: the last sample's, and repeats that measure the
+/// per-stroke scatter for the report (`CycleJumper::measure_scatter`): 15 degrees of freedom,
+/// the scatter's standard deviation to about 18 %.
+pub const FINAL_STATE_STROKES: u64 = 16;
+
 /// Starts engine rig `R` on `scenario` as model `model`: the self-checks on Table 1's rig and on
 /// the scenario's, then the unworn rig, ready to be driven stroke by stroke.
 pub fn start<R: EngineRig + 'static>(
@@ -73,6 +78,7 @@ pub fn start<R: EngineRig + 'static>(
         last_jump: None,
         strokes: 0,
         done: false,
+        load_scatter: LoadScatter::new(settings.faults.load_scatter, settings.faults.load_scatter_seed),
     })))
 }
 
@@ -102,6 +108,29 @@ struct RigRun<R> {
     /// Strokes simulated, those of batches taken again included.
     strokes: u64,
     done: bool,
+    /// The injected per-stroke load scatter, if any (`EngineFaults::load_scatter`).
+    load_scatter: Option<LoadScatter>,
+}
+
+/// Seeded normal factors 1 + s z on each measured load (a fault).
+struct LoadScatter {
+    normal: rand_distr::Normal<f64>,
+    rng: rand_chacha::ChaCha8Rng,
+}
+
+impl LoadScatter {
+    fn new(relative: f64, seed: u64) -> Option<LoadScatter> {
+        use rand_chacha::rand_core::SeedableRng;
+        let normal = rand_distr::Normal::new(0.0, relative).ok().filter(|_| relative > 0.0)?;
+        Some(LoadScatter { normal, rng: rand_chacha::ChaCha8Rng::seed_from_u64(seed) })
+    }
+
+    fn apply(&mut self, stroke: &mut StrokeMeasurement) {
+        use rand_distr::Distribution as _;
+        for load in &mut stroke.load_n {
+            *load *= 1.0 + self.normal.sample(&mut self.rng);
+        }
+    }
 }
 
 /// One batch of cycles and what is needed to take it again, shorter.
@@ -114,6 +143,38 @@ struct Jump {
     jumper_before: CycleJumper,
     worn_before: Vec<f64>,
     wear_before: Vec<f64>,
+}
+
+impl<R: EngineRig> RigRun<R> {
+    /// One stroke's wear per cycle of each block [mm], the injected load scatter applied first;
+    /// counts the stroke.
+    fn measured_wear(&mut self, stroke: &mut StrokeMeasurement) -> Vec<f64> {
+        if let Some(scatter) = &mut self.load_scatter {
+            scatter.apply(stroke);
+        }
+        self.strokes += 1;
+        (0..self.array.len()).map(|i| self.hook.wear_per_cycle_mm(i, stroke)).collect()
+    }
+
+    /// The per-stroke scatter for the report (`CycleJumper::measure_scatter`): strokes repeated
+    /// at the final state (its first, `final_wear_mm`, measured already), which change no
+    /// heights; where nothing wears there (a zero-wear end), at the unworn state instead.
+    fn measure_scatter(&mut self, cycle: u64, final_wear_mm: Vec<f64>) -> Result<(), ModelFailure> {
+        let largest = final_wear_mm.iter().copied().fold(0.0, f64::max);
+        let mut repeated = vec![final_wear_mm];
+        if largest <= 1e-3 * self.jumper.largest_wear_mm() {
+            self.rig
+                .set_worn_heights(&vec![0.0; self.array.len()])
+                .map_err(|e| failure(self.model, cycle, e))?;
+            repeated.clear();
+        }
+        while (repeated.len() as u64) < FINAL_STATE_STROKES {
+            let mut stroke = self.rig.stroke(None).map_err(|e| failure(self.model, cycle, e))?;
+            repeated.push(self.measured_wear(&mut stroke));
+        }
+        self.jumper.measure_scatter(&repeated, self.array.height_scale_mm());
+        Ok(())
+    }
 }
 
 impl<R: EngineRig> Stepper for RigRun<R> {
@@ -142,37 +203,41 @@ impl<R: EngineRig> Stepper for RigRun<R> {
                 self.last_jump = Some(jump);
             }
             let cycle = self.cycle;
-            let stroke = if watch.watch_stroke(cycle) {
+            let mut stroke = if watch.watch_stroke(cycle) {
                 self.rig.stroke(Some(&mut |frame: &RigFrame| watch.frame(cycle, frame)))
             } else {
                 self.rig.stroke(None)
             }
             .map_err(|e| failure(self.model, cycle, e))?;
-            self.strokes += 1;
+            let wear_mm = self.measured_wear(&mut stroke);
             self.held_slip.observe(&self.array, &stroke.slip_mm);
             watch.frame(cycle, &self.rig.frame());
-            let wear_mm: Vec<f64> =
-                (0..self.array.len()).map(|i| self.hook.wear_per_cycle_mm(i, &stroke)).collect();
             // A batch over its share of the error budget is taken again, shorter, before its
             // end state becomes a sample.
             if let Some(jump) = self.last_jump.take() {
-                if !self.jumper.batch_within_share(&wear_mm, scale) {
+                if !self.jumper.batch_within_share(cycle, &wear_mm, scale) {
                     self.jumper = jump.jumper_before.clone();
                     let shorter = (jump.cycles / 2).max(1);
-                    let (cycles, worn_mm) =
-                        self.jumper.advance(&jump.worn_before, &jump.wear_before, scale, shorter);
+                    let (cycles, worn_mm) = self.jumper.advance(
+                        jump.start_cycle,
+                        &jump.worn_before,
+                        &jump.wear_before,
+                        scale,
+                        shorter,
+                    );
                     self.pending_jump = Some(Jump { cycles, worn_mm, ..jump });
                     continue;
                 }
             }
             let sample = sample_of(&self.array, self.map.is_some(), cycle, &self.worn_mm, &stroke, &wear_mm);
             if cycle >= self.last_cycle {
-                self.jumper.finish(&wear_mm, scale);
+                self.jumper.finish(cycle, &wear_mm, scale);
+                self.measure_scatter(cycle, wear_mm)?;
                 self.done = true;
             } else {
                 let jumper_before = self.jumper.clone();
                 let (cycles, worn_mm) =
-                    self.jumper.advance(&self.worn_mm, &wear_mm, scale, self.last_cycle - cycle);
+                    self.jumper.advance(cycle, &self.worn_mm, &wear_mm, scale, self.last_cycle - cycle);
                 self.pending_jump = Some(Jump {
                     start_cycle: cycle,
                     cycles,
@@ -192,6 +257,9 @@ impl<R: EngineRig> Stepper for RigRun<R> {
                 strokes_simulated: self.strokes,
                 physics_steps: self.rig.steps(),
                 estimated_jump_error: self.jumper.estimated_error(),
+                systematic_jump_error: self.jumper.systematic_error(),
+                statistical_jump_error: self.jumper.statistical_error(),
+                relative_wear_scatter: self.jumper.relative_scatter(),
             }),
             engine_version: Some(R::engine_version()),
             self_checks: {
