@@ -61,7 +61,11 @@ fn without_the_noslip_solver_a_block_that_should_stick_creeps() {
 /// slips), after a first stroke: the steps on which block a lost its contact with the slider and
 /// its stroke-mean load [N].
 fn contact_losses<R: EngineRig>(extras: &R::Extras, difference_mm: f64) -> (usize, f64) {
-    let mut rig = table1_rig::<R>(extras);
+    contact_losses_on(table1_rig::<R>(extras), difference_mm)
+}
+
+/// [`contact_losses`] on a rig built already.
+fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, f64) {
     rig.set_worn_heights(&[difference_mm, 0.0]).unwrap();
     rig.stroke(None).unwrap();
     rig.recentre();
@@ -123,4 +127,50 @@ fn a_scenarios_mujoco_block_sets_the_rigs_settings() {
             ..MujocoExtras::default()
         }
     );
+}
+
+/// The chatter against what may govern it (issue 29; docs/mujoco-settings.md, "Chatter"): the
+/// slider's speed (stroke duration), MuJoCo's time step (substeps) and the load, on Table 1's pair
+/// worn 4, 7 and 9 mm apart. Prints the table: per row the steps of a stroke on which the lightly
+/// loaded block lost its contact, and its stroke-mean load's error against rapier's (the spring
+/// solution to 1e-4) on the same stroke. A measurement, not a check:
+/// `cargo test --features mujoco --test mujoco_findings -- --ignored --nocapture chatter_table`.
+#[test]
+#[ignore]
+fn chatter_table() {
+    let differences_mm = [4.0, 7.0, 9.0];
+    println!("| total load (N) | stroke (s) | substeps | MuJoCo step (s) | d = 4 mm | d = 7 mm | d = 9 mm |");
+    println!("|---|---|---|---|---|---|---|");
+    for total_load_n in [1000.0, 2000.0] {
+        for stroke_duration_s in [0.5, 1.0, 2.0, 4.0] {
+            let settings = RigSettings { stroke_duration_s, ..RigSettings::default() };
+            let mut scenario = Scenario::table1();
+            scenario.rig.total_load_n = total_load_n;
+            let array = BlockArray::of_pair(&scenario.params());
+            let reference: Vec<f64> = differences_mm
+                .iter()
+                .map(|&d| contact_losses_on(RapierRig::new(&array, &settings, &Default::default()), d).1)
+                .collect();
+            for substeps in [1, 2, 4, 8] {
+                let extras = MujocoExtras { substeps, ..MujocoExtras::default() };
+                let cells: Vec<String> = differences_mm
+                    .iter()
+                    .zip(&reference)
+                    .map(|(&d, spring)| {
+                        let (lost, load) = contact_losses_on(MujocoRig::new(&array, &settings, &extras), d);
+                        format!(
+                            "{lost} of {} steps, {:+.2} %",
+                            settings.stroke_steps(),
+                            100.0 * (load / spring - 1.0)
+                        )
+                    })
+                    .collect();
+                println!(
+                    "| {total_load_n} | {stroke_duration_s} | {substeps} | {:.2e} | {} |",
+                    settings.timestep_s / substeps as f64,
+                    cells.join(" | ")
+                );
+            }
+        }
+    }
 }
