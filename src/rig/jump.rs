@@ -261,7 +261,6 @@ impl CycleJumper {
                     return (batch, self.jump(cycle, point, batch, 1.0, worn_mm));
                 }
                 let (systematic, checked) = self.systematic_length(&point, at_most);
-
                 let allowed = self.statistical_length(cycle, &point, systematic);
                 let long_enough =
                     allowed >= systematic || (allowed >= 2 && allowed as usize >= strokes.len());
