@@ -172,7 +172,7 @@ impl<R: EngineRig> RigRun<R> {
             let mut stroke = self.rig.stroke(None).map_err(|e| failure(self.model, cycle, e))?;
             repeated.push(self.measured_wear(&mut stroke));
         }
-        self.jumper.measure_scatter(&repeated, self.array.height_scale_mm());
+        self.jumper.measure_scatter(&repeated);
         Ok(())
     }
 }
