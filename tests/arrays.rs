@@ -74,7 +74,8 @@ fn every_contact_given_ft_over_n_fails_the_load_split_self_check() {
     for file in cases {
         let scenario = common::scenario(&format!("scenarios/{file}.ron")).scenario;
         let split_checks = |faults: EngineFaults| {
-            let settings = RigSettings { faults, ..RigSettings::from_overrides(&scenario.rapier) };
+            let settings =
+                RigSettings { faults, ..RigSettings::from_overrides(&scenario.simulation_settings()) };
             let extras = RapierExtras::from_overrides(&scenario.rapier);
             self_check::run_on_scenario::<RapierRig>(ModelId::Rapier, &scenario, &settings, &extras)
                 .unwrap()

@@ -296,6 +296,31 @@ fn a_jump_error_budget_above_half_the_dh_tolerance_is_refused() {
 }
 
 #[test]
+fn the_physical_settings_live_in_simulation_and_rapiers_old_keys_keep_their_meaning() {
+    use janus::rig::settings::RigSettings;
+    use janus::scenario::Scenario;
+    let with = |block: &str| GOOD.replacen("cycles:", &format!("{block},\n    cycles:"), 1);
+    let settings = |text: &str| {
+        RigSettings::from_overrides(&Scenario::from_ron(text, "test").unwrap().simulation_settings())
+    };
+    let new = settings(&with("simulation: Simulation(timestep: 2.5e-4, block_mass: 0.2, settle_steps: 90)"));
+    let old = settings(&with("rapier: Rapier(timestep: 2.5e-4, block_mass: 0.2, settle_steps: 90)"));
+    assert_eq!(new, old, "a key means the same in either block");
+    assert_eq!((new.timestep_s, new.block_mass_t, new.settle_steps), (2.5e-4, 2e-4, 90));
+    assert_ne!(new, RigSettings::default());
+    // A key in both blocks, and a value out of range in the new one, are refused by name.
+    let dir = tempfile::tempdir().unwrap();
+    let both = with(
+        "simulation: Simulation(timestep: 2.5e-4, platen_mass: -1.0),\n    rapier: Rapier(timestep: 5e-4)",
+    );
+    let out = janus(&["validate", &scenario_file(dir.path(), "both.ron", &both)]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("rapier.timestep is also set as simulation.timestep"), "{stderr}");
+    assert!(stderr.contains("simulation.platen_mass must be > 0"), "{stderr}");
+}
+
+#[test]
 fn view_without_a_viewer_says_how_to_get_one_and_runs_nothing() {
     // No `rerun` on PATH and (on a test machine) none listening: status 2 before any model runs.
     let empty = tempfile::tempdir().unwrap();

@@ -13,7 +13,7 @@ fn fixture(name: &str) -> janus::scenario::Scenario {
 fn a_jumped_run_matches_an_unjumped_run_within_its_error_estimate() {
     let jumped_scenario = fixture("fast_wear.ron");
     let mut every_stroke = jumped_scenario.clone();
-    every_stroke.rapier.jump_error_budget = Some(0.0); // every stroke simulated
+    every_stroke.simulation.jump_error_budget = Some(0.0); // every stroke simulated
 
     // The two runs side by side: the unjumped one alone is 601 strokes.
     let (jumped, unjumped) = std::thread::scope(|threads| {
@@ -59,7 +59,7 @@ fn the_unjumped_rig_reproduces_the_map() {
     // precisions.
     let mut s = fixture("fast_wear.ron");
     s.cycles = 200.into();
-    s.rapier.jump_error_budget = Some(0.0);
+    s.simulation.jump_error_budget = Some(0.0);
     let map = run(ModelId::Map, &s).trajectory.unwrap();
     let bound = janus::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
     let (f64_rig, f32_rig) = std::thread::scope(|threads| {
@@ -117,7 +117,7 @@ fn a_rig_measured_before_it_settles_fails_its_own_load_split_self_check() {
     // comparison passed. The scenario's own self-checks now run with its own settings.
     let mut s = fixture("fast_wear.ron");
     s.cycles = 10.into();
-    s.rapier.settle_steps = Some(0);
+    s.simulation.settle_steps = Some(0);
     let run = run(ModelId::Rapier, &s);
     let failed: Vec<&str> = run.self_checks.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
     assert!(failed.contains(&"rapier.self_check.scenario.load_split_n_a_at_1mm"), "{failed:?}");
@@ -144,7 +144,7 @@ fn a_constrained_block_is_held_by_the_rig_and_worn_by_its_measured_slip() {
     let mut s = fixture("fast_wear.ron");
     s.blocks[1].constrained = true;
     s.cycles = 20.into();
-    s.rapier.jump_error_budget = Some(0.0);
+    s.simulation.jump_error_budget = Some(0.0);
     let rig = run(ModelId::Rapier, &s);
     let held = rig.self_checks.iter().find(|c| c.name == "rapier.self_check.held_block_slip_mm_b");
     assert!(held.is_some_and(|c| c.pass), "{held:?}");
@@ -222,9 +222,9 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
 fn cycle_jumping_finishes_through_a_seeded_per_stroke_load_scatter() {
     let mut s = common::scenario("scenarios/table1.ron");
     s.scenario.cycles = 5_000.into();
-    s.scenario.rapier.jump_error_budget = Some(5e-3);
+    s.scenario.simulation.jump_error_budget = Some(5e-3);
     let mut every_stroke = s.scenario.clone();
-    every_stroke.rapier.jump_error_budget = Some(0.0);
+    every_stroke.simulation.jump_error_budget = Some(0.0);
     let scattered = janus::rig::faults::EngineFaults {
         load_scatter: 0.02,
         load_scatter_seed: 7,

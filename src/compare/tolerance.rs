@@ -167,7 +167,8 @@ pub fn loosened(model: ModelId, quantity: &str, overrides: &Tolerances) -> Optio
 /// the final height difference is checked against.
 pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError> {
     let mut problems = unexplained_loosening(&scenario.tolerances);
-    let budget = scenario.rapier.jump_error_budget.unwrap_or(rapier_defaults::JUMP_ERROR_BUDGET);
+    let budget =
+        scenario.simulation_settings().jump_error_budget.unwrap_or(rapier_defaults::JUMP_ERROR_BUDGET);
     // Both precisions run with the same `rapier` settings, so the tighter tolerance rules.
     let (block, allowed) = [ModelId::Rapier, ModelId::RapierF32]
         .map(|model| {
@@ -179,7 +180,9 @@ pub fn admit(scenario: Scenario, origin: &str) -> Result<Scenario, ScenarioError
         .expect("two rig models");
     if budget > allowed {
         problems.push(Problem {
-            field: "rapier.jump_error_budget".into(),
+            field: if scenario.rapier.jump_error_budget.is_some() { "rapier" } else { "simulation" }
+                .to_string()
+                + ".jump_error_budget",
             rule: format!(
                 "must be at most half the {block} dH tolerance, {allowed:e} (lower the budget, or loosen \
                  tolerances.{block}.height_difference with a reason)"

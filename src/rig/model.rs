@@ -38,10 +38,13 @@ impl<R: EngineRig + 'static> Model for RigModel<R> {
         self.id
     }
 
-    /// The rig settings every engine reads (the scenario's `rapier:` block) and the engine's own
+    /// The rig settings every engine reads (the scenario's `simulation:` block) and the engine's own
     /// ([`EngineRig::extras_for`]).
     fn start(&self, scenario: &Scenario) -> Result<Start, ModelFailure> {
-        let settings = RigSettings { faults: self.faults, ..RigSettings::from_overrides(&scenario.rapier) };
+        let settings = RigSettings {
+            faults: self.faults,
+            ..RigSettings::from_overrides(&scenario.simulation_settings())
+        };
         super::start::<R>(self.id, scenario, &settings, &R::extras_for(scenario))
     }
 }

@@ -2,11 +2,12 @@
 //! (so the slider's speed), the masses, the settling steps and cycle jumping's error budget. Each
 //! engine adds its own extras (`EngineRig::Extras`): how stiff its contacts are, in the engine's
 //! own terms (the same natural frequency is not the same stiffness in two solvers), rapier's
-//! solver iterations, avian's substeps. Defaults and what each was measured to do: docs/rapier-settings.md. A scenario
-//! overrides any of them with `rapier: Rapier(...)`.
+//! solver iterations, avian's substeps. Defaults and what each was measured to do:
+//! docs/rapier-settings.md. A scenario overrides any of them with `simulation: Simulation(...)`
+//! (or, as files did before, in `rapier: Rapier(...)`).
 
 use super::faults::EngineFaults;
-use crate::scenario::{rapier_defaults, RapierOverrides};
+use crate::scenario::{rapier_defaults, SimulationOverrides};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigSettings {
@@ -41,9 +42,8 @@ impl Default for RigSettings {
 }
 
 impl RigSettings {
-    /// The defaults with a scenario's overrides (its `rapier:` block, whose physical keys every
-    /// engine reads).
-    pub fn from_overrides(o: &RapierOverrides) -> RigSettings {
+    /// The defaults with a scenario's overrides ([`crate::scenario::Scenario::simulation_settings`]).
+    pub fn from_overrides(o: &SimulationOverrides) -> RigSettings {
         let d = RigSettings::default();
         RigSettings {
             timestep_s: o.timestep.unwrap_or(d.timestep_s),

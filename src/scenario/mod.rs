@@ -44,8 +44,12 @@ pub struct Scenario {
     pub exact: bool,
     /// Overrides of the comparator's default tolerances.
     pub tolerances: Tolerances,
-    /// Overrides of the rig's physical defaults (`rig::settings::RigSettings`, read by every
-    /// engine) and of rapier's own (`rapier_model::settings::RapierExtras`).
+    /// Overrides of the rig's physical defaults, which every engine reads
+    /// (`rig::settings::RigSettings`); read them with [`Scenario::simulation_settings`], which
+    /// adds those given in `rapier:`.
+    pub simulation: SimulationOverrides,
+    /// Overrides of rapier's own settings (`rapier_model::settings::RapierExtras`), and, as
+    /// files gave them before `simulation:` existed, of the physical ones.
     pub rapier: RapierOverrides,
     /// Overrides of avian's own settings (`avian_model::settings::AvianExtras`).
     pub avian: AvianOverrides,
@@ -76,6 +80,8 @@ struct ScenarioFile {
     exact: bool,
     #[serde(default)]
     tolerances: Tolerances,
+    #[serde(default, skip_serializing_if = "SimulationOverrides::is_default")]
+    simulation: SimulationOverrides,
     #[serde(default)]
     rapier: RapierOverrides,
     #[serde(default, skip_serializing_if = "AvianOverrides::is_default")]
@@ -115,6 +121,7 @@ impl TryFrom<ScenarioFile> for Scenario {
             cycles: f.cycles,
             exact: f.exact,
             tolerances: f.tolerances,
+            simulation: f.simulation,
             rapier: f.rapier,
             avian: f.avian,
             mujoco: f.mujoco,
@@ -148,6 +155,7 @@ impl From<Scenario> for ScenarioFile {
             cycles: s.cycles,
             exact: s.exact,
             tolerances: s.tolerances,
+            simulation: s.simulation,
             rapier: s.rapier,
             avian: s.avian,
             mujoco: s.mujoco,
@@ -200,6 +208,20 @@ pub fn default_block_name(index: usize) -> String {
 }
 
 impl Scenario {
+    /// The physical settings every engine reads: `simulation:`'s, with those still given in
+    /// `rapier:` (validation refuses a key set in both).
+    pub fn simulation_settings(&self) -> SimulationOverrides {
+        let (s, r) = (&self.simulation, self.rapier.physical());
+        SimulationOverrides {
+            timestep: s.timestep.or(r.timestep),
+            stroke_duration: s.stroke_duration.or(r.stroke_duration),
+            block_mass: s.block_mass.or(r.block_mass),
+            platen_mass: s.platen_mass.or(r.platen_mass),
+            settle_steps: s.settle_steps.or(r.settle_steps),
+            jump_error_budget: s.jump_error_budget.or(r.jump_error_budget),
+        }
+    }
+
     /// Two blocks with the default names and positions (a at -2 sqrt(A), b at +2 sqrt(A), or
     /// none given) on the paper's rigid platen, laterally uncoupled: what a file's `a:`/`b:` say,
     /// and the same two blocks written as `blocks: [...]`. Its reports keep the pair's fields.
@@ -445,10 +467,11 @@ pub mod rapier_defaults {
     pub const JUMP_ERROR_BUDGET: f64 = 2e-3;
 }
 
-/// How the rapier rig is run; absent values take `RigSettings::default()` and `RapierExtras::default()`.
+/// How every engine runs the rig, in physical terms (`simulation: Simulation(...)`); absent values
+/// take `RigSettings::default()` (docs/rapier-settings.md, where each was measured).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(rename = "Rapier", deny_unknown_fields, default)]
-pub struct RapierOverrides {
+#[serde(rename = "Simulation", deny_unknown_fields, default)]
+pub struct SimulationOverrides {
     /// Physics step [s].
     pub timestep: Option<f64>,
     /// Duration of one stroke [s].
@@ -457,16 +480,68 @@ pub struct RapierOverrides {
     pub block_mass: Option<f64>,
     /// Mass of the load platen [kg].
     pub platen_mass: Option<f64>,
-    /// Natural frequency of the contacts [Hz].
-    pub contact_frequency: Option<f64>,
-    pub solver_iterations: Option<usize>,
     /// Steps at rest after each stroke and wear update.
     pub settle_steps: Option<u64>,
     /// Estimated dH error cycle jumping may accumulate over the run; 0 simulates every stroke.
     pub jump_error_budget: Option<f64>,
 }
 
-/// How the avian rig is run beyond the physical settings it shares with rapier's (`rapier:`);
+impl SimulationOverrides {
+    pub fn is_default(&self) -> bool {
+        *self == SimulationOverrides::default()
+    }
+
+    /// Each key's name and whether it is set.
+    pub fn set_keys(&self) -> [(&'static str, bool); 6] {
+        [
+            ("timestep", self.timestep.is_some()),
+            ("stroke_duration", self.stroke_duration.is_some()),
+            ("block_mass", self.block_mass.is_some()),
+            ("platen_mass", self.platen_mass.is_some()),
+            ("settle_steps", self.settle_steps.is_some()),
+            ("jump_error_budget", self.jump_error_budget.is_some()),
+        ]
+    }
+}
+
+/// How the rapier rig is run; absent values take `RapierExtras::default()`. The physical keys
+/// are those of `simulation:`, as files gave them before that block existed: every engine still
+/// reads them, and a key is set in one of the two blocks only.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Rapier", deny_unknown_fields, default)]
+pub struct RapierOverrides {
+    /// `simulation.timestep`, given here.
+    pub timestep: Option<f64>,
+    /// `simulation.stroke_duration`, given here.
+    pub stroke_duration: Option<f64>,
+    /// `simulation.block_mass`, given here.
+    pub block_mass: Option<f64>,
+    /// `simulation.platen_mass`, given here.
+    pub platen_mass: Option<f64>,
+    /// Natural frequency of rapier's contacts [Hz].
+    pub contact_frequency: Option<f64>,
+    pub solver_iterations: Option<usize>,
+    /// `simulation.settle_steps`, given here.
+    pub settle_steps: Option<u64>,
+    /// `simulation.jump_error_budget`, given here.
+    pub jump_error_budget: Option<f64>,
+}
+
+impl RapierOverrides {
+    /// Its physical keys, as `simulation:` names them.
+    pub fn physical(&self) -> SimulationOverrides {
+        SimulationOverrides {
+            timestep: self.timestep,
+            stroke_duration: self.stroke_duration,
+            block_mass: self.block_mass,
+            platen_mass: self.platen_mass,
+            settle_steps: self.settle_steps,
+            jump_error_budget: self.jump_error_budget,
+        }
+    }
+}
+
+/// How the avian rig is run beyond the physical settings every engine reads (`simulation:`);
 /// absent values take `AvianExtras::default()` (docs/avian-settings.md).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Avian", deny_unknown_fields, default)]
@@ -485,7 +560,7 @@ impl AvianOverrides {
     }
 }
 
-/// How the MuJoCo rig is run beyond the physical settings it shares with rapier's (`rapier:`);
+/// How the MuJoCo rig is run beyond the physical settings every engine reads (`simulation:`);
 /// absent values take `MujocoExtras::default()` (docs/mujoco-settings.md, where each default is
 /// measured).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]

@@ -6,8 +6,8 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{
-    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem, RapierOverrides,
-    Scenario, Side, ToleranceOverrides,
+    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem, Scenario, Side,
+    SimulationOverrides, ToleranceOverrides,
 };
 use crate::outcome::ModelId;
 
@@ -70,7 +70,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
             tolerances(&mut out, &format!("tolerances.{block}"), overrides);
         }
     }
-    rapier(&mut out, &s.rapier);
+    rapier(&mut out, s);
     avian(&mut out, &s.avian);
     mujoco(&mut out, &s.mujoco);
     if out.0.is_empty() {
@@ -144,30 +144,50 @@ fn derived(out: &mut Rules, s: &Scenario) {
             (0.0, limits::MAX_OFFSET_IN_HEIGHT_SCALES),
         );
     }
-    let r = &s.rapier;
+    let r = s.simulation_settings();
     let stroke_steps = r.stroke_duration.unwrap_or(rapier_defaults::STROKE_DURATION_S)
         / r.timestep.unwrap_or(rapier_defaults::TIMESTEP_S);
     out.within(
-        "physics steps per rapier stroke (rapier.stroke_duration / rapier.timestep)",
+        "physics steps per stroke (simulation.stroke_duration / simulation.timestep)",
         stroke_steps,
         (0.0, limits::MAX_STEPS),
     );
     let settle_steps = r.settle_steps.unwrap_or(rapier_defaults::SETTLE_STEPS) as f64;
-    out.within("rapier.settle_steps", settle_steps, (0.0, limits::MAX_STEPS));
+    out.within("simulation.settle_steps", settle_steps, (0.0, limits::MAX_STEPS));
 }
 
-fn rapier(out: &mut Rules, r: &RapierOverrides) {
+/// The physical settings, in `simulation:` or (as files gave them before it existed) in
+/// `rapier:`, but not in both.
+fn simulation(out: &mut Rules, block: &str, p: &SimulationOverrides) {
+    let field = |key: &str| format!("{block}.{key}");
     out.positive_where_set(&[
-        ("rapier.timestep", r.timestep),
-        ("rapier.stroke_duration", r.stroke_duration),
-        ("rapier.block_mass", r.block_mass),
-        ("rapier.platen_mass", r.platen_mass),
-        ("rapier.contact_frequency", r.contact_frequency),
+        (field("timestep").as_str(), p.timestep),
+        (field("stroke_duration").as_str(), p.stroke_duration),
+        (field("block_mass").as_str(), p.block_mass),
+        (field("platen_mass").as_str(), p.platen_mass),
     ]);
-    if let Some(v) = r.jump_error_budget {
-        out.non_negative("rapier.jump_error_budget", v);
+    if let Some(v) = p.jump_error_budget {
+        out.non_negative(&field("jump_error_budget"), v);
     }
-    if r.solver_iterations == Some(0) {
+}
+
+fn rapier(out: &mut Rules, s: &Scenario) {
+    let (new, old) = (&s.simulation, s.rapier.physical());
+    simulation(out, "simulation", new);
+    simulation(out, "rapier", &old);
+    for ((key, in_new), (_, in_old)) in new.set_keys().into_iter().zip(old.set_keys()) {
+        if in_new && in_old {
+            out.fail(
+                &format!("rapier.{key}"),
+                &format!(
+                    "is also set as simulation.{key}: set it once, in simulation: (every engine reads it)"
+                ),
+                "both".into(),
+            );
+        }
+    }
+    out.positive_where_set(&[("rapier.contact_frequency", s.rapier.contact_frequency)]);
+    if s.rapier.solver_iterations == Some(0) {
         out.fail("rapier.solver_iterations", "must be >= 1", "0".into());
     }
 }

@@ -185,7 +185,7 @@ fn element<'a>(node: &'a mut Value, list: &str, i: usize) -> Option<&'a mut Valu
 
 /// Integer fields that are unset (null) in a base scenario still take whole numbers only.
 fn is_integer_field(path: &str) -> bool {
-    matches!(path, "cycles" | "rapier.solver_iterations" | "rapier.settle_steps")
+    matches!(path, "cycles" | "rapier.solver_iterations" | "rapier.settle_steps" | "simulation.settle_steps")
 }
 
 #[cfg(test)]

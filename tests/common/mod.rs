@@ -57,6 +57,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         cycles: cycles.into(),
         exact: true,
         tolerances: Tolerances::default(),
+        simulation: Default::default(),
         rapier: Default::default(),
         avian: Default::default(),
         mujoco: Default::default(),
