@@ -57,16 +57,51 @@
 //!   over the run add up to about cycles^2 (2 z s_e / budget)^2 whatever the batch lengths (the
 //!   Monte Carlo rate). After a window's batch the next window decides again.
 //! - **The systematic part under scatter.** Milne's difference D between window means carries
-//!   their scatter, var D, computable from the points' variances. The systematic estimate is
-//!   sqrt(max(D^2 - var D, 0)), whose square is unbiased for the curvature's part; the scatter's
-//!   part is the statistical error already counted. Batches from window means take half the
-//!   systematic share (the other half of the budget is the statistical one) and are checked when
-//!   the next window is complete, never taken back on a single stroke's word.
-//! - **What it does not use.** The errors are added as if they never decayed. On a stable
-//!   approach (steady wear) an early error decays with the time constant, so the bound is
-//!   conservative there and the strokes it asks for grow with the run's length squared, not with
-//!   the time constant's; a bound that propagates each error with the map's local growth rate is
-//!   not built.
+//!   their scatter, var D, computable from the points' variances. For the batches from single
+//!   strokes the estimate is sqrt(max(D^2 - var D, 0)), whose square is unbiased for the
+//!   curvature's part. For those from window means that is not enough: with the window means'
+//!   scatter sigma_m, D scatters by about N sigma_m whatever the length, against a share of
+//!   budget x N / cycles (MuJoCo on table1: twenty times the share), so an estimate of the
+//!   scatter's size would hold the batches at a few cycles a window. There D is added *signed*:
+//!   curvature errors are coherent and add up, the scatter in them cancels as a sum of
+//!   independent terms and is counted with the variance (var D added to it). A batch from a
+//!   window's mean is sized by |D| + z sqrt(var D) (all that the signed sum may carry from it,
+//!   and more: sized by the resolved part alone, a curvature no single check resolves added up
+//!   coherently to three times the budget on the rough-decay test below). Its share is half the
+//!   systematic share (the other half of the budget is the statistical one), or a quarter of what
+//!   the errors carried leave of the systematic line, whichever is larger; a quarter, because the
+//!   order-3 growth rule meets an error eight times the last on a doubled batch. The line is half
+//!   the budget vested (below), and before the peak no less than the single strokes' full shares
+//!   of the cycles so far, budget x cycle / cycles (they may have spent them: MuJoCo on table1
+//!   had, and its windows then stalled at one cycle each). It is checked when the next window is complete, never taken back on a single
+//!   stroke's word.
+//! - **Errors that decay.** The rig is autonomous: its wear per cycle is a function of the worn
+//!   heights alone (the map's Eq. 4; the engine's state is rebuilt at each stroke). For the pair
+//!   the state that matters is dH alone, and two trajectories of a one-dimensional autonomous
+//!   flow are time shifts of each other: an error e made where the rate is r is the trajectory
+//!   shifted by e / r cycles, and is r(t) e / r at any later cycle t. On an approach to either
+//!   end state r(t) decays, and so do the errors made before it; where r grows (away from a
+//!   symmetric start) they grow with it. So for a pair the errors of the batches from window
+//!   means are carried as time shifts (their sum S, signed, and the sum T of their variances
+//!   over r^2) and amount to |r(t)| |S| and r(t)^2 T at each later point; r at the batch is
+//!   taken z standard deviations low and r(t) z high, so neither end undercounts, and a batch
+//!   whose rate is not resolved (|r| within z standard deviations of zero) is carried as made.
+//!   The bound reported is the largest, over the points, of what these amount to there plus what
+//!   the batches from single strokes have added up to by then (never decayed). A batch from a
+//!   window's mean may take either its variance share as before, or what the carried variance
+//!   leaves of (budget / 2z)^2 x the fraction vested: the decayed errors' part is free again.
+//!   Vested is all of it once the rate has measurably passed its peak (the window mean's rate z
+//!   standard deviations high below the largest one measured z low): from there on, on a
+//!   one-dimensional approach to an end state, no carried error grows again. Before it, errors
+//!   grow with the rate, and the vested fraction is that of the cycles up to the batch's end, as
+//!   the shares add up. The strokes then scale with the run's length times the memory (about the
+//!   time constant), not with the length squared. For N blocks the errors live in N - 1
+//!   dimensions, where a time shift is one direction of many; they are carried as made (the
+//!   bound as before). On the rough-decay test (a pair, 1e5 cycles, time constant 5000, 2 %
+//!   scatter in plateaus) this takes 4500 to 5800 strokes (seeds 1 to 3: 10600 to 11900 before),
+//!   and the worst error over the trajectory stays within the bound on all twelve seeds (closest:
+//!   1.44e-3 against 1.44e-3, where plateaus outlast a window and its scatter reads low). MuJoCo
+//!   on table1: 4331 strokes, 27528 before.
 //! - On an engine without scatter (rapier, avian) no window opens: every point is a single
 //!   stroke and the batches are those of the systematic rule, as before windows existed.
 //!
@@ -79,7 +114,10 @@ pub const STATISTICAL_SIGMAS: f64 = 3.0;
 /// A stall: this many single strokes in a row that covered two cycles each or less on average,
 /// the systematic rule alone spending a stroke per cycle or two. A few short batches are
 /// curvature (a block that begins to stick, a fast run's start, f32's roundoff); scatter holds
-/// them there.
+/// them there. A slower pace is not a stall: MuJoCo's scatter holds `soft_lateral.ron`'s 1e6
+/// cycles at 5 cycles a stroke, but a stall at a pace of 4096 strokes a run also opened windows
+/// on rapier-f32's roundoff (below_criterion: 1022 strokes became 4851, its time constant moved
+/// by 0.3 of its tolerance), which a clean engine must not see.
 pub const STALLED_STROKES: usize = 32;
 /// Single-cycle strokes a window needs before its scatter is estimated (5 degrees of freedom):
 /// the window a stall opens, and the strokes repeated at a run's end for the report.
@@ -118,6 +156,8 @@ pub struct CycleJumper {
     window_strokes: usize,
     systematic_error: f64,
     statistical_variance: f64,
+    /// The errors of batches taken from window means, carried forward.
+    window_errors: WindowErrors,
     /// Sums over the windows of (degrees of freedom x the squared relative scatter) and of the
     /// degrees of freedom, for the pooled scatter; the largest wear per cycle a stroke measured
     /// [mm].
@@ -166,6 +206,10 @@ struct Extrapolation {
 #[derive(Debug, Clone)]
 struct Batch {
     cycles: u64,
+    /// Taken from a window's mean: its errors are carried by [`WindowErrors`], with the rate
+    /// each watched error decays by, if it does ([`CycleJumper::decay_rates`]).
+    from_window: bool,
+    decay_rates: Vec<Option<f64>>,
     /// The fraction of the budget its systematic estimate may take.
     systematic_fraction: f64,
     /// Its mean cycle's offset from its point, and the watched rates' slopes it extrapolated with.
@@ -185,12 +229,105 @@ struct Stroke {
 }
 
 /// A batch checked against the point after it.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Checked {
     cycles: u64,
+    /// The estimate the next length is sized by: for a batch from single strokes the
+    /// curvature's part, sqrt(max(D^2 - var D, 0)); for one from a window's mean all that the
+    /// signed sum may carry, |D| + z sqrt(var D).
     error: f64,
     share: f64,
     order: f64,
+    /// Each watched rate's signed difference D and its variance from the points' scatter.
+    differences: Vec<f64>,
+    difference_variances: Vec<f64>,
+    from_window: bool,
+    decay_rates: Vec<Option<f64>>,
+}
+
+/// The errors of the batches taken from window means, per watched rate, carried forward as the
+/// module docs derive: where the error decays with the rate (a pair), as time shifts (the error
+/// over the rate it was made at), else in H as made. Systematic estimates add signed (curvature
+/// errors are coherent; the scatter in them cancels and is counted with the variance).
+#[derive(Debug, Clone, Default)]
+struct WindowErrors {
+    shift: Vec<f64>,
+    shift_variance: Vec<f64>,
+    held: Vec<f64>,
+    held_variance: Vec<f64>,
+    /// The largest systematic error and variance at any point, with those of the batches from
+    /// single strokes.
+    largest_systematic: f64,
+    largest_variance: f64,
+    /// The largest rate a window's mean has measured (z standard deviations low), for a pair.
+    peak_rate: f64,
+}
+
+impl WindowErrors {
+    fn charge(&mut self, watched: usize, error: f64, variance: f64, decay_rate: Option<f64>) {
+        for v in [&mut self.shift, &mut self.shift_variance, &mut self.held, &mut self.held_variance] {
+            if v.len() < watched + 1 {
+                v.resize(watched + 1, 0.0);
+            }
+        }
+        match decay_rate {
+            Some(rate) => {
+                self.shift[watched] += error / rate;
+                self.shift_variance[watched] += variance / (rate * rate);
+            }
+            None => {
+                self.held[watched] += error;
+                self.held_variance[watched] += variance;
+            }
+        }
+    }
+
+    /// What they amount to at `point` (its rates bounded above by z standard deviations, so
+    /// that a time shift is not undercounted where the rate scatters), with a batch of
+    /// `variance` per watched rate about to be taken there, decaying by `decay_rates`: the
+    /// systematic error and the variance, each the largest over the watched rates.
+    fn at(&self, point: &Point, added: &[f64], decay_rates: &[Option<f64>]) -> (f64, f64) {
+        let (mut systematic, mut variance) = (0.0f64, 0.0f64);
+        for j in 0..point.rates.len() {
+            let get = |v: &[f64]| v.get(j).copied().unwrap_or(0.0);
+            let rate = point.rates[j].abs() + STATISTICAL_SIGMAS * point.variance[j].sqrt();
+            let add = added.get(j).copied().unwrap_or(0.0);
+            let (shifted, held) = match decay_rates.get(j).copied().flatten() {
+                Some(r) => (add / (r * r), 0.0),
+                None => (0.0, add),
+            };
+            systematic = systematic.max(rate * get(&self.shift).abs() + get(&self.held).abs());
+            variance = variance
+                .max(rate * rate * (get(&self.shift_variance) + shifted) + get(&self.held_variance) + held);
+        }
+        (systematic, variance)
+    }
+
+    /// Takes the bound at `point`: what they amount to there, with what the batches from single
+    /// strokes have added up to by then (`systematic`, `variance`; never decayed).
+    fn observe(&mut self, point: &Point, systematic: f64, variance: f64) {
+        let (carried, carried_variance) = self.at(point, &[], &[]);
+        self.largest_systematic = self.largest_systematic.max(systematic + carried);
+        self.largest_variance = self.largest_variance.max(variance + carried_variance);
+        if let Some((low, _)) = Self::rate_bounds(point) {
+            self.peak_rate = self.peak_rate.max(low);
+        }
+    }
+
+    /// A pair's window mean's rate, z standard deviations low and high.
+    fn rate_bounds(point: &Point) -> Option<(f64, f64)> {
+        (point.rates.len() == 1 && point.averaged()).then(|| {
+            let (rate, spread) = (point.rates[0].abs(), STATISTICAL_SIGMAS * point.variance[0].sqrt());
+            (rate - spread, rate + spread)
+        })
+    }
+
+    /// Whether a pair's rate at `point` has measurably passed its peak (z standard deviations
+    /// high, below the peak z low): from there on it decays, a one-dimensional approach to an
+    /// end state, and no error carried grows again.
+    fn past_peak(&self, point: &Point) -> bool {
+        Self::rate_bounds(point).is_some_and(|(_, high)| high < self.peak_rate)
+    }
 }
 
 impl CycleJumper {
@@ -207,6 +344,7 @@ impl CycleJumper {
             window_strokes: WINDOW_MIN_STROKES,
             systematic_error: 0.0,
             statistical_variance: 0.0,
+            window_errors: WindowErrors::default(),
             scatter_squares: 0.0,
             scatter_degrees: 0.0,
             largest_wear_mm: 0.0,
@@ -248,9 +386,9 @@ impl CycleJumper {
                     // window's last two strokes, as if it had been taken one cycle at a time,
                     // which it was.
                     self.record_scatter(strokes.len(), &point, wear_variance, scatter);
-                    if let Some(batch) = self.pending.take() {
-                        self.systematic_error += self.check(&batch, &self.stroke_point(&strokes[0])).error;
-                    }
+                    let checked =
+                        self.pending.as_ref().map(|b| self.check(b, &self.stroke_point(&strokes[0])));
+                    self.commit(checked);
                     self.points = vec![self.stroke_point(&strokes[strokes.len() - 2])];
                     let point = self.stroke_point(&strokes[strokes.len() - 1]);
                     let batch = self.statistical_length(cycle, &point, 2.min(at_most));
@@ -266,6 +404,7 @@ impl CycleJumper {
                 }
                 self.record_scatter(strokes.len(), &point, wear_variance, scatter);
                 self.commit(checked);
+                self.window_errors.observe(&point, self.systematic_error, self.statistical_variance);
                 let batch = allowed.min(systematic);
                 let worn = self.jump(cycle, point, batch, 0.5, worn_mm);
                 self.window = Some(Vec::new());
@@ -276,6 +415,7 @@ impl CycleJumper {
                 let point = self.stroke_point(&stroke);
                 let (systematic, checked) = self.systematic_length(&point, at_most);
                 self.commit(checked);
+                self.window_errors.observe(&point, self.systematic_error, self.statistical_variance);
                 self.recent_batches.push_back(systematic);
                 if self.recent_batches.len() > STALLED_STROKES {
                     self.recent_batches.pop_front();
@@ -311,7 +451,7 @@ impl CycleJumper {
     /// checked against `point`.
     fn systematic_length(&self, point: &Point, at_most: u64) -> (u64, Option<Checked>) {
         let checked = self.pending.as_ref().map(|batch| self.check(batch, point));
-        let length = match checked {
+        let length = match &checked {
             None => self.next_length,
             Some(c) => {
                 let growth =
@@ -331,7 +471,7 @@ impl CycleJumper {
         let factor = if batch.between_strokes && !next.averaged() { 5.0 / 6.0 } else { 1.0 };
         let weight = factor * batch.cycles as f64 * batch.offset;
         let dx = next.cycle - from.cycle;
-        let error = (0..next.rates.len())
+        let (differences, difference_variances): (Vec<f64>, Vec<f64>) = (0..next.rates.len())
             .map(|i| {
                 let interpolated = (next.rates[i] - from.rates[i]) / dx;
                 let difference = weight * (batch.rate_slopes[i] - interpolated);
@@ -339,20 +479,57 @@ impl CycleJumper {
                     * (batch.slope_variance[i]
                         + (from.variance[i] + next.variance[i]) / (dx * dx)
                         + 2.0 * batch.slope_rate_covariance[i] / dx);
-                (difference * difference - variance).max(0.0).sqrt()
+                (difference, variance)
+            })
+            .unzip();
+        let error = differences
+            .iter()
+            .zip(&difference_variances)
+            .map(|(d, v)| {
+                if batch.from_window {
+                    d.abs() + STATISTICAL_SIGMAS * v.sqrt()
+                } else {
+                    (d * d - v).max(0.0).sqrt()
+                }
             })
             .fold(0.0, f64::max);
+        let mut share = batch.systematic_fraction * self.share(batch.cycles);
+        if batch.from_window {
+            // Or a quarter of what the errors carried leave of the systematic line: half the
+            // budget, vested; before the peak no less than the single strokes' shares so far.
+            let carried = self.window_errors.at(next, &[], &[]).0 + self.systematic_error;
+            let line = 0.5 * self.budget * (2.0 * self.vested(next, next.cycle as u64)).min(1.0);
+            share = share.max(0.25 * (line - carried));
+        }
         Checked {
             cycles: batch.cycles,
             error,
-            share: batch.systematic_fraction * self.share(batch.cycles),
+            share,
             order: batch.order,
+            differences,
+            difference_variances,
+            from_window: batch.from_window,
+            decay_rates: batch.decay_rates.clone(),
         }
     }
 
+    /// Counts a checked batch's systematic estimate: from single strokes, added as before; from a
+    /// window's mean, signed and carried forward, the scatter in the estimate counted with the
+    /// variance.
     fn commit(&mut self, checked: Option<Checked>) {
         if let Some(c) = checked {
-            self.systematic_error += c.error;
+            if c.from_window {
+                for j in 0..c.differences.len() {
+                    self.window_errors.charge(
+                        j,
+                        c.differences[j],
+                        c.difference_variances[j],
+                        c.decay_rates[j],
+                    );
+                }
+            } else {
+                self.systematic_error += c.error;
+            }
             self.pending = None;
         }
     }
@@ -422,14 +599,40 @@ impl CycleJumper {
         }
     }
 
-    /// The variance of a batch's extrapolated sum, largest over the watched rates; zero for a
-    /// single stroke standing for its own cycle.
-    fn batch_variance(&self, start: u64, point: &Point, cycles: u64) -> f64 {
+    /// The variance of a batch's extrapolated sum, per watched rate; zero for a single stroke
+    /// standing for its own cycle.
+    fn batch_variances(&self, start: u64, point: &Point, cycles: u64) -> Vec<f64> {
         if cycles == 1 && !point.averaged() {
-            return 0.0;
+            return vec![0.0; point.rates.len()];
         }
         let n = cycles as f64;
-        self.extrapolation(start, point, cycles).variance.iter().map(|v| n * n * v).fold(0.0, f64::max)
+        self.extrapolation(start, point, cycles).variance.iter().map(|v| n * n * v).collect()
+    }
+
+    /// The rate each watched error of a batch from `point` decays by, if it does: for a pair
+    /// (one watched rate) at a window's mean, the rate less [`STATISTICAL_SIGMAS`] standard
+    /// deviations where that stays above zero (module docs); `None` (carried in H, as made)
+    /// for N blocks, at single strokes, or where the rate is not resolved.
+    fn decay_rates(point: &Point) -> Vec<Option<f64>> {
+        let decays = point.rates.len() == 1 && point.averaged();
+        point
+            .rates
+            .iter()
+            .zip(&point.variance)
+            .map(|(r, v)| Some(r.abs() - STATISTICAL_SIGMAS * v.sqrt()).filter(|low| decays && *low > 0.0))
+            .collect()
+    }
+
+    /// The fraction of the run's budget that the errors carried from window means, with those of
+    /// the batches from single strokes, may amount to at a batch from `point` ending at cycle
+    /// `end`: all of it once a pair's rate has measurably passed its peak (no carried error grows
+    /// again), else the share of the cycles up to `end`, as the batches' shares add up.
+    fn vested(&self, point: &Point, end: u64) -> f64 {
+        if self.window_errors.past_peak(point) {
+            1.0
+        } else {
+            (end as f64 / self.total_cycles as f64).min(1.0)
+        }
     }
 
     /// The variance a batch of `cycles` may add: its share of (budget / 2z)^2.
@@ -439,8 +642,19 @@ impl CycleJumper {
 
     /// The longest batch from `point`, up to `longest`, whose variance fits its share (one cycle
     /// if none does). The variance over the share grows with the length, so bisect.
+    /// From a window's mean, the batch may also take what the carried errors leave of the
+    /// budget vested at its end ([`CycleJumper::vested`]; the errors made before it having
+    /// decayed).
     fn statistical_length(&self, start: u64, point: &Point, longest: u64) -> u64 {
-        let fits = |n: u64| self.batch_variance(start, point, n) <= self.variance_share(n);
+        let decay_rates = Self::decay_rates(point);
+        let fits = |n: u64| {
+            let variances = self.batch_variances(start, point, n);
+            let largest = variances.iter().copied().fold(0.0, f64::max);
+            largest <= self.variance_share(n)
+                || point.averaged()
+                    && self.statistical_variance + self.window_errors.at(point, &variances, &decay_rates).1
+                        <= (0.5 * self.budget / STATISTICAL_SIGMAS).powi(2) * self.vested(point, start + n)
+        };
         if fits(longest) {
             return longest;
         }
@@ -495,8 +709,17 @@ impl CycleJumper {
         systematic_fraction: f64,
         worn_mm: &[f64],
     ) -> Vec<f64> {
-        self.statistical_variance += self.batch_variance(start, &point, cycles);
+        let variances = self.batch_variances(start, &point, cycles);
+        let decay_rates = Self::decay_rates(&point);
+        if point.averaged() {
+            for (j, v) in variances.iter().enumerate() {
+                self.window_errors.charge(j, 0.0, *v, decay_rates[j]);
+            }
+        } else {
+            self.statistical_variance += variances.iter().copied().fold(0.0, f64::max);
+        }
         let e = self.extrapolation(start, &point, cycles);
+        let from_window = point.averaged();
         let n = cycles as f64;
         // Wear cannot run backwards: an extrapolated rate below zero (a block that just began to
         // stick) counts as zero.
@@ -509,6 +732,8 @@ impl CycleJumper {
         self.points.truncate(2);
         self.pending = Some(Batch {
             cycles,
+            from_window,
+            decay_rates,
             systematic_fraction,
             offset: e.offset,
             rate_slopes: e.rate_slopes,
@@ -528,6 +753,7 @@ impl CycleJumper {
         let point = self.stroke_point(&stroke);
         let checked = self.pending.as_ref().map(|batch| self.check(batch, &point));
         self.commit(checked);
+        self.window_errors.observe(&point, self.systematic_error, self.statistical_variance);
         // A window still open (a run that could not jump at all) reports its scatter too.
         if let Some(strokes) = self.window.take().filter(|s| s.len() >= WINDOW_MIN_STROKES) {
             let (point, scatter, wear_variance) = window_point(&strokes);
@@ -593,17 +819,17 @@ impl CycleJumper {
     /// The error bound, in dH: the systematic estimates' sum plus [`STATISTICAL_SIGMAS`]
     /// standard deviations of the statistical part.
     pub fn estimated_error(&self) -> f64 {
-        self.systematic_error + self.statistical_error()
+        self.systematic_error() + self.statistical_error()
     }
 
     /// Sum of the systematic (curvature) estimates, in dH.
     pub fn systematic_error(&self) -> f64 {
-        self.systematic_error
+        self.systematic_error.max(self.window_errors.largest_systematic)
     }
 
     /// [`STATISTICAL_SIGMAS`] standard deviations of the jumped cycles' summed scatter, in dH.
     pub fn statistical_error(&self) -> f64 {
-        STATISTICAL_SIGMAS * self.statistical_variance.sqrt()
+        STATISTICAL_SIGMAS * self.statistical_variance.max(self.window_errors.largest_variance).sqrt()
     }
 
     /// The per-stroke scatter of the blocks' wear per cycle relative to the largest block's mean
@@ -694,18 +920,32 @@ mod tests {
         cycles: u64,
         mut wear: impl FnMut(u64) -> [f64; 2],
     ) -> (CycleJumper, Vec<f64>, u64) {
+        let (jumper, worn, strokes, _) = jump_through_states(budget, cycles, |n, _| wear(n));
+        (jumper, worn, strokes)
+    }
+
+    /// As [`jump_through`], with the wear a function of the cycle and the worn heights, and the
+    /// worn heights at each batch's end, by cycle.
+    #[allow(clippy::type_complexity)]
+    fn jump_through_states(
+        budget: f64,
+        cycles: u64,
+        mut wear: impl FnMut(u64, &[f64]) -> [f64; 2],
+    ) -> (CycleJumper, Vec<f64>, u64, Vec<(u64, Vec<f64>)>) {
         let mut jumper = CycleJumper::new(budget, cycles);
         let (mut cycle, mut worn, mut strokes) = (0, vec![0.0; 2], 0);
-        let mut measured = wear(0);
+        let mut path = Vec::new();
+        let mut measured = wear(0, &worn);
         while cycle < cycles {
             let before = jumper.clone();
             let (mut batch, mut next) = jumper.advance(cycle, &worn, &measured, 1.0, cycles - cycle);
             loop {
                 assert!(batch >= 1 && batch <= cycles - cycle);
                 strokes += 1;
-                let after = wear(cycle + batch);
+                let after = wear(cycle + batch, &next);
                 if jumper.batch_within_share(cycle + batch, &after, 1.0) {
                     (cycle, worn, measured) = (cycle + batch, next, after);
+                    path.push((cycle, worn.clone()));
                     break;
                 }
                 jumper = before.clone();
@@ -713,7 +953,7 @@ mod tests {
             }
         }
         jumper.finish(cycle, &measured, 1.0);
-        (jumper, worn, strokes + 1)
+        (jumper, worn, strokes + 1, path)
     }
 
     #[test]
@@ -798,6 +1038,57 @@ mod tests {
             );
             let measured = jumper.relative_scatter();
             assert!((measured / 0.02 - 1.0).abs() < 0.2, "seed {seed}: scatter {measured}");
+        }
+    }
+
+    /// An autonomous pair like a rig's (the wear a function of the worn heights alone): block b
+    /// sticks, block a wears at k (1 - h) with h its worn height, so dH approaches 1 with time
+    /// constant 1/k = 5000 cycles; the wear scatters by 2 % as a rough function of the state,
+    /// a seeded normal factor constant over each 1e-3 of h (about five cycles at the start,
+    /// MuJoCo's plateaus), so that each seed is one engine.
+    fn rough_decay(seed: u64) -> impl Fn(&[f64]) -> [f64; 2] {
+        move |worn: &[f64]| {
+            let plateau = (worn[0] / 1e-3).floor() as u64;
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1 << 32) ^ plateau);
+            let factor = 1.0 + rand_distr::Normal::new(0.0, 0.02).unwrap().sample(&mut rng);
+            [2e-4 * (1.0 - worn[0]).max(0.0) * factor, 0.0]
+        }
+    }
+
+    #[test]
+    fn errors_made_from_window_means_decay_with_the_rate_and_stay_bounded() {
+        let cycles = 100_000;
+        for seed in 1..=12 {
+            let wear = rough_decay(seed);
+            let (jumper, _, strokes, path) = jump_through_states(2e-3, cycles, |_, worn| wear(worn));
+            // The engine's own trajectory, every cycle.
+            let mut exact = vec![vec![0.0; 2]];
+            for _ in 0..cycles {
+                let h = exact.last().unwrap().clone();
+                let w = wear(&h);
+                exact.push(vec![h[0] + w[0], h[1] + w[1]]);
+            }
+            let worst = path
+                .iter()
+                .map(|(c, worn)| {
+                    ((worn[1] - worn[0]) - (exact[*c as usize][1] - exact[*c as usize][0])).abs()
+                })
+                .fold(0.0, f64::max);
+            eprintln!(
+                "seed {seed}: {strokes} strokes, worst {worst:.2e}, estimate {:.2e} ({:.2e} + {:.2e}), scatter {:.3}",
+                jumper.estimated_error(),
+                jumper.systematic_error(),
+                jumper.statistical_error(),
+                jumper.relative_scatter()
+            );
+            assert!(worst <= jumper.estimated_error(), "seed {seed}: error {worst:.2e} over its estimate");
+            // Carried as made, the same runs took 10600 to 11900 strokes (seeds 1 to 3).
+            assert!(strokes <= 7000, "seed {seed}: {strokes} strokes: do the errors decay?");
+            assert!(
+                jumper.estimated_error() <= 2e-3,
+                "seed {seed}: {:.2e} over the budget",
+                jumper.estimated_error()
+            );
         }
     }
 }
