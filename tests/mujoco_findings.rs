@@ -108,6 +108,40 @@ fn a_lightly_loaded_slipping_block_chatters_in_mujoco() {
     assert!(excess > 0.1, "at 9 mm block a's mean load is {excess:+.3} off rapier's: the finding is gone");
 }
 
+/// Block a's load where the scenario's self-check splits the pair 1 mm apart (450 N by Eq. 5), on
+/// engine rig `R`.
+fn split_load_a<R: EngineRig>(model: ModelId, scenario: &Scenario, extras: &R::Extras) -> f64 {
+    let checks = self_check::run_on_scenario::<R>(model, scenario, &RigSettings::default(), extras).unwrap();
+    let check = checks.iter().find(|c| c.name.ends_with("scenario.load_split_n_a_at_1mm")).unwrap();
+    match check.actual {
+        CheckValue::Number(v) => v,
+        ref other => panic!("{other:?}"),
+    }
+}
+
+/// MuJoCo 5: a block held to the slider (`constrained: true`, a child body of the slider in
+/// MuJoCo) takes about 0.4 N more than its share of the load, so the free block's first-stroke
+/// slip is 5.0433 mm against Eq. 7's 5.000 (0.87 %, the self-check's tolerance 0.2 %); the same
+/// pair with neither held splits within 0.1 N, and rapier splits the held pair within 1e-3 N.
+#[test]
+fn a_block_held_to_the_slider_takes_more_than_its_share() {
+    let held =
+        Scenario::from_ron(&std::fs::read_to_string("scenarios/constrained.ron").unwrap(), "constrained")
+            .unwrap();
+    let mut free = held.clone();
+    free.blocks[1].constrained = false;
+    let mujoco = MujocoExtras::default();
+    let held_mujoco = split_load_a::<MujocoRig>(ModelId::Mujoco, &held, &mujoco);
+    let free_mujoco = split_load_a::<MujocoRig>(ModelId::Mujoco, &free, &mujoco);
+    let held_rapier = split_load_a::<RapierRig>(ModelId::Rapier, &held, &Default::default());
+    assert!((held_rapier - 450.0).abs() < 1e-2, "rapier's held pair: a carries {held_rapier} N");
+    assert!((free_mujoco - 450.0).abs() < 0.15, "MuJoCo's free pair: a carries {free_mujoco} N");
+    assert!(
+        450.0 - held_mujoco > 0.3,
+        "MuJoCo's held pair: a carries {held_mujoco} N against 450: the finding is gone"
+    );
+}
+
 /// A scenario's `mujoco:` block reaches the rig key by key; what it leaves out keeps the measured
 /// defaults (docs/mujoco-settings.md).
 #[test]

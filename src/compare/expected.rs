@@ -138,8 +138,15 @@ mod tests {
     }
 
     #[test]
-    fn the_shipped_file_parses() {
+    fn the_shipped_file_parses_and_names_documented_findings() {
         assert!(EXPECTED_FAILURES.iter().all(|e| e.worst_fraction_of_tolerance > 1.0));
+        let findings = include_str!("../../docs/engine-findings.md");
+        for e in EXPECTED_FAILURES.iter() {
+            // "MuJoCo 5 (...) and MuJoCo 3 (...)": each name before a parenthesis is a section.
+            for name in e.finding.split(") and ").map(|part| part.split(" (").next().unwrap().trim()) {
+                assert!(findings.contains(&format!("## {name}. ")), "{}: no section {name:?}", e.scenario);
+            }
+        }
     }
 
     #[test]
