@@ -1,7 +1,8 @@
 //! `janus conformance`: the conformance routine (`rig::conformance`) on each engine built in, as
 //! one table (case x engine -> pass or FAIL with the worst check's fraction of its tolerance),
 //! then every scenario on each engine against the map (scenario x engine -> verdict, the worst
-//! check's fraction of its tolerance, strokes simulated per second).
+//! check's fraction of its tolerance, strokes simulated per second). A progress bar on stderr
+//! (hidden when it is not a terminal) counts the scenario runs.
 
 use super::error::CliError;
 use super::{exit_status, models, stop_on_signal, validate, writable_dir};
@@ -12,6 +13,7 @@ use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::rig::conformance::{CaseResult, CASES};
 use crate::scenario::LoadedScenario;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -84,7 +86,19 @@ pub fn run(
     let stop = stop_on_signal();
     let pairs: Vec<(&LoadedScenario, ModelId)> =
         scenarios.iter().flat_map(|s| engines.iter().map(move |&e| (s, e))).collect();
-    let scenario_runs = pool::map_in_order(jobs, &pairs, |&(s, engine)| on_engine(s, engine, &stop));
+    let bar = ProgressBar::with_draw_target(Some(pairs.len() as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("conformance [{bar:30}] {pos}/{len} runs ({elapsed}, ETA {eta}) {wide_msg}")
+            .expect("the template is valid")
+            .progress_chars("=> "),
+    );
+    let scenario_runs = pool::map_in_order(jobs, &pairs, |&(s, engine)| {
+        let run = on_engine(s, engine, &stop);
+        bar.set_message(format!("last: {} on {}, {}", run.scenario, run.engine, verdict_name(run.verdict)));
+        bar.inc(1);
+        run
+    });
+    bar.finish_and_clear();
     print!("{}", scenario_table(&engines, &scenario_runs, markdown));
 
     let mut verdicts: Vec<Verdict> = scenario_runs.iter().map(|r| r.verdict).collect();
