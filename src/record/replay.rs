@@ -13,10 +13,10 @@ use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{self, ModelRun, Trajectory};
-use rerun::external::re_log_encoding::DecoderApp;
-use rerun::log::{Chunk, LogMsg};
-use rerun::StoreKind;
-use rerun::{Scalars, TextDocument};
+use re_log_encoding::DecoderApp;
+use re_sdk::log::{Chunk, LogMsg};
+use re_sdk::StoreKind;
+use re_sdk_types::archetypes::{Scalars, TextDocument};
 use std::collections::BTreeMap;
 use std::path::Path;
 

@@ -8,8 +8,9 @@ use super::schema;
 use super::writer::{first_look_time_panel, plot_views, send_series, PartialFile, RecordingError};
 use crate::compare::ScenarioResult;
 use crate::scenario::Scenario;
-use rerun::blueprint::{Blueprint, BlueprintActivation, Grid};
-use rerun::{RecordingStream, RecordingStreamBuilder, TextDocument};
+use re_sdk::blueprint::{Blueprint, BlueprintActivation, Grid};
+use re_sdk::{RecordingStream, RecordingStreamBuilder};
+use re_sdk_types::archetypes::TextDocument;
 use std::path::Path;
 use std::sync::Mutex;
 

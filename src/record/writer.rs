@@ -4,14 +4,14 @@ use crate::observe::{Observe, RigFrame};
 use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{ModelRun, Sample};
-use rerun::blueprint::{
+use re_sdk::blueprint::{
     Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
     TimeSeriesView, Vertical,
 };
-use rerun::{
-    Boxes3D, Color, LineStrips3D, RecordingStream, RecordingStreamBuilder, Scalars, SeriesLines,
-    TextDocument, TimeColumn,
-};
+use re_sdk::log::TimeColumn;
+use re_sdk::{RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
+use re_sdk_types::archetypes::{Boxes3D, LineStrips3D, Scalars, SeriesLines, TextDocument};
+use re_sdk_types::components::Color;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
@@ -227,7 +227,7 @@ impl Recorder {
 
     /// The model's series; an N-block run's in its blocks' colours (as the rig draws them), each
     /// model's lines in its own width, so one view tells blocks by colour and models by width.
-    fn send_plots(&self, model: ModelId, samples: &[Sample]) -> rerun::RecordingStreamResult<()> {
+    fn send_plots(&self, model: ModelId, samples: &[Sample]) -> RecordingStreamResult<()> {
         send_series(&self.stream, &self.series, samples, |quantity| schema::series_path(quantity, model))?;
         if !self.series.iter().any(|s| s.name.contains('/')) {
             return Ok(());
@@ -248,7 +248,7 @@ impl Recorder {
     /// its stroke began. The rig re-anchors the springs every stroke and the slider moves on by a
     /// stroke each time, so their absolute x drift apart by metres over a run. Drawn there, the
     /// viewer would frame the whole drift and show the rig as a speck.
-    fn send_rig(&mut self, model: ModelId) -> rerun::RecordingStreamResult<()> {
+    fn send_rig(&mut self, model: ModelId) -> RecordingStreamResult<()> {
         if self.frames.is_empty() {
             return Ok(());
         }
@@ -439,13 +439,13 @@ fn layout_views(series: &[Series]) -> Blueprint {
 pub(super) fn first_look_time_panel() -> TimePanel {
     TimePanel::new()
         .with_timeline(schema::LOG_CYCLE_TIMELINE)
-        .with_play_state(rerun::blueprint::components::PlayState::Following)
+        .with_play_state(re_sdk::blueprint::components::PlayState::Following)
 }
 
 /// One time-series view per view of `series` ([`Series::view`]), showing everything under it.
 pub(super) fn plot_views<'a>(
     series: impl IntoIterator<Item = &'a Series>,
-) -> Vec<rerun::blueprint::ContainerLike> {
+) -> Vec<re_sdk::blueprint::ContainerLike> {
     schema::views(series)
         .into_iter()
         .map(|view| TimeSeriesView::new(view.clone()).with_contents([format!("plots/{view}/**")]).into())
@@ -459,7 +459,7 @@ pub(super) fn send_series(
     series: &[Series],
     samples: &[Sample],
     path: impl Fn(&str) -> String,
-) -> rerun::RecordingStreamResult<()> {
+) -> RecordingStreamResult<()> {
     let cycles: Vec<i64> = samples.iter().map(|s| s.cycle as i64).collect();
     let log_cycles: Vec<i64> = samples.iter().map(|s| schema::log_cycle(s.cycle)).collect();
     for q in series {
