@@ -88,9 +88,11 @@ pub fn run(
         scenarios.iter().flat_map(|s| engines.iter().map(move |&e| (s, e))).collect();
     let bar = ProgressBar::with_draw_target(Some(pairs.len() as u64), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template("conformance [{bar:30}] {pos}/{len} runs ({elapsed}, ETA {eta}) {wide_msg}")
-            .expect("the template is valid")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "conformance [{bar:30}] {pos}/{len} runs ({elapsed}, ETA {eta}) {wide_msg}",
+        )
+        .expect("the template is valid")
+        .progress_chars("=> "),
     );
     let scenario_runs = pool::map_in_order(jobs, &pairs, |&(s, engine)| {
         let run = on_engine(s, engine, &stop);
