@@ -40,8 +40,11 @@
 //!   N s_e of scatter against a share of budget x N / cycles. A window whose scatter passes this
 //!   (a stall that was curvature) hands on to its last two strokes, as if it had been taken one
 //!   cycle at a time, which it was. Batches from single strokes are sized by the systematic rule
-//!   alone, as before windows existed; their variance (from the last scatter measured) is
-//!   counted, never used to cut them, so an engine that never stalls jumps as it always did.
+//!   and cut to their variance share (below) from the last scatter measured; before any window
+//!   has measured it they carry none, so an engine that never stalls jumps as it always did.
+//!   (Sized by the systematic rule alone, MuJoCo's table1 ran its zero-wear tail in batches
+//!   doubling to 28612 cycles from the scatter measured at cycle 31354: its statistical error
+//!   came to 1.3e-3, past its half of the 2e-3 budget.)
 //! - **Averaging it down.** Otherwise the window's mean is a point. A batch's extrapolated sum is
 //!   a linear combination N (1 + a/dx) r2 - N (a/dx) r1 of two points' rates (or N (r2 + a m2)
 //!   with the window's own slope m2, whichever has the smaller variance), so its variance is
@@ -414,9 +417,11 @@ impl CycleJumper {
             None => {
                 let point = self.stroke_point(&stroke);
                 let (systematic, checked) = self.systematic_length(&point, at_most);
+                // And within its variance share, once a window has measured the scatter.
+                let length = self.statistical_length(cycle, &point, systematic);
                 self.commit(checked);
                 self.window_errors.observe(&point, self.systematic_error, self.statistical_variance);
-                self.recent_batches.push_back(systematic);
+                self.recent_batches.push_back(length);
                 if self.recent_batches.len() > STALLED_STROKES {
                     self.recent_batches.pop_front();
                 }
@@ -431,7 +436,7 @@ impl CycleJumper {
                     self.window = Some(Vec::new());
                     return unit();
                 }
-                (systematic, self.jump(cycle, point, systematic, 1.0, worn_mm))
+                (length, self.jump(cycle, point, length, 1.0, worn_mm))
             }
         }
     }
