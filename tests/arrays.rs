@@ -98,7 +98,7 @@ fn an_expected_failure_passes_with_its_finding_and_an_outdated_one_fails() {
     let scenario = common::scenario("scenarios/chain4.ron");
     let expected = janus::compare::expected::parse(
         r#"[ExpectedFailure(engine: "rapier", engine_version: "test 1.0", scenario: "chain4",
-            finding: "a test's finding", worst_check: "rapier.regime", worst_fraction_of_tolerance: 1.5)]"#,
+            finding: "a test's finding", worst_check: "rapier.p1.trajectory_load_fraction", worst_fraction_of_tolerance: 1.5)]"#,
     )
     .unwrap();
     // The map posing as rapier, at the release `version`.
@@ -109,7 +109,7 @@ fn an_expected_failure_passes_with_its_finding_and_an_outdated_one_fails() {
         judge_expecting(&scenario, runs, &expected)
     };
     let wrong = judged(Box::new(MapOf(|s| s.chain = None)), "test 1.0");
-    assert_eq!(wrong.verdict, Verdict::ExpectedFailure);
+    assert_eq!(wrong.verdict, Verdict::ExpectedFailure, "{:?}", wrong.notes);
     assert!(wrong.notes.iter().any(|n| n.contains("a test's finding")), "{:?}", wrong.notes);
     let right = judged(Box::new(MapOf(|_| {})), "test 1.0");
     assert_eq!(right.verdict, Verdict::Disagree);

@@ -54,6 +54,9 @@ pub enum Expectation {
     /// An engine fails where an entry of another release of it expects a failure: the entry does
     /// not apply (one note each, to measure the release run).
     OtherRelease(Vec<String>),
+    /// An engine expected to fail here fails, but not on the check its entry names: a failure
+    /// the finding does not explain (one note each).
+    OtherCheck(Vec<String>),
 }
 
 /// Reads `checks` (of the scenario named `scenario`, by the models in `runs`) against `expected`.
@@ -103,6 +106,26 @@ pub fn expectation(
         .collect();
     if !outdated.is_empty() {
         return Expectation::Outdated(outdated);
+    }
+    let other_check: Vec<String> = here
+        .iter()
+        .filter(|(_, e)| !checks.iter().any(|c| c.name == e.worst_check && !c.pass))
+        .map(|(engine, e)| {
+            let failing: Vec<&str> =
+                checks.iter().filter(|c| of(*engine, c) && !c.pass).map(|c| c.name.as_str()).collect();
+            format!(
+                "{} was expected to fail on {scenario} on {} ({}), but fails on {} and passes that \
+                 check: a failure its finding does not explain; trace it, then update its entry in \
+                 src/compare/expected_failures.ron",
+                e.engine,
+                e.worst_check,
+                e.finding,
+                failing.join(", ")
+            )
+        })
+        .collect();
+    if !other_check.is_empty() {
+        return Expectation::OtherCheck(other_check);
     }
     let failing_elsewhere = checks.iter().any(|c| !c.pass && !here.iter().any(|(engine, _)| of(*engine, c)));
     if failing_elsewhere {
@@ -160,6 +183,11 @@ mod tests {
         let failing = [check("rapier.regime", true), check("rapier-f32.regime", false)];
         assert!(
             matches!(expectation(&expected, "s", &runs, &failing), Expectation::Met(n) if n[0].contains("finding 9") && n[0].contains("at 2.000 of its tolerance"))
+        );
+        // The engine failing another check than the entry's: not explained by it.
+        let elsewhere = [check("rapier-f32.regime", true), check("rapier-f32.jump_error", false)];
+        assert!(
+            matches!(expectation(&expected, "s", &runs, &elsewhere), Expectation::OtherCheck(n) if n[0].contains("fails on rapier-f32.jump_error"))
         );
         // Another model failing too: not explained by the entry.
         let more = [check("rapier.regime", false), check("rapier-f32.regime", false)];

@@ -155,7 +155,7 @@ pub fn judge_expecting(
             notes.extend(entries);
             Verdict::Disagree
         }
-        expected::Expectation::OtherRelease(entries) => {
+        expected::Expectation::OtherRelease(entries) | expected::Expectation::OtherCheck(entries) => {
             notes.extend(entries);
             verdict
         }
