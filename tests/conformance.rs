@@ -163,13 +163,9 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
         figure.to_str().unwrap(),
     ]);
     let table = String::from_utf8_lossy(&out.stdout);
-    // Every engine agrees on the fixture but MuJoCo, whose lightly loaded slipping block wears too
-    // fast on the way to the zero-wear state (docs/engine-findings.md, MuJoCo 3): its cell is a
-    // disagreement, and the exit status says so.
-    let verdict = |engine: &str| if engine == "mujoco" { "disagree" } else { "agree" };
-    let disagreeing =
-        janus::cli::models::engines().iter().filter(|e| verdict(e.name()) == "disagree").count();
-    assert_eq!(out.status.code(), Some(if disagreeing > 0 { 1 } else { 0 }), "{table}");
+    // Every engine agrees on the fixture (MuJoCo too since its rig reads each rig step's load
+    // over all of its MuJoCo steps: docs/engine-findings.md, MuJoCo 3), and the exit status says so.
+    assert_eq!(out.status.code(), Some(0), "{table}");
     assert!(table.contains("rapier") && table.contains("rapier-f32"), "{table}");
     for (case, _) in CASES {
         let row = table
@@ -184,16 +180,15 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
     let scenarios = json["scenarios"].as_array().unwrap();
     assert_eq!(scenarios.len(), engines, "{scenarios:?}");
     for s in scenarios {
-        let expected = verdict(s["engine"].as_str().unwrap());
-        assert_eq!(s["verdict"], expected, "{s}");
+        assert_eq!(s["verdict"], "agree", "{s}");
         let worst = s["worst_fraction_of_tolerance"].as_f64().unwrap();
-        assert!(worst > 0.0 && (worst <= 1.0) == (expected == "agree"), "{s}");
+        assert!(worst > 0.0 && worst <= 1.0, "{s}");
         assert!(s["strokes_per_second"].as_f64().unwrap() > 0.0, "{s}");
     }
     let row =
         table.lines().find(|l| l.trim_start().starts_with("fast_wear")).expect("a row for the scenario");
-    assert_eq!(row.matches("disagree").count(), disagreeing, "{row}");
     assert_eq!(row.matches("agree").count(), engines, "{row}");
+    assert!(!row.contains("disagree"), "{row}");
     // The figure: the same cells as the JSON, one CSV row per scenario and engine.
     let csv = std::fs::read_to_string(figure.join("conformance.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
@@ -202,7 +197,7 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
     for (row, s) in rows[1..].iter().zip(scenarios) {
         let fields: Vec<&str> = row.split(',').collect();
         let engine = s["engine"].as_str().unwrap();
-        assert_eq!(fields[..3], ["fast_wear", engine, verdict(engine)], "{row}");
+        assert_eq!(fields[..3], ["fast_wear", engine, "agree"], "{row}");
         let fraction: f64 = fields[3].parse().unwrap();
         assert!((fraction - s["worst_fraction_of_tolerance"].as_f64().unwrap()).abs() < 1e-6, "{row}");
     }

@@ -86,26 +86,26 @@ fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, f6
 /// A lightly loaded block that slips chatters: MuJoCo's convex contact model pushes a sliding
 /// contact apart along its normal, and once the block's load is too small for its penetration to
 /// absorb the push, the block leaves the slider for some steps and lands again harder. On Table 1's
-/// pair worn apart by 0 to 3 mm (block a at 500 to 350 N) it never lost its contact; at 4 mm
-/// (300 N) on 9 of the stroke's 1000 steps, at 9 mm (50 N) on 161 (measured), with a stroke-mean
-/// load 28 % above the spring's (64.26 N against 50.03 N in rapier, the spring solution to 1e-4).
-/// Archard wear follows the load: the slipping block wears faster than the map's as the pair
-/// nears the zero-wear state, and the chatter makes each stroke's wear rate differ from the
-/// last's by more than cycle jumping can tell from a trend (docs/engine-findings.md, MuJoCo 3).
+/// pair worn apart by 0 to 7 mm (block a at 500 to 150 N) it never lost its contact in a whole rig
+/// step, and carried at most 1.1 % more than the spring's load; at 9 mm (50 N) it lost it on 47 of
+/// the stroke's 1000 rig steps (measured), with a stroke-mean load 6.2 % above the spring's
+/// (53.12 N against 50.03 N in rapier, the spring solution to 1e-4). Archard wear follows the
+/// load: the slipping block wears faster than the map's as the pair nears the zero-wear state
+/// (docs/engine-findings.md, MuJoCo 3).
 #[test]
 fn a_lightly_loaded_slipping_block_chatters_in_mujoco() {
     let mujoco = MujocoExtras::default();
-    let (lost_at_3mm, _) = contact_losses::<MujocoRig>(&mujoco, 3.0);
-    assert_eq!(lost_at_3mm, 0, "at 3 mm block a lost its contact on {lost_at_3mm} steps");
+    let (lost_at_7mm, _) = contact_losses::<MujocoRig>(&mujoco, 7.0);
+    assert_eq!(lost_at_7mm, 0, "at 7 mm block a lost its contact on {lost_at_7mm} steps");
     let (lost_at_9mm, mujoco_load) = contact_losses::<MujocoRig>(&mujoco, 9.0);
     let (rapier_lost, rapier_load) = contact_losses::<RapierRig>(&Default::default(), 9.0);
     assert_eq!(rapier_lost, 0, "rapier's block stays on the slider");
     assert!(
-        lost_at_9mm > 100,
+        lost_at_9mm > 20,
         "at 9 mm block a lost its contact on only {lost_at_9mm} steps: the finding is gone"
     );
     let excess = mujoco_load / rapier_load - 1.0;
-    assert!(excess > 0.1, "at 9 mm block a's mean load is {excess:+.3} off rapier's: the finding is gone");
+    assert!(excess > 0.03, "at 9 mm block a's mean load is {excess:+.3} off rapier's: the finding is gone");
 }
 
 /// Block a's load where the scenario's self-check splits the pair 1 mm apart (450 N by Eq. 5), on

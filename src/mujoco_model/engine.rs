@@ -66,6 +66,9 @@ pub struct MujocoRig {
     /// MuJoCo's warnings counted so far, each kind: a new one means it reset the simulation.
     warnings_seen: [i32; 7],
     substeps: u32,
+    /// Each block's normal contact force averaged over the last rig step's MuJoCo steps [N]: the
+    /// impulse over the rig step divided by its duration, as the other engines report it.
+    load_over_step_n: Vec<f64>,
 }
 
 impl EngineRig for MujocoRig {
@@ -121,6 +124,7 @@ impl EngineRig for MujocoRig {
             platen_tilt,
             warnings_seen: [0; 7],
             substeps: extras.substeps,
+            load_over_step_n: vec![0.0; array.len()],
         }
     }
 
@@ -186,21 +190,10 @@ impl EngineRig for MujocoRig {
         }
     }
 
-    /// The normal part of every contact between block `i` and the slider, from the last step's
-    /// constraint forces (`mj_contactForce`).
+    /// The normal part of every contact between block `i` and the slider, averaged over the last
+    /// rig step's MuJoCo steps.
     fn block_contact_load_n(&self, i: usize) -> f64 {
-        let geom = self.block_geoms[i] as i32;
-        let slider = self.slider_geom as i32;
-        self.data
-            .contact()
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| {
-                let [a, b] = c.geom;
-                (a == geom && b == slider) || (a == slider && b == geom)
-            })
-            .map(|(k, _)| self.data.contact_force(k)[0])
-            .sum()
+        self.load_over_step_n[i]
     }
 
     fn slider_position_mm(&self) -> f64 {
@@ -222,8 +215,12 @@ impl MujocoRig {
     /// simulation to its initial state, which would pass for a rig at rest. A new warning ends
     /// the run as a rig failure.
     fn step(&mut self) -> Result<(), RigFailure> {
+        self.load_over_step_n.iter_mut().for_each(|load| *load = 0.0);
         for _ in 0..self.substeps {
             self.data.step();
+            for i in 0..self.load_over_step_n.len() {
+                self.load_over_step_n[i] += self.contact_load_n_now(i) / f64::from(self.substeps);
+            }
         }
         let warnings = self.data.warning();
         for (kind, (stat, seen)) in warnings.iter().zip(&mut self.warnings_seen).enumerate() {
@@ -233,6 +230,23 @@ impl MujocoRig {
             }
         }
         Ok(())
+    }
+
+    /// The normal part of every contact between block `i` and the slider in the last MuJoCo step,
+    /// from its constraint forces (`mj_contactForce`).
+    fn contact_load_n_now(&self, i: usize) -> f64 {
+        let geom = self.block_geoms[i] as i32;
+        let slider = self.slider_geom as i32;
+        self.data
+            .contact()
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| {
+                let [a, b] = c.geom;
+                (a == geom && b == slider) || (a == slider && b == geom)
+            })
+            .map(|(k, _)| self.data.contact_force(k)[0])
+            .sum()
     }
 
     /// Janus's springs as generalised forces on the blocks' and the platen's joints, from the

@@ -17,6 +17,12 @@
 //! - `height_change_in_full`: the pair worn 2 mm, then 1 mm (from the 1 mm split already checked,
 //!   so a height change applied in part, rapier's `set_shape` finding, shows), every split within
 //!   its tolerance;
+//! - `stroke_load_balance`: Table 1's pair worn 0, 4 and 9 mm apart (the slipping block at 500,
+//!   300 and 50 N), one stroke each: the blocks' stroke-mean loads sum to FT, within 1e-3 FT. Over
+//!   a stroke from rest to rest the contacts' impulse balances the load's, so the mean load a rig
+//!   reports can miss FT only by how it samples its engine's forces (janus's MuJoCo rig, which
+//!   read the last of a rig step's two MuJoCo steps, missed up to 1.1 % of FT: docs/engine-findings.md,
+//!   MuJoCo 3);
 //! - `slip_over_worn_strokes`: `above_criterion.ron`'s pair, where both blocks slip, run
 //!   [`WORN_STROKES`] strokes worn by Archard's law after each: every stroke's slips against the
 //!   quasi-static slips (Eq. 7) at that stroke's measured loads. One stroke is not all strokes: a
@@ -45,7 +51,7 @@ const ABOVE_CRITERION: &str = include_str!("../../scenarios/above_criterion.ron"
 pub const WORN_STROKES: u64 = 200;
 
 /// The cases in report order: (name, what it measures).
-pub const CASES: [(&str, &str); 9] = [
+pub const CASES: [(&str, &str); 10] = [
     ("first_stroke_slip", "Eq. 7's slip, Table 1's rig, mu 0.40 / 0.90 / 0.95"),
     ("load_split_rigid", "the pair at 1 mm (450/550 N) and four pads at offsets"),
     ("load_split_tilting", "three blocks on a tilting platen at offsets"),
@@ -54,6 +60,7 @@ pub const CASES: [(&str, &str); 9] = [
     ("no_creep", "a block that should stick under the whole load"),
     ("held_block", "a constrained block is carried through a stroke"),
     ("height_change_in_full", "the pair worn 2 mm, then 1 mm"),
+    ("stroke_load_balance", "the stroke-mean loads sum to FT, pair 0 / 4 / 9 mm apart"),
     ("slip_over_worn_strokes", "both blocks slip, 200 strokes worn by Archard's law"),
 ];
 
@@ -119,6 +126,7 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RigSettings, extras: &R::Ext
         renamed("no_creep", no_creep),
         renamed("held_block", held_block::<R>(model, settings, extras)?),
         renamed("height_change_in_full", height_change::<R>(model, settings, extras)?),
+        renamed("stroke_load_balance", stroke_load_balance::<R>(model, settings, extras)?),
         renamed("slip_over_worn_strokes", slip_over_worn_strokes::<R>(model, settings, extras)?),
     ])
 }
@@ -183,6 +191,36 @@ fn height_change<R: EngineRig>(
             format!("{model}.self_check.load_n_a_at_{worn_a}mm_step_{step}"),
             expected,
             measured,
+            ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE),
+        ));
+    }
+    Ok(checks)
+}
+
+/// Height differences of `stroke_load_balance` [mm]: Table 1's pair whole, where its slipping
+/// block carries 300 N, and where it carries 50 N (Eq. 5: 500 - 50 d N).
+const BALANCE_DIFFERENCES_MM: [f64; 3] = [0.0, 4.0, 9.0];
+
+/// `stroke_load_balance`: Table 1's pair worn each of [`BALANCE_DIFFERENCES_MM`] apart (block a
+/// the shorter), one stroke: the sum of the blocks' stroke-mean loads against FT. The platen and
+/// blocks start and end the stroke at rest, so the contacts' impulse over it is FT times its
+/// duration up to their momentum (1e-4 t at 1 mm/s: 2e-4 N over 0.5 s); the tolerance is the
+/// load split's, 1e-3 FT.
+fn stroke_load_balance<R: EngineRig>(
+    model: ModelId,
+    settings: &RigSettings,
+    extras: &R::Extras,
+) -> Result<Vec<Check>, RigFailure> {
+    let array = BlockArray::of_pair(&Scenario::table1().params());
+    let mut checks = Vec::new();
+    for difference_mm in BALANCE_DIFFERENCES_MM {
+        let mut rig = R::new(&array, settings, extras);
+        rig.set_worn_heights(&[difference_mm, 0.0])?;
+        let stroke = rig.stroke(None)?;
+        checks.push(Check::number(
+            format!("{model}.self_check.stroke_mean_load_sum_n_at_{difference_mm}mm"),
+            array.total_load_n,
+            stroke.load_n.iter().sum(),
             ToleranceSpec::Relative(LOAD_SPLIT_TOLERANCE),
         ));
     }
