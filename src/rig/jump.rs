@@ -104,7 +104,8 @@
 //!   scatter in plateaus) this takes 4500 to 5800 strokes (seeds 1 to 3: 10600 to 11900 before),
 //!   and the worst error over the trajectory stays within the bound on all twelve seeds (closest:
 //!   1.44e-3 against 1.44e-3, where plateaus outlast a window and its scatter reads low). MuJoCo
-//!   on table1: 4331 strokes, 27528 before.
+//!   on table1: 4331 strokes, 27528 before; 2779 with single-stroke batches cut (above) and the
+//!   rig's loads read over whole rig steps (engine findings, MuJoCo 3).
 //! - On an engine without scatter (rapier, avian) no window opens: every point is a single
 //!   stroke and the batches are those of the systematic rule, as before windows existed.
 //!
