@@ -208,3 +208,44 @@ fn chatter_table() {
         }
     }
 }
+
+/// The shape of MuJoCo's per-stroke scatter (issue 29; engine findings, MuJoCo 4): each stroke
+/// at a state one cycle's wear (1e-4 mm) further apart, as a run without jumps takes them, on
+/// Table 1's pair worn 5, 7 and 9 mm apart, against MuJoCo's step. Prints per row and d the
+/// mean increment of block a's stroke-mean load per stroke (the springs': -5.000e-3 N), the rms
+/// of the increments about it (the per-stroke scatter), and the strokes whose increment is more
+/// than 10 % off the median one (the steps between plateaus). A measurement, not a check:
+/// `cargo test --features mujoco --test mujoco_findings -- --ignored --nocapture load_steps_table`.
+#[test]
+#[ignore]
+fn load_steps_table() {
+    const STROKES: usize = 200;
+    const WEAR_PER_STROKE_MM: f64 = 1e-4;
+    println!("| substeps | d = 5 mm | d = 7 mm | d = 9 mm |");
+    println!("|---|---|---|---|");
+    for substeps in [1, 2, 4, 8] {
+        let extras = MujocoExtras { substeps, ..MujocoExtras::default() };
+        let mut rig = table1_rig::<MujocoRig>(&extras);
+        let cells: Vec<String> = [5.0, 7.0, 9.0]
+            .iter()
+            .map(|&d| {
+                let loads: Vec<f64> = (0..=STROKES)
+                    .map(|i| {
+                        rig.set_worn_heights(&[d + i as f64 * WEAR_PER_STROKE_MM, 0.0]).unwrap();
+                        rig.stroke(None).unwrap().load_n[0]
+                    })
+                    .collect();
+                let increments: Vec<f64> = loads.windows(2).map(|w| w[1] - w[0]).collect();
+                let mean = (loads[STROKES] - loads[0]) / STROKES as f64;
+                let rms =
+                    (increments.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / STROKES as f64).sqrt();
+                let mut sorted = increments.clone();
+                sorted.sort_by(f64::total_cmp);
+                let median = sorted[STROKES / 2];
+                let steps = increments.iter().filter(|x| (*x - median).abs() > 0.1 * median.abs()).count();
+                format!("{mean:.2e} N, rms {rms:.1e} N, {steps} steps")
+            })
+            .collect();
+        println!("| {substeps} | {} |", cells.join(" | "));
+    }
+}
