@@ -249,3 +249,35 @@ fn load_steps_table() {
         println!("| {substeps} | {} |", cells.join(" | "));
     }
 }
+
+/// MuJoCo's per-stroke scatter (finding 4) is not noise: it is the stroke-mean load as a rough
+/// function of the worn heights. A stroke at the same heights, after a stroke elsewhere, repeats
+/// the load within 1e-7 of it (measured 3.4e-8; a fresh rig repeats it bit for bit), while the
+/// increments of 40 strokes one cycle's wear (1e-4 mm) apart scatter by 0.21 N rms (measured),
+/// 42 times the springs' 5e-3 N (the test asks for 4). So repeating
+/// strokes at one state cannot measure it, and a window of consecutive strokes averages it only
+/// as far as its heights spread (the plateaus of finding 4).
+#[test]
+fn the_scatter_is_a_function_of_the_worn_heights_not_of_the_stroke() {
+    const STROKES: usize = 40;
+    const WEAR_PER_STROKE_MM: f64 = 1e-4;
+    let mut rig = table1_rig::<MujocoRig>(&MujocoExtras::default());
+    let mut load_at = |d_mm: f64| {
+        rig.set_worn_heights(&[d_mm, 0.0]).unwrap();
+        rig.stroke(None).unwrap().load_n[0]
+    };
+    let loads: Vec<f64> = (0..=STROKES).map(|i| load_at(9.0 + i as f64 * WEAR_PER_STROKE_MM)).collect();
+    let repeated = load_at(9.0);
+    let repeat_difference = (repeated - loads[0]).abs() / loads[0];
+    assert!(
+        repeat_difference < 1e-7,
+        "a stroke at the same heights moved by {repeat_difference:.1e} of its load"
+    );
+    let mean = (loads[STROKES] - loads[0]) / STROKES as f64;
+    let rms = (loads.windows(2).map(|w| (w[1] - w[0] - mean).powi(2)).sum::<f64>() / STROKES as f64).sqrt();
+    let springs_increment_n = 5e-3;
+    assert!(
+        rms > 4.0 * springs_increment_n,
+        "increments scatter by {rms:.1e} N only: MuJoCo's load is smooth now"
+    );
+}
