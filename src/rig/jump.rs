@@ -33,8 +33,11 @@
 //!   variance is s_e^2 = s^2 (1 + rho)/(1 - rho) (an AR(1) series, rho in [0, 0.9]), and the
 //!   window's mean rate is the trend at its centroid (exact for a linear trend), with variance
 //!   s_e^2 / K; its least-squares slope has variance s_e^2 / Sxx. For the report, the rig model
-//!   also repeats strokes at the run's final state ([`CycleJumper::measure_scatter`]), so that an
-//!   engine that never stalls reports its scatter too.
+//!   also takes a short window of single-cycle strokes on from the run's final state
+//!   ([`CycleJumper::measure_scatter`]), so that an engine that never stalls reports its scatter
+//!   too. (Strokes repeated at one state would not measure it: MuJoCo's scatter is its rate's
+//!   roughness over the worn heights, and a stroke repeated at the same heights gives the same
+//!   loads to 3e-8.)
 //! - **When it matters.** Single strokes do while z s_e stays within the systematic share per
 //!   cycle, budget / cycles: Milne's estimate on equal steps differences three strokes, about
 //!   N s_e of scatter against a share of budget x N / cycles. A window whose scatter passes this
@@ -384,7 +387,7 @@ impl CycleJumper {
                     self.window = Some(strokes);
                     return unit();
                 }
-                let (point, scatter, wear_variance) = window_point(&strokes);
+                let (point, scatter, wear_variance) = window_point(&strokes, Trend::of_window(strokes.len()));
                 if self.scatter_allows_single_strokes(&scatter) {
                     // Scatter that does not matter (a stall that was curvature): on from the
                     // window's last two strokes, as if it had been taken one cycle at a time,
@@ -762,31 +765,30 @@ impl CycleJumper {
         self.window_errors.observe(&point, self.systematic_error, self.statistical_variance);
         // A window still open (a run that could not jump at all) reports its scatter too.
         if let Some(strokes) = self.window.take().filter(|s| s.len() >= WINDOW_MIN_STROKES) {
-            let (point, scatter, wear_variance) = window_point(&strokes);
+            let (point, scatter, wear_variance) = window_point(&strokes, Trend::of_window(strokes.len()));
             self.record_scatter(strokes.len(), &point, wear_variance, scatter);
         }
     }
 
-    /// Measures the scatter of strokes repeated at one state (`wear_mm` per stroke), about their
-    /// mean (no trend: the state does not change; K - 1 degrees of freedom): the rig model's
-    /// strokes after the run's last cycle, so that an engine whose run never needed a window
-    /// reports its scatter too. The report only: a batch taken from single strokes before any
-    /// window measured the scatter is counted without variance (charging it a scatter measured
-    /// at another state put rapier-f32 and avian over their budgets on above_criterion and
-    /// array8_heavy).
-    pub fn measure_scatter(&mut self, wear_mm: &[Vec<f64>]) {
-        let k = wear_mm.len() as f64;
-        let moments = |series: &dyn Fn(&[f64]) -> f64| {
-            let mean = wear_mm.iter().map(|w| series(w)).sum::<f64>() / k;
-            (mean, wear_mm.iter().map(|w| (series(w) - mean).powi(2)).sum::<f64>() / (k - 1.0))
-        };
-        let blocks: Vec<(f64, f64)> = (0..wear_mm[0].len()).map(|i| moments(&|w| w[i])).collect();
+    /// Measures the scatter of single-cycle strokes taken on from one state (`wear_mm` per
+    /// stroke, the first at `first_cycle`) about a parabola (K - 3 degrees of freedom; on 16
+    /// strokes of white scatter 95 % of estimates fall within 0.62 to 1.37 of it, from fourth
+    /// differences within 0.44 to 1.63): the rig model's strokes after the run's last cycle, so
+    /// that an engine whose run never needed a window reports its scatter too. The report only:
+    /// a batch taken from single strokes before any window measured the scatter is counted
+    /// without variance (charging it a scatter measured at another state put rapier-f32 and
+    /// avian over their budgets on above_criterion and array8_heavy).
+    pub fn measure_scatter(&mut self, first_cycle: u64, wear_mm: &[Vec<f64>], height_scale_mm: f64) {
+        let strokes: Vec<Stroke> = (first_cycle..)
+            .zip(wear_mm)
+            .map(|(cycle, w)| Stroke { cycle, rates: watched_rates(w, height_scale_mm), wear_mm: w.clone() })
+            .collect();
         for w in wear_mm {
             self.largest_wear_mm = w.iter().copied().fold(self.largest_wear_mm, f64::max);
         }
-        let mean_wear_mm = blocks.iter().map(|b| b.0).fold(0.0, f64::max);
-        let variance = blocks.iter().map(|b| b.1).fold(0.0, f64::max);
-        self.pool_relative_scatter(wear_mm.len() - 1, mean_wear_mm, variance);
+        let (point, _, wear_variance) = window_point(&strokes, Trend::Parabola);
+        let mean_wear_mm = point.wear_mm.iter().copied().fold(0.0, f64::max);
+        self.pool_relative_scatter(strokes.len() - 3, mean_wear_mm, wear_variance);
     }
 
     /// The largest wear per cycle of a block that any stroke measured [mm].
@@ -850,13 +852,32 @@ impl CycleJumper {
     }
 }
 
+/// What a window's scatter is measured about.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Trend {
+    /// A trend of degree three, from fourth differences (white scatter leaves them at variance
+    /// 70 s^2): a short window, over which a fast run may curve to third order (eight cycles).
+    Cubic,
+    /// A least-squares parabola (K - 3 degrees of freedom).
+    Parabola,
+}
+
+impl Trend {
+    /// The jumper's windows: a parabola from [`SCATTER_WINDOW_STROKES`] strokes on.
+    fn of_window(strokes: usize) -> Trend {
+        if strokes < SCATTER_WINDOW_STROKES {
+            Trend::Cubic
+        } else {
+            Trend::Parabola
+        }
+    }
+}
+
 /// A window of single-cycle strokes as one point: its centroid, mean rates and least-squares
 /// slopes, with the variance of each mean and slope; the effective per-stroke variance of each
-/// watched rate; and the blocks' largest wear variance per stroke. The scatter is measured about
-/// a parabola (K - 3 degrees of freedom), so that a rate that curves over the window is not read
-/// as scatter; in a short window, from fourth differences (a fast run curves to third order over
-/// eight cycles).
-fn window_point(strokes: &[Stroke]) -> (Point, Vec<f64>, f64) {
+/// watched rate, measured about `trend` so that a rate that curves over the window is not read
+/// as scatter; and the blocks' largest wear variance per stroke.
+fn window_point(strokes: &[Stroke], trend: Trend) -> (Point, Vec<f64>, f64) {
     let k = strokes.len() as f64;
     let cycles: Vec<f64> = strokes.iter().map(|s| s.cycle as f64).collect();
     let centroid = cycles.iter().sum::<f64>() / k;
@@ -876,10 +897,7 @@ fn window_point(strokes: &[Stroke]) -> (Point, Vec<f64>, f64) {
             .map(|j| values[j] - mean - slope * linear[j] - curvature * quadratic[j])
             .collect();
         let squares: f64 = residuals.iter().map(|e| e * e).sum();
-        if strokes.len() < SCATTER_WINDOW_STROKES {
-            // Too few strokes to tell a cubic trend from scatter about a parabola: the fourth
-            // differences, which a trend of degree three leaves at zero and white scatter at
-            // variance 70 s^2.
+        if trend == Trend::Cubic {
             let fourth: Vec<f64> =
                 values.windows(5).map(|v| v[0] - 4.0 * v[1] + 6.0 * v[2] - 4.0 * v[3] + v[4]).collect();
             let variance = fourth.iter().map(|d| d * d).sum::<f64>() / (70.0 * fourth.len() as f64);

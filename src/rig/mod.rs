@@ -43,9 +43,9 @@ use wear::{Archard, WearHook};
 /// sticking block's creep, for one, sits far below it).
 const RIG_RATE_RESOLUTION: f64 = 2e-3;
 
-/// The strokes at a run's final state: the last sample's, and repeats that measure the
-/// per-stroke scatter for the report (`CycleJumper::measure_scatter`): 15 degrees of freedom,
-/// the scatter's standard deviation to about 18 %.
+/// The strokes at a run's end: the last sample's, and single-cycle strokes on from it that
+/// measure the per-stroke scatter for the report (`CycleJumper::measure_scatter`): 13 degrees of
+/// freedom.
 pub const FINAL_STATE_STROKES: u64 = 16;
 
 /// Starts engine rig `R` on `scenario` as model `model`: the self-checks on Table 1's rig and on
@@ -156,23 +156,30 @@ impl<R: EngineRig> RigRun<R> {
         (0..self.array.len()).map(|i| self.hook.wear_per_cycle_mm(i, stroke)).collect()
     }
 
-    /// The per-stroke scatter for the report (`CycleJumper::measure_scatter`): strokes repeated
-    /// at the final state (its first, `final_wear_mm`, measured already), which change no
-    /// heights; where nothing wears there (a zero-wear end), at the unworn state instead.
+    /// The per-stroke scatter for the report (`CycleJumper::measure_scatter`): single-cycle
+    /// strokes on from the final state (its first, `final_wear_mm`, measured already), each worn
+    /// by the one before as a run without jumps takes them; where nothing wears there (a
+    /// zero-wear end), on from the unworn state instead. Not strokes repeated at one state:
+    /// MuJoCo repeats a stroke at the same heights to 3e-8 of its load while its rate scatters
+    /// from one cycle's heights to the next (engine findings, MuJoCo 4).
     fn measure_scatter(&mut self, cycle: u64, final_wear_mm: Vec<f64>) -> Result<(), ModelFailure> {
         let largest = final_wear_mm.iter().copied().fold(0.0, f64::max);
-        let mut repeated = vec![final_wear_mm];
+        let mut worn_mm = self.worn_mm.clone();
+        let mut strokes = vec![final_wear_mm];
         if largest <= 1e-3 * self.jumper.largest_wear_mm() {
-            self.rig
-                .set_worn_heights(&vec![0.0; self.array.len()])
-                .map_err(|e| failure(self.model, cycle, e))?;
-            repeated.clear();
+            worn_mm = vec![0.0; self.array.len()];
+            self.rig.set_worn_heights(&worn_mm).map_err(|e| failure(self.model, cycle, e))?;
+            strokes.clear();
         }
-        while (repeated.len() as u64) < FINAL_STATE_STROKES {
+        while (strokes.len() as u64) < FINAL_STATE_STROKES {
+            if let Some(wear_mm) = strokes.last() {
+                worn_mm.iter_mut().zip(wear_mm).for_each(|(h, w)| *h += w);
+                self.rig.set_worn_heights(&worn_mm).map_err(|e| failure(self.model, cycle, e))?;
+            }
             let mut stroke = self.rig.stroke(None).map_err(|e| failure(self.model, cycle, e))?;
-            repeated.push(self.measured_wear(&mut stroke));
+            strokes.push(self.measured_wear(&mut stroke));
         }
-        self.jumper.measure_scatter(&repeated);
+        self.jumper.measure_scatter(cycle, &strokes, self.array.height_scale_mm());
         Ok(())
     }
 }
