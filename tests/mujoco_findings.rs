@@ -209,6 +209,28 @@ fn chatter_table() {
     }
 }
 
+/// One cycle's wear of Table 1's blocks at the worn states below [mm].
+const WEAR_PER_STROKE_MM: f64 = 1e-4;
+
+/// Block a's stroke-mean load [N] on `strokes` + 1 strokes of Table 1's pair, the first worn
+/// `d_mm` apart and each next one cycle's wear further, as a run without jumps takes them.
+fn loads_one_cycle_apart(rig: &mut MujocoRig, d_mm: f64, strokes: usize) -> Vec<f64> {
+    (0..=strokes)
+        .map(|i| {
+            rig.set_worn_heights(&[d_mm + i as f64 * WEAR_PER_STROKE_MM, 0.0]).unwrap();
+            rig.stroke(None).unwrap().load_n[0]
+        })
+        .collect()
+}
+
+/// The increments of `loads` from stroke to stroke, their mean and their rms about it [N].
+fn increments(loads: &[f64]) -> (Vec<f64>, f64, f64) {
+    let steps: Vec<f64> = loads.windows(2).map(|w| w[1] - w[0]).collect();
+    let mean = (loads[loads.len() - 1] - loads[0]) / steps.len() as f64;
+    let rms = (steps.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / steps.len() as f64).sqrt();
+    (steps, mean, rms)
+}
+
 /// The shape of MuJoCo's per-stroke scatter (issue 29; engine findings, MuJoCo 4): each stroke
 /// at a state one cycle's wear (1e-4 mm) further apart, as a run without jumps takes them, on
 /// Table 1's pair worn 5, 7 and 9 mm apart, against MuJoCo's step. Prints per row and d the
@@ -220,7 +242,6 @@ fn chatter_table() {
 #[ignore]
 fn load_steps_table() {
     const STROKES: usize = 200;
-    const WEAR_PER_STROKE_MM: f64 = 1e-4;
     println!("| substeps | d = 5 mm | d = 7 mm | d = 9 mm |");
     println!("|---|---|---|---|");
     for substeps in [1, 2, 4, 8] {
@@ -229,21 +250,12 @@ fn load_steps_table() {
         let cells: Vec<String> = [5.0, 7.0, 9.0]
             .iter()
             .map(|&d| {
-                let loads: Vec<f64> = (0..=STROKES)
-                    .map(|i| {
-                        rig.set_worn_heights(&[d + i as f64 * WEAR_PER_STROKE_MM, 0.0]).unwrap();
-                        rig.stroke(None).unwrap().load_n[0]
-                    })
-                    .collect();
-                let increments: Vec<f64> = loads.windows(2).map(|w| w[1] - w[0]).collect();
-                let mean = (loads[STROKES] - loads[0]) / STROKES as f64;
-                let rms =
-                    (increments.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / STROKES as f64).sqrt();
-                let mut sorted = increments.clone();
+                let (steps, mean, rms) = increments(&loads_one_cycle_apart(&mut rig, d, STROKES));
+                let mut sorted = steps.clone();
                 sorted.sort_by(f64::total_cmp);
                 let median = sorted[STROKES / 2];
-                let steps = increments.iter().filter(|x| (*x - median).abs() > 0.1 * median.abs()).count();
-                format!("{mean:.2e} N, rms {rms:.1e} N, {steps} steps")
+                let off = steps.iter().filter(|x| (*x - median).abs() > 0.1 * median.abs()).count();
+                format!("{mean:.2e} N, rms {rms:.1e} N, {off} steps")
             })
             .collect();
         println!("| {substeps} | {} |", cells.join(" | "));
@@ -254,27 +266,20 @@ fn load_steps_table() {
 /// function of the worn heights. A stroke at the same heights, after a stroke elsewhere, repeats
 /// the load within 1e-7 of it (measured 3.4e-8; a fresh rig repeats it bit for bit), while the
 /// increments of 40 strokes one cycle's wear (1e-4 mm) apart scatter by 0.21 N rms (measured),
-/// 42 times the springs' 5e-3 N (the test asks for 4). So repeating
-/// strokes at one state cannot measure it, and a window of consecutive strokes averages it only
-/// as far as its heights spread (the plateaus of finding 4).
+/// 42 times the springs' 5e-3 N (the test asks for 4). So repeating strokes at one state cannot
+/// measure it, and a window of consecutive strokes averages it only as far as its heights
+/// spread (the plateaus of finding 4).
 #[test]
 fn the_scatter_is_a_function_of_the_worn_heights_not_of_the_stroke() {
-    const STROKES: usize = 40;
-    const WEAR_PER_STROKE_MM: f64 = 1e-4;
     let mut rig = table1_rig::<MujocoRig>(&MujocoExtras::default());
-    let mut load_at = |d_mm: f64| {
-        rig.set_worn_heights(&[d_mm, 0.0]).unwrap();
-        rig.stroke(None).unwrap().load_n[0]
-    };
-    let loads: Vec<f64> = (0..=STROKES).map(|i| load_at(9.0 + i as f64 * WEAR_PER_STROKE_MM)).collect();
-    let repeated = load_at(9.0);
+    let loads = loads_one_cycle_apart(&mut rig, 9.0, 40);
+    let repeated = loads_one_cycle_apart(&mut rig, 9.0, 0)[0];
     let repeat_difference = (repeated - loads[0]).abs() / loads[0];
     assert!(
         repeat_difference < 1e-7,
         "a stroke at the same heights moved by {repeat_difference:.1e} of its load"
     );
-    let mean = (loads[STROKES] - loads[0]) / STROKES as f64;
-    let rms = (loads.windows(2).map(|w| (w[1] - w[0] - mean).powi(2)).sum::<f64>() / STROKES as f64).sqrt();
+    let (_, _, rms) = increments(&loads);
     let springs_increment_n = 5e-3;
     assert!(
         rms > 4.0 * springs_increment_n,
