@@ -1,0 +1,65 @@
+//! The engine protocol's round trip per rig step (docs/engine-protocol.md): one two-block
+//! `step` request and its reply through a child process that does nothing else, the compiled
+//! do-nothing adapter (`janus-null-adapter`) and the Python one (`adapters/null_adapter.py`,
+//! skipped if `python3` is missing). The protocol's targets (issue 30): at most 20 us median
+//! compiled, 60 us Python. Medians: `target/criterion/protocol_step_round_trip/*/new/estimates.json`.
+//! Run: `cargo bench --profile dev --bench protocol`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use janus::process_model::adapter::{Adapter, DEFAULT_TIMEOUT};
+use janus::process_model::protocol::{BlockDescription, RigDescription, StepInput};
+use std::process::Command;
+
+/// Table 1's pair in protocol terms (the null adapters read only the block count).
+fn pair() -> RigDescription {
+    let block = |offset_z_mm, friction| BlockDescription {
+        offset_z_mm,
+        friction,
+        height_mm: 30.0,
+        half_side_mm: 5.0,
+        held: false,
+    };
+    RigDescription {
+        blocks: vec![block(-10.0, 0.3), block(10.0, 0.5)],
+        block_mass_t: 1e-4,
+        platen_mass_t: 1e-3,
+        platen_tilt_inertia_t_mm2: None,
+        timestep_s: 1e-3,
+    }
+}
+
+fn round_trip(c: &mut Criterion) {
+    let mut group = c.benchmark_group("protocol_step_round_trip");
+    let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("adapters/null_adapter.py");
+    let adapters = [
+        ("compiled", Command::new(env!("CARGO_BIN_EXE_janus-null-adapter"))),
+        ("python", {
+            let mut command = Command::new("python3");
+            command.arg(python);
+            command
+        }),
+    ];
+    for (name, mut command) in adapters {
+        let mut adapter = match Adapter::spawn(name, &mut command, DEFAULT_TIMEOUT) {
+            Ok(adapter) => adapter,
+            Err(e) => {
+                eprintln!("skipping the {name} adapter: {e}");
+                continue;
+            }
+        };
+        adapter.build(&pair()).expect("the null adapter builds any rig");
+        let input = StepInput {
+            slider_x_mm: 1.0,
+            platen_force_n: -1000.0,
+            platen_torque_n_mm: 0.0,
+            lateral_n: vec![1.0, 2.0],
+            normal_n: vec![500.0, 500.0],
+        };
+        group.bench_function(name, |b| b.iter(|| adapter.step(&input).expect("the null adapter steps")));
+        adapter.shutdown().expect("the null adapter shuts down");
+    }
+    group.finish();
+}
+
+criterion_group!(benches, round_trip);
+criterion_main!(benches);

@@ -1,0 +1,177 @@
+//! The engine protocol (docs/engine-protocol.md) against its do-nothing adapter
+//! (`janus-null-adapter`): a whole conversation; each way an adapter can misbehave ending the
+//! call with an error that names the engine, the step and the adapter's stderr, within the
+//! timeout, with no child left behind; and the decoders fuzzed (proptest): any bytes decode to a
+//! message or an error, never a panic.
+
+use janus::process_model::adapter::{Adapter, AdapterError};
+use janus::process_model::protocol::{
+    self, BlockDescription, HelloReply, ProtocolError, RigDescription, StepInput, StepState, RECENTRE,
+    SET_BLOCK_HEIGHT,
+};
+use proptest::prelude::*;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn null_adapter(misbehave: Option<&str>) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_janus-null-adapter"));
+    if let Some(mode) = misbehave {
+        command.args(["--misbehave", mode]);
+    }
+    command
+}
+
+fn rig(blocks: usize) -> RigDescription {
+    let block = |i: usize| BlockDescription {
+        offset_z_mm: 10.0 * i as f64,
+        friction: 0.3,
+        height_mm: 30.0,
+        half_side_mm: 5.0,
+        held: false,
+    };
+    RigDescription {
+        blocks: (0..blocks).map(block).collect(),
+        block_mass_t: 1e-4,
+        platen_mass_t: 1e-3,
+        platen_tilt_inertia_t_mm2: None,
+        timestep_s: 1e-3,
+    }
+}
+
+fn step_input(blocks: usize) -> StepInput {
+    StepInput {
+        slider_x_mm: 1.25,
+        platen_force_n: -1000.0,
+        platen_torque_n_mm: 0.0,
+        lateral_n: vec![1.0; blocks],
+        normal_n: vec![500.0; blocks],
+    }
+}
+
+/// Whether process `pid` is gone (reaped, not a zombie).
+fn gone(pid: u32) -> bool {
+    !std::path::Path::new(&format!("/proc/{pid}")).exists()
+}
+
+#[test]
+fn a_whole_conversation_with_the_null_adapter() {
+    let mut adapter = Adapter::spawn("null", &mut null_adapter(None), Duration::from_secs(10)).unwrap();
+    let hello = adapter.hello().clone();
+    assert_eq!((hello.protocol, hello.engine.as_str()), (protocol::PROTOCOL_VERSION, "null"));
+    assert_eq!(hello.supports, ["tilting_platen", "held_block", "chain"]);
+    adapter.build(&rig(3)).unwrap();
+    let state = adapter.step(&step_input(3)).unwrap();
+    // The null engine puts the slider where it was told and the three blocks at rest.
+    assert_eq!(state.slider_x_mm, 1.25);
+    assert_eq!((state.load_n.len(), state.top_mm.len()), (3, 3));
+    let mut request = Vec::new();
+    protocol::encode_block_height(&mut request, 1, 29.5);
+    assert!(adapter.call(SET_BLOCK_HEIGHT, &request).unwrap().is_empty());
+    let moved = adapter.call(RECENTRE, &[]).unwrap();
+    assert_eq!(protocol::get_f64s(RECENTRE, moved, 4).unwrap(), [0.0; 4]);
+    let pid = adapter.id();
+    adapter.shutdown().unwrap();
+    assert!(gone(pid), "the adapter is reaped after shutdown");
+}
+
+/// Runs the null adapter misbehaving in `mode` up to its first step: the error and the time.
+fn misbehaving_step(mode: &str, timeout: Duration) -> (AdapterError, Duration, u32) {
+    let mut adapter = Adapter::spawn("null", &mut null_adapter(Some(mode)), timeout).unwrap();
+    adapter.build(&rig(2)).unwrap();
+    let pid = adapter.id();
+    let started = Instant::now();
+    let error = adapter.step(&step_input(2)).unwrap_err();
+    let took = started.elapsed();
+    drop(adapter);
+    (error, took, pid)
+}
+
+#[test]
+fn an_adapter_that_exits_is_a_failure_that_quotes_its_stderr() {
+    let (e, _, pid) = misbehaving_step("exit-at-step", Duration::from_secs(10));
+    assert_eq!((e.engine.as_str(), e.step), ("null", "step"));
+    assert_eq!(e.error, ProtocolError::Closed);
+    assert!(e.stderr.iter().any(|l| l.contains("exiting at the first step")), "{e}");
+    assert!(e.to_string().contains("exiting at the first step"), "{e}");
+    assert!(gone(pid));
+}
+
+#[test]
+fn an_adapter_that_hangs_is_stopped_at_the_timeout() {
+    let (e, took, pid) = misbehaving_step("hang-at-step", Duration::from_millis(500));
+    assert_eq!((e.step, &e.error), ("step", &ProtocolError::TimedOut));
+    assert!(took >= Duration::from_millis(500) && took < Duration::from_secs(5), "{took:?}");
+    assert!(gone(pid), "the hung adapter is killed and reaped");
+}
+
+#[test]
+fn garbage_and_answers_out_of_order_are_failures_not_answers() {
+    let (garbage, _, pid) = misbehaving_step("garbage-at-step", Duration::from_secs(10));
+    assert_eq!(garbage.error, ProtocolError::FrameLength(u32::MAX as usize), "{garbage}");
+    assert!(gone(pid));
+    let (wrong, _, pid) = misbehaving_step("wrong-kind-at-step", Duration::from_secs(10));
+    assert_eq!(wrong.error, ProtocolError::UnexpectedKind { expected: 0x83, got: 0x81 }, "{wrong}");
+    assert!(gone(pid));
+}
+
+#[test]
+fn an_adapter_of_another_protocol_version_fails_the_handshake() {
+    let Err(e) = Adapter::spawn("null", &mut null_adapter(Some("old-protocol")), Duration::from_secs(10))
+    else {
+        panic!("a version-0 adapter was accepted");
+    };
+    assert_eq!(e.step, "hello");
+    assert!(e.to_string().contains("protocol version 0, janus speaks 1"), "{e}");
+}
+
+#[test]
+fn an_adapter_that_cannot_start_says_which_command() {
+    let Err(e) = Adapter::spawn("nowhere", &mut Command::new("/nonexistent/adapter"), Duration::from_secs(1))
+    else {
+        panic!("a missing adapter started");
+    };
+    assert_eq!((e.engine.as_str(), e.step), ("nowhere", "start"));
+    assert!(e.to_string().contains("/nonexistent/adapter"), "{e}");
+}
+
+proptest! {
+    #[test]
+    fn step_messages_round_trip(
+        values in prop::collection::vec(-1e9f64..1e9, 3 + 2 * 5),
+        blocks in 0usize..=5,
+    ) {
+        let input = StepInput {
+            slider_x_mm: values[0],
+            platen_force_n: values[1],
+            platen_torque_n_mm: values[2],
+            lateral_n: values[3..3 + blocks].to_vec(),
+            normal_n: values[8..8 + blocks].to_vec(),
+        };
+        let mut payload = Vec::new();
+        input.encode(&mut payload);
+        prop_assert_eq!(StepInput::decode(&payload, blocks).unwrap(), input);
+        let state = StepState {
+            slider_x_mm: values[0],
+            top_mm: (0..blocks).map(|i| [values[i], values[i + 1]]).collect(),
+            velocity_mm_per_s: (0..blocks).map(|i| [values[i + 2], -values[i]]).collect(),
+            load_n: values[3..3 + blocks].to_vec(),
+            ..StepState::default()
+        };
+        state.encode(&mut payload);
+        prop_assert_eq!(StepState::decode(&payload, blocks).unwrap(), state);
+    }
+
+    /// Whatever an adapter writes, reading it gives a frame or an error: never a panic, never
+    /// an allocation beyond the frame limit.
+    #[test]
+    fn any_bytes_decode_to_a_message_or_an_error(bytes in prop::collection::vec(any::<u8>(), 0..64), blocks in 0usize..4) {
+        let mut payload = Vec::new();
+        if let Ok(kind) = protocol::read_frame(&mut bytes.as_slice(), &mut payload) {
+            prop_assert!(payload.len() < protocol::MAX_FRAME_BYTES);
+            let _ = protocol::expect_reply(protocol::STEP, kind, &payload);
+        }
+        let _ = StepState::decode(&bytes, blocks);
+        let _ = protocol::decode_block_height(&bytes);
+        let _ = protocol::from_json::<HelloReply>(&bytes);
+    }
+}
