@@ -46,21 +46,23 @@ class Requests:
         return True
 
     def read_frame(self):
-        """One request: (kind, payload), or None when janus has closed the pipe."""
+        """One request: (kind, id, payload), or None when janus has closed the pipe."""
         if not self._fill(4):
             return None
         (length,) = struct.unpack_from("<I", self.buffer)
-        if not 1 <= length <= MAX_FRAME_BYTES:
+        if not 5 <= length <= MAX_FRAME_BYTES:
             raise ValueError(f"frame of {length} bytes")
         if not self._fill(4 + length):
             return None
-        kind, payload = self.buffer[4], bytes(self.buffer[5 : 4 + length])
+        kind, request_id = struct.unpack_from("<BI", self.buffer, 4)
+        payload = bytes(self.buffer[9 : 4 + length])
         del self.buffer[: 4 + length]
-        return kind, payload
+        return kind, request_id, payload
 
 
-def write_frame(stream, kind, payload=b""):
-    stream.write(struct.pack("<IB", len(payload) + 1, kind) + payload)
+def write_frame(stream, kind, request_id, payload=b""):
+    """One reply: its kind and the id of the request it answers."""
+    stream.write(struct.pack("<IBI", len(payload) + 5, kind, request_id) + payload)
     stream.flush()
 
 
@@ -88,9 +90,9 @@ def main():
         frame = requests.read_frame()
         if frame is None:
             return
-        kind, payload = frame
+        kind, request_id, payload = frame
         if kind == STEP:
-            write_frame(stdout, STEP | REPLY, engine.step(payload))
+            write_frame(stdout, STEP | REPLY, request_id, engine.step(payload))
         elif kind == HELLO:
             hello = {
                 "protocol": PROTOCOL_VERSION,
@@ -98,20 +100,20 @@ def main():
                 "engine_version": f"null-python (Python {sys.version.split()[0]})",
                 "supports": ["tilting_platen", "held_block", "chain"],
             }
-            write_frame(stdout, HELLO | REPLY, json.dumps(hello).encode())
+            write_frame(stdout, HELLO | REPLY, request_id, json.dumps(hello).encode())
         elif kind == BUILD:
             engine = NullEngine(json.loads(payload))
-            write_frame(stdout, BUILD | REPLY, b"{}")
+            write_frame(stdout, BUILD | REPLY, request_id, b"{}")
         elif kind == SET_BLOCK_HEIGHT:
-            write_frame(stdout, SET_BLOCK_HEIGHT | REPLY)
+            write_frame(stdout, SET_BLOCK_HEIGHT | REPLY, request_id)
         elif kind == RECENTRE:
-            write_frame(stdout, RECENTRE | REPLY, engine.recentre())
+            write_frame(stdout, RECENTRE | REPLY, request_id, engine.recentre())
         elif kind == SHUTDOWN:
-            write_frame(stdout, SHUTDOWN | REPLY)
+            write_frame(stdout, SHUTDOWN | REPLY, request_id)
             return
         else:
             message = {"message": f"unknown request kind {kind:#04x}"}
-            write_frame(stdout, ERROR, json.dumps(message).encode())
+            write_frame(stdout, ERROR, request_id, json.dumps(message).encode())
 
 
 if __name__ == "__main__":

@@ -53,6 +53,13 @@ fn gone(pid: u32) -> bool {
     !std::path::Path::new(&format!("/proc/{pid}")).exists()
 }
 
+/// Whether process `pid` has stopped running: gone, or dead and waiting for a parent that is not
+/// janus to reap it (state Z in /proc/PID/stat).
+fn dead(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .map_or(true, |stat| stat.rsplit(')').next().is_some_and(|rest| rest.trim_start().starts_with('Z')))
+}
+
 #[test]
 fn a_whole_conversation_with_the_null_adapter() {
     let mut adapter = Adapter::spawn("null", &mut null_adapter(None), Duration::from_secs(10)).unwrap();
@@ -112,6 +119,30 @@ fn garbage_and_answers_out_of_order_are_failures_not_answers() {
     let (wrong, _, pid) = misbehaving_step("wrong-kind-at-step", Duration::from_secs(10));
     assert_eq!(wrong.error, ProtocolError::UnexpectedKind { expected: 0x83, got: 0x81 }, "{wrong}");
     assert!(gone(pid));
+    let (stale, _, pid) = misbehaving_step("stale-id-at-step", Duration::from_secs(10));
+    // The step is the third request (hello, build, step): answered as if it were the second.
+    assert_eq!(stale.error, ProtocolError::UnexpectedId { expected: 3, got: 2 }, "{stale}");
+    assert!(gone(pid));
+}
+
+/// An adapter started through a shell that starts the real one: dropping it must stop both (the
+/// adapter's process group is killed, not only the child janus started).
+#[test]
+fn what_an_adapter_starts_is_stopped_with_it() {
+    let null = env!("CARGO_BIN_EXE_janus-null-adapter");
+    // (A background job's stdin is /dev/null unless redirected: hand it the shell's own.)
+    let script = format!("exec 3<&0; {null} --misbehave hang-at-step <&3 & echo $! >&2; wait");
+    let mut command = Command::new("sh");
+    command.args(["-c", &script]);
+    let mut adapter = Adapter::spawn("null", &mut command, Duration::from_millis(500)).unwrap();
+    adapter.build(&rig(2)).unwrap();
+    let e = adapter.step(&step_input(2)).unwrap_err();
+    assert_eq!(e.error, ProtocolError::TimedOut, "{e}");
+    let grandchild: u32 =
+        e.stderr.first().and_then(|l| l.trim().parse().ok()).expect("the shell printed the pid");
+    drop(adapter);
+    std::thread::sleep(Duration::from_millis(100));
+    assert!(dead(grandchild), "the adapter the shell started is still running");
 }
 
 #[test]
@@ -166,9 +197,9 @@ proptest! {
     #[test]
     fn any_bytes_decode_to_a_message_or_an_error(bytes in prop::collection::vec(any::<u8>(), 0..64), blocks in 0usize..4) {
         let mut payload = Vec::new();
-        if let Ok(kind) = protocol::read_frame(&mut bytes.as_slice(), &mut payload) {
+        if let Ok((kind, id)) = protocol::read_frame(&mut bytes.as_slice(), &mut payload) {
             prop_assert!(payload.len() < protocol::MAX_FRAME_BYTES);
-            let _ = protocol::expect_reply(protocol::STEP, kind, &payload);
+            let _ = protocol::expect_reply(protocol::STEP, 7, kind, id, &payload);
         }
         let _ = StepState::decode(&bytes, blocks);
         let _ = protocol::decode_block_height(&bytes);

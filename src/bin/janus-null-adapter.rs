@@ -3,7 +3,7 @@
 //! rest, no load). It is what the protocol's own cost is measured against (`benches/protocol.rs`)
 //! and what the client's tests talk to. With `--misbehave MODE` it does one thing wrong, for
 //! those tests: `exit-at-step`, `hang-at-step`, `garbage-at-step`, `wrong-kind-at-step`,
-//! `old-protocol`.
+//! `stale-id-at-step` (answers the step as if it were the request before), `old-protocol`.
 
 use janus::process_model::protocol::{self, HelloReply, RigDescription, StepInput, StepState};
 use std::io::{BufReader, BufWriter, Write};
@@ -15,8 +15,8 @@ fn main() {
     let (mut input, mut output) = (BufReader::new(stdin), BufWriter::new(std::io::stdout().lock()));
     let (mut payload, mut reply, mut blocks) = (Vec::new(), Vec::new(), 0);
     loop {
-        let kind = match protocol::read_frame(&mut input, &mut payload) {
-            Ok(kind) => kind,
+        let (kind, id) = match protocol::read_frame(&mut input, &mut payload) {
+            Ok(frame) => frame,
             Err(protocol::ProtocolError::Closed) => return,
             Err(e) => fail(&format!("reading a request: {e}")),
         };
@@ -40,7 +40,7 @@ fn main() {
                 }
                 Err(e) => {
                     let message = protocol::to_json(&serde_json::json!({ "message": e.to_string() }));
-                    write(&mut output, protocol::ERROR, &message);
+                    write(&mut output, protocol::ERROR, id, &message);
                     continue;
                 }
             },
@@ -56,7 +56,7 @@ fn main() {
                         continue;
                     }
                     "wrong-kind-at-step" => {
-                        write(&mut output, protocol::HELLO | protocol::REPLY, b"{}");
+                        write(&mut output, protocol::HELLO | protocol::REPLY, id, b"{}");
                         continue;
                     }
                     _ => {}
@@ -76,7 +76,7 @@ fn main() {
             }
             protocol::RECENTRE => protocol::put_f64s(&mut reply, std::iter::repeat_n(0.0, 1 + blocks)),
             protocol::SHUTDOWN => {
-                write(&mut output, kind | protocol::REPLY, &[]);
+                write(&mut output, kind | protocol::REPLY, id, &[]);
                 return;
             }
             other => {
@@ -84,17 +84,20 @@ fn main() {
                 write(
                     &mut output,
                     protocol::ERROR,
+                    id,
                     &protocol::to_json(&serde_json::json!({ "message": message })),
                 );
                 continue;
             }
         }
-        write(&mut output, kind | protocol::REPLY, &reply);
+        let id = if kind == protocol::STEP && mode == "stale-id-at-step" { id.wrapping_sub(1) } else { id };
+        write(&mut output, kind | protocol::REPLY, id, &reply);
     }
 }
 
-fn write(output: &mut impl Write, kind: u8, payload: &[u8]) {
-    protocol::write_frame(output, kind, payload).unwrap_or_else(|e| fail(&format!("writing a reply: {e}")));
+fn write(output: &mut impl Write, kind: u8, id: u32, payload: &[u8]) {
+    protocol::write_frame(output, kind, id, payload)
+        .unwrap_or_else(|e| fail(&format!("writing a reply: {e}")));
 }
 
 fn fail(message: &str) -> ! {

@@ -2,7 +2,8 @@
 //! left behind. Whatever the adapter does (exits, crashes, hangs, writes garbage, answers out of
 //! order), a call returns an [`AdapterError`] that names the engine, the protocol step and the
 //! adapter's last lines of stderr, within the timeout; an adapter that timed out is killed.
-//! Dropping an [`Adapter`] kills and reaps its child.
+//! Dropping an [`Adapter`] kills its process group (the adapter and whatever it started) and
+//! reaps it.
 //!
 //! Replies are read with a [`SpinningReader`], which enforces the call's deadline.
 
@@ -51,6 +52,8 @@ pub struct Adapter {
     payload: Vec<u8>,
     request: Vec<u8>,
     blocks: usize,
+    /// The last request's id.
+    last_id: u32,
 }
 
 impl Adapter {
@@ -58,7 +61,8 @@ impl Adapter {
     /// and shakes hands: protocol versions must match.
     pub fn spawn(engine: &str, command: &mut Command, timeout: Duration) -> Result<Adapter, AdapterError> {
         let fail = |error| AdapterError { engine: engine.into(), step: "start", error, stderr: Vec::new() };
-        let mut child = command
+        // Its own process group, so that whatever it starts is stopped with it.
+        let mut child = std::os::unix::process::CommandExt::process_group(command, 0)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -105,6 +109,7 @@ impl Adapter {
             payload: Vec::new(),
             request: Vec::new(),
             blocks: 0,
+            last_id: 0,
         };
         let hello =
             Hello { protocol: PROTOCOL_VERSION, client: concat!("janus ", env!("CARGO_PKG_VERSION")).into() };
@@ -135,9 +140,11 @@ impl Adapter {
     /// known to answer it. An adapter that does not answer within the timeout is killed.
     pub fn call(&mut self, kind: u8, payload: &[u8]) -> Result<&[u8], AdapterError> {
         self.stdout.get_mut().deadline = Some(Instant::now() + self.timeout);
-        let answered = protocol::write_frame(&mut self.stdin, kind, payload)
+        self.last_id = self.last_id.wrapping_add(1);
+        let id = self.last_id;
+        let answered = protocol::write_frame(&mut self.stdin, kind, id, payload)
             .and_then(|()| protocol::read_frame(&mut self.stdout, &mut self.payload))
-            .and_then(|reply| protocol::expect_reply(kind, reply, &self.payload));
+            .and_then(|(reply, reply_id)| protocol::expect_reply(kind, id, reply, reply_id, &self.payload));
         match answered {
             Ok(()) => Ok(&self.payload),
             Err(e) => Err(self.error(kind, e)),
@@ -165,11 +172,7 @@ impl Adapter {
     /// An error at request `kind`, with the adapter's last words; an adapter that timed out or
     /// broke the protocol is stopped, so that nothing it does later is read as an answer.
     fn error(&mut self, kind: u8, error: ProtocolError) -> AdapterError {
-        let exited = !matches!(self.child.try_wait(), Ok(None));
-        if !exited {
-            let _ = self.child.kill();
-        }
-        let _ = self.child.wait();
+        self.stop();
         // The stderr reader ends when the adapter's stderr closes; give it a moment to take them.
         std::thread::sleep(Duration::from_millis(50));
         AdapterError {
@@ -186,6 +189,17 @@ impl Adapter {
     }
 }
 
+impl Adapter {
+    /// Kills the adapter's process group (the adapter and whatever it started) and reaps it.
+    fn stop(&mut self) {
+        if let Some(group) = rustix::process::Pid::from_raw(self.child.id() as i32) {
+            let _ = rustix::process::kill_process_group(group, rustix::process::Signal::KILL);
+        }
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 impl Drop for Adapter {
     fn drop(&mut self) {
         // An adapter that answered shutdown may still be exiting: a moment, then kill.
@@ -193,7 +207,6 @@ impl Drop for Adapter {
         while matches!(self.child.try_wait(), Ok(None)) && Instant::now() < patience {
             std::thread::sleep(Duration::from_millis(2));
         }
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.stop();
     }
 }

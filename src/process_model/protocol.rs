@@ -3,8 +3,10 @@
 //! with one reply on its stdout, in order. A frame is a little-endian u32 length, then that many
 //! bytes: a kind byte and its payload. The handshake and the rig's description are JSON (sent
 //! once, readable in any language); the per-step messages are fixed runs of little-endian f64
-//! (no parsing on the path that runs every rig step). A reply's kind is its request's with the
-//! high bit set; [`ERROR`] answers any request the adapter could not carry out.
+//! (no parsing on the path that runs every rig step). Every frame carries a request id (u32)
+//! after its kind; a reply carries its request's id and its kind with the high bit set, so that
+//! an answer out of order or repeated is caught at once (as JSON-RPC's ids do for the Language
+//! Server Protocol). [`ERROR`] answers any request the adapter could not carry out.
 
 use std::io::{Read, Write};
 use std::time::{Duration, Instant};
@@ -12,6 +14,9 @@ use std::time::{Duration, Instant};
 /// The protocol version janus speaks; an adapter that answers the handshake with another fails
 /// it.
 pub const PROTOCOL_VERSION: u32 = 1;
+
+/// A frame's bytes before its payload, after the length: kind (u8) and id (u32).
+pub const FRAME_HEADER_BYTES: usize = 5;
 
 /// The longest frame either side may send (1 MiB): far above any message of a rig of a hundred
 /// blocks, and short enough that a length read from garbage cannot make janus allocate much.
@@ -58,8 +63,10 @@ pub enum ProtocolError {
     Closed,
     #[error("reading or writing the adapter's pipes failed: {0}")]
     Io(String),
-    #[error("a frame of {0} bytes is outside 1 to {MAX_FRAME_BYTES} bytes: the adapter wrote something that is not a frame")]
+    #[error("a frame of {0} bytes is outside {FRAME_HEADER_BYTES} to {MAX_FRAME_BYTES} bytes: the adapter wrote something that is not a frame")]
     FrameLength(usize),
+    #[error("expected the reply to request {expected}, got one to {got}: the adapter answered out of order or twice")]
+    UnexpectedId { expected: u32, got: u32 },
     #[error("expected reply kind {expected:#04x}, got {got:#04x}: the adapter answered out of order or wrote garbage")]
     UnexpectedKind { expected: u8, got: u8 },
     #[error("reply kind {kind:#04x} carries {got} bytes where {expected} were expected")]
@@ -206,13 +213,14 @@ impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
     }
 }
 
-/// Writes one frame: its length, `kind` and `payload`.
-pub fn write_frame(out: &mut impl Write, kind: u8, payload: &[u8]) -> Result<(), ProtocolError> {
-    let length =
-        u32::try_from(payload.len() + 1).map_err(|_| ProtocolError::FrameLength(payload.len() + 1))?;
-    let mut frame = Vec::with_capacity(5 + payload.len());
-    frame.extend_from_slice(&length.to_le_bytes());
+/// Writes one frame: its length, `kind`, `id` and `payload`.
+pub fn write_frame(out: &mut impl Write, kind: u8, id: u32, payload: &[u8]) -> Result<(), ProtocolError> {
+    let length = payload.len() + FRAME_HEADER_BYTES;
+    let length32 = u32::try_from(length).map_err(|_| ProtocolError::FrameLength(length))?;
+    let mut frame = Vec::with_capacity(4 + length);
+    frame.extend_from_slice(&length32.to_le_bytes());
     frame.push(kind);
+    frame.extend_from_slice(&id.to_le_bytes());
     frame.extend_from_slice(payload);
     out.write_all(&frame)?;
     out.flush()?;
@@ -220,23 +228,33 @@ pub fn write_frame(out: &mut impl Write, kind: u8, payload: &[u8]) -> Result<(),
 }
 
 /// Reads one frame into `payload` (reused, to keep the per-step path free of allocations) and
-/// returns its kind.
-pub fn read_frame(input: &mut impl Read, payload: &mut Vec<u8>) -> Result<u8, ProtocolError> {
+/// returns its kind and id.
+pub fn read_frame(input: &mut impl Read, payload: &mut Vec<u8>) -> Result<(u8, u32), ProtocolError> {
     let mut length = [0u8; 4];
     input.read_exact(&mut length)?;
     let length = u32::from_le_bytes(length) as usize;
-    if length == 0 || length > MAX_FRAME_BYTES {
+    if !(FRAME_HEADER_BYTES..=MAX_FRAME_BYTES).contains(&length) {
         return Err(ProtocolError::FrameLength(length));
     }
-    let mut kind = [0u8; 1];
-    input.read_exact(&mut kind)?;
-    payload.resize(length - 1, 0);
+    let mut header = [0u8; FRAME_HEADER_BYTES];
+    input.read_exact(&mut header)?;
+    payload.resize(length - FRAME_HEADER_BYTES, 0);
     input.read_exact(payload)?;
-    Ok(kind[0])
+    Ok((header[0], u32::from_le_bytes([header[1], header[2], header[3], header[4]])))
 }
 
-/// Checks that a reply answers `request`, passing an adapter's error on as one.
-pub fn expect_reply(request: u8, kind: u8, payload: &[u8]) -> Result<(), ProtocolError> {
+/// Checks that a reply (`kind`, `id`) answers request `request` of id `request_id`, passing an
+/// adapter's error on as one.
+pub fn expect_reply(
+    request: u8,
+    request_id: u32,
+    kind: u8,
+    id: u32,
+    payload: &[u8],
+) -> Result<(), ProtocolError> {
+    if id != request_id {
+        return Err(ProtocolError::UnexpectedId { expected: request_id, got: id });
+    }
     if kind == ERROR {
         let message = serde_json::from_slice::<serde_json::Value>(payload)
             .ok()
