@@ -25,6 +25,7 @@ fn pair() -> RigDescription {
         platen_mass_t: 1e-3,
         platen_tilt_inertia_t_mm2: None,
         timestep_s: 1e-3,
+        contact_frequency_hz: 1e4,
     }
 }
 

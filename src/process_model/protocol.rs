@@ -392,6 +392,10 @@ pub struct RigDescription {
     pub platen_tilt_inertia_t_mm2: Option<f64>,
     /// One rig step [s]; the adapter may take several engine steps within it.
     pub timestep_s: f64,
+    /// How stiff the contacts should be, as the natural frequency of a block on its contact
+    /// [Hz] (rapier's and avian's `contact_frequency`): an adapter maps it to its engine's terms,
+    /// or uses its own settings and says so in its findings.
+    pub contact_frequency_hz: f64,
 }
 
 /// One block: where it sits across the sliding direction, how it meets the slider.
