@@ -187,9 +187,7 @@ impl Adapter {
     pub fn shutdown(mut self) -> Result<(), AdapterError> {
         self.call(SHUTDOWN, &[]).map(|_| ())
     }
-}
 
-impl Adapter {
     /// Kills the adapter's process group (the adapter and whatever it started) and reaps it.
     fn stop(&mut self) {
         if let Some(group) = rustix::process::Pid::from_raw(self.child.id() as i32) {
