@@ -1,5 +1,5 @@
-//! The engine protocol (docs/engine-protocol.md) against its do-nothing adapter
-//! (`janus-null-adapter`): a whole conversation; each way an adapter can misbehave ending the
+//! The engine protocol (docs/engine-protocol.md) against its do-nothing adapters
+//! (`janus-null-adapter`, `adapters/null_adapter.py`): a whole conversation with each; each way an adapter can misbehave ending the
 //! call with an error that names the engine, the step and the adapter's stderr, within the
 //! timeout, with no child left behind; and the decoders fuzzed (proptest): any bytes decode to a
 //! message or an error, never a panic.
@@ -61,11 +61,12 @@ fn dead(pid: u32) -> bool {
         .map_or(true, |stat| stat.rsplit(')').next().is_some_and(|rest| rest.trim_start().starts_with('Z')))
 }
 
-#[test]
-fn a_whole_conversation_with_the_null_adapter() {
-    let mut adapter = Adapter::spawn("null", &mut null_adapter(None), Duration::from_secs(10)).unwrap();
+/// A whole conversation with a do-nothing adapter started by `command` that calls its engine
+/// `engine`: the same for the Rust and the Python one.
+fn whole_conversation(engine: &str, command: &mut Command) {
+    let mut adapter = Adapter::spawn(engine, command, Duration::from_secs(10)).unwrap();
     let hello = adapter.hello().clone();
-    assert_eq!((hello.protocol, hello.engine.as_str()), (protocol::PROTOCOL_VERSION, "null"));
+    assert_eq!((hello.protocol, hello.engine.as_str()), (protocol::PROTOCOL_VERSION, engine));
     assert_eq!(hello.supports, ["tilting_platen", "held_block", "chain"]);
     adapter.build(&rig(3)).unwrap();
     let state = adapter.step(&step_input(3)).unwrap();
@@ -80,6 +81,18 @@ fn a_whole_conversation_with_the_null_adapter() {
     let pid = adapter.id();
     adapter.shutdown().unwrap();
     assert!(gone(pid), "the adapter is reaped after shutdown");
+}
+
+#[test]
+fn a_whole_conversation_with_the_null_adapter() {
+    whole_conversation("null", &mut null_adapter(None));
+}
+
+#[test]
+fn a_whole_conversation_with_the_python_null_adapter() {
+    let mut command = Command::new("python3");
+    command.arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("adapters/null_adapter.py"));
+    whole_conversation("null-python", &mut command);
 }
 
 /// Runs the null adapter misbehaving in `mode` up to its first step: the error and the time.
