@@ -213,16 +213,17 @@ impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
     }
 }
 
-/// Writes one frame: its length, `kind`, `id` and `payload`.
+/// Writes one frame: its length, `kind`, `id` and `payload`, then flushes. `out` should be
+/// buffered (both ends use a `BufWriter`): the header and payload then leave in one write.
 pub fn write_frame(out: &mut impl Write, kind: u8, id: u32, payload: &[u8]) -> Result<(), ProtocolError> {
     let length = payload.len() + FRAME_HEADER_BYTES;
     let length32 = u32::try_from(length).map_err(|_| ProtocolError::FrameLength(length))?;
-    let mut frame = Vec::with_capacity(4 + length);
-    frame.extend_from_slice(&length32.to_le_bytes());
-    frame.push(kind);
-    frame.extend_from_slice(&id.to_le_bytes());
-    frame.extend_from_slice(payload);
-    out.write_all(&frame)?;
+    let mut header = [0u8; 4 + FRAME_HEADER_BYTES];
+    header[..4].copy_from_slice(&length32.to_le_bytes());
+    header[4] = kind;
+    header[5..].copy_from_slice(&id.to_le_bytes());
+    out.write_all(&header)?;
+    out.write_all(payload)?;
     out.flush()?;
     Ok(())
 }
