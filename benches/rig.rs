@@ -24,11 +24,14 @@ fn array_of(blocks: usize) -> BlockArray {
 /// `block_counts` beyond the pair: avian's rig blows up from 12 blocks on (docs/engine-findings.md,
 /// avian 6), and in MuJoCo's sixteen blocks of 62.5 N one chatters through the slider (MuJoCo 3),
 /// so those two are measured at 4 and 8.
-fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2]) {
+fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2])
+where
+    R::Extras: Default,
+{
     let array = array_of(2);
     let settings = RigSettings::default();
     let settled = |array: &BlockArray| {
-        let mut rig = R::new(array, &settings, &Default::default());
+        let mut rig = R::new(array, &settings, &Default::default()).expect("the rig builds");
         rig.set_worn_heights(&vec![0.0; array.len()]).expect("the rig settles");
         rig
     };

@@ -25,7 +25,8 @@ fn total_normal_impulse_over_dt_reads_twice_the_load() {
     let array = BlockArray::from_scenario(&scenario);
     let settings = RigSettings::default();
     for substeps in [1, 4, 12] {
-        let mut rig = AvianRig::new(&array, &settings, &AvianExtras { substeps, ..AvianExtras::default() });
+        let mut rig =
+            AvianRig::new(&array, &settings, &AvianExtras { substeps, ..AvianExtras::default() }).unwrap();
         // worn 1 mm apart: 450 / 550 N (Eq. 5)
         rig.set_worn_heights(&[1.0, 0.0]).unwrap();
         let loads = rig.contact_load_n();
@@ -86,7 +87,7 @@ fn sixteen_blocks_on_one_platen_blow_up_unless_the_platen_is_heavier() {
     let mut scenario = Scenario::table1();
     let settled = |scenario: &Scenario, settings: &RigSettings| {
         let array = BlockArray::from_scenario(scenario);
-        let mut rig = AvianRig::new(&array, settings, &AvianExtras::default());
+        let mut rig = AvianRig::new(&array, settings, &AvianExtras::default())?;
         rig.set_worn_heights(&vec![0.0; array.len()]).map(|()| rig)
     };
     scenario.blocks.resize(16, scenario.blocks[0].clone());

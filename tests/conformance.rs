@@ -14,7 +14,10 @@ fn failed(results: &[CaseResult]) -> Vec<&'static str> {
 }
 
 /// The cases engine rig `R` fails with `faults` injected, at the default settings.
-fn failed_with<R: EngineRig>(model: ModelId, faults: EngineFaults) -> Vec<&'static str> {
+fn failed_with<R: EngineRig>(model: ModelId, faults: EngineFaults) -> Vec<&'static str>
+where
+    R::Extras: Default,
+{
     let settings = RigSettings { faults, ..RigSettings::default() };
     failed(&conformance::run::<R>(model, &settings, &Default::default()).unwrap())
 }
@@ -87,18 +90,15 @@ struct NoTilt(engine_f64::RapierRig);
 impl EngineRig for NoTilt {
     type Extras = <engine_f64::RapierRig as EngineRig>::Extras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = engine_f64::RapierRig::RELATIVE_HEIGHT_DIFFERENCE_ERROR;
-    fn extras_for(scenario: &janus::scenario::Scenario) -> Self::Extras {
-        engine_f64::RapierRig::extras_for(scenario)
+    fn extras_for(base: &Self::Extras, scenario: &janus::scenario::Scenario) -> Self::Extras {
+        engine_f64::RapierRig::extras_for(base, scenario)
     }
-    fn engine_version() -> String {
-        engine_f64::RapierRig::engine_version()
+    fn engine_version(extras: &Self::Extras) -> String {
+        engine_f64::RapierRig::engine_version(extras)
     }
-    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self {
-        NoTilt(engine_f64::RapierRig::new(
-            &BlockArray { platen: Platen::Rigid, ..array.clone() },
-            settings,
-            extras,
-        ))
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Result<Self, RigFailure> {
+        engine_f64::RapierRig::new(&BlockArray { platen: Platen::Rigid, ..array.clone() }, settings, extras)
+            .map(NoTilt)
     }
     fn record(&self) -> &RigRecord {
         self.0.record()

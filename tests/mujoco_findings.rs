@@ -16,6 +16,7 @@ use janus::scenario::Scenario;
 
 fn table1_rig<R: EngineRig>(extras: &R::Extras) -> R {
     R::new(&BlockArray::of_pair(&Scenario::table1().params()), &RigSettings::default(), extras)
+        .expect("the rig builds")
 }
 
 /// MuJoCo's own defaults (solref 0.02 s, damping ratio 1; solimp 0.9 / 0.95 over 0.001; the
@@ -147,11 +148,11 @@ fn a_block_held_to_the_slider_takes_more_than_its_share() {
 #[test]
 fn a_scenarios_mujoco_block_sets_the_rigs_settings() {
     let mut s = Scenario::table1();
-    assert_eq!(MujocoRig::extras_for(&s), MujocoExtras::default());
+    assert_eq!(MujocoRig::extras_for(&MujocoExtras::default(), &s), MujocoExtras::default());
     s.mujoco.substeps = Some(4);
     s.mujoco.cone = Some(Cone::Pyramidal);
     s.mujoco.contact_impedance_width = Some(0.1);
-    let extras = MujocoRig::extras_for(&s);
+    let extras = MujocoRig::extras_for(&MujocoExtras::default(), &s);
     assert_eq!(
         extras,
         MujocoExtras {
@@ -183,7 +184,9 @@ fn chatter_table() {
             let array = BlockArray::of_pair(&scenario.params());
             let reference: Vec<f64> = differences_mm
                 .iter()
-                .map(|&d| contact_losses_on(RapierRig::new(&array, &settings, &Default::default()), d).1)
+                .map(|&d| {
+                    contact_losses_on(RapierRig::new(&array, &settings, &Default::default()).unwrap(), d).1
+                })
                 .collect();
             for substeps in [1, 2, 4, 8] {
                 let extras = MujocoExtras { substeps, ..MujocoExtras::default() };
@@ -191,7 +194,8 @@ fn chatter_table() {
                     .iter()
                     .zip(&reference)
                     .map(|(&d, spring)| {
-                        let (lost, load) = contact_losses_on(MujocoRig::new(&array, &settings, &extras), d);
+                        let (lost, load) =
+                            contact_losses_on(MujocoRig::new(&array, &settings, &extras).unwrap(), d);
                         format!(
                             "{lost} of {} steps, {:+.2} %",
                             settings.stroke_steps(),

@@ -201,7 +201,8 @@ fn a_block_that_sticks_in_f32_does_not_creep_after_hundreds_of_strokes() {
     use janus::rig::contract::EngineRig;
     let p = janus::scenario::Scenario::table1().params();
     let array = janus::analytic::array::BlockArray::of_pair(&p);
-    let mut rig = RapierRig::new(&array, &janus::rig::settings::RigSettings::default(), &Default::default());
+    let mut rig =
+        RapierRig::new(&array, &janus::rig::settings::RigSettings::default(), &Default::default()).unwrap();
     rig.set_worn_heights(&[p.height_scale_mm() + 2.0, 0.0]).unwrap();
     let limit_mm = janus::rig::self_check::CREEP_TOLERANCE * p.stroke_mm;
     for stroke in 1..=250 {

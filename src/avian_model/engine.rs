@@ -56,15 +56,15 @@ impl EngineRig for AvianRig {
     type Extras = AvianExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = super::AVIAN_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
 
-    fn extras_for(scenario: &Scenario) -> AvianExtras {
+    fn extras_for(_defaults: &AvianExtras, scenario: &Scenario) -> AvianExtras {
         AvianExtras::from_overrides(&scenario.avian)
     }
 
-    fn engine_version() -> String {
+    fn engine_version(_: &AvianExtras) -> String {
         concat!("avian3d ", env!("JANUS_VERSION_AVIAN3D")).into()
     }
 
-    fn new(array: &BlockArray, settings: &RigSettings, extras: &AvianExtras) -> AvianRig {
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &AvianExtras) -> Result<AvianRig, RigFailure> {
         let mut app = headless_app(settings, extras);
         let world = app.world_mut();
         let slider = world
@@ -140,7 +140,7 @@ impl EngineRig for AvianRig {
         };
         // The first update starts the clocks and takes no physics step.
         rig.app.update();
-        rig
+        Ok(rig)
     }
 
     fn record(&self) -> &RigRecord {

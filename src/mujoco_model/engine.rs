@@ -28,10 +28,10 @@ use mujoco_rs::prelude::*;
 use super::settings::MujocoExtras;
 use crate::analytic::array::{BlockArray, Platen};
 use crate::rig::contract::{
-    nominal_block_height_mm, spring_free_length_mm, BlockMotion, EngineRig, RigFailure, RigRecord,
+    nominal_block_height_mm, platen_build_height_mm, BlockMotion, EngineRig, RigFailure, RigRecord,
 };
 use crate::rig::settings::RigSettings;
-use crate::rig::springs::{self, Attachment, BlockState};
+use crate::rig::springs::{self, BlockState, PlatenState};
 use crate::scenario::Scenario;
 
 /// The slider's mass against the rig's [t]: the blocks' friction (at most FT, ~1e3 N) moves it
@@ -75,20 +75,22 @@ impl EngineRig for MujocoRig {
     type Extras = MujocoExtras;
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 = super::MUJOCO_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
 
-    fn extras_for(scenario: &Scenario) -> MujocoExtras {
+    fn extras_for(_defaults: &MujocoExtras, scenario: &Scenario) -> MujocoExtras {
         MujocoExtras::from_overrides(&scenario.mujoco)
     }
 
     /// The library's version as MuJoCo reports it (`mj_versionString`), and the binding's.
-    fn engine_version() -> String {
+    fn engine_version(_: &MujocoExtras) -> String {
         format!("MuJoCo {} (mujoco-rs {})", mujoco_rs::mujoco_version(), env!("JANUS_VERSION_MUJOCO_RS"))
     }
 
-    fn new(array: &BlockArray, settings: &RigSettings, extras: &MujocoExtras) -> MujocoRig {
+    fn new(
+        array: &BlockArray,
+        settings: &RigSettings,
+        extras: &MujocoExtras,
+    ) -> Result<MujocoRig, RigFailure> {
         let height = nominal_block_height_mm(array);
-        let spring_length = spring_free_length_mm(array);
-        let total_k: f64 = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).sum();
-        let platen_y0_mm = height + spring_length - array.total_load_n / total_k;
+        let platen_y0_mm = platen_build_height_mm(array);
         let xml = mjcf(array, settings, extras, height, platen_y0_mm);
         let model =
             MjModel::from_xml_string(&xml).unwrap_or_else(|e| panic!("janus's MJCF compiles: {e}\n{xml}"));
@@ -111,7 +113,7 @@ impl EngineRig for MujocoRig {
         let platen_tilt = (!matches!(array.platen, Platen::Rigid)).then(|| joint("platen_tilt"));
         let mut data = MjData::new(Box::new(model));
         data.forward();
-        MujocoRig {
+        Ok(MujocoRig {
             data,
             record: RigRecord::new(array, settings),
             slider_x,
@@ -125,7 +127,7 @@ impl EngineRig for MujocoRig {
             warnings_seen: [0; 7],
             substeps: extras.substeps,
             load_over_step_n: vec![0.0; array.len()],
-        }
+        })
     }
 
     fn record(&self) -> &RigRecord {
@@ -250,47 +252,35 @@ impl MujocoRig {
     }
 
     /// Janus's springs as generalised forces on the blocks' and the platen's joints, from the
-    /// state now.
+    /// state now (`springs::joint_forces`).
     fn apply_spring_forces(&mut self) {
-        let (platen_y, tilt) = self.platen_pose();
+        let (y_mm, tilt_rad) = self.platen_pose();
         let qvel = self.data.qvel();
-        let platen_vy = qvel[self.platen_y];
-        let spin = self.platen_tilt.map_or(0.0, |t| qvel[t]);
-        let array = &self.record.array;
-        // A block's normal spring meets the platen at (0, -z sin t, z cos t) from the platen's
-        // origin, tilted by t about x.
-        let attachments: Vec<Attachment> = array
-            .positions_mm
-            .iter()
-            .map(|&z| Attachment {
-                y_mm: platen_y - z * tilt.sin(),
-                vy_mm_per_s: platen_vy - z * tilt.cos() * spin,
-            })
-            .collect();
-        let states: Vec<BlockState> = (0..array.len()).map(|i| self.block_motion(i).into()).collect();
-        let forces = springs::block_forces(
-            array,
-            &self.record.settings,
+        let platen = PlatenState {
+            y_mm,
+            vy_mm_per_s: qvel[self.platen_y],
+            tilt_rad,
+            spin_rad_per_s: self.platen_tilt.map_or(0.0, |t| qvel[t]),
+        };
+        let states: Vec<BlockState> = (0..self.blocks.len()).map(|i| self.block_motion(i).into()).collect();
+        let record = &self.record;
+        let forces = springs::joint_forces(
+            &record.array,
+            &record.settings,
+            platen,
             &states,
-            &attachments,
-            &self.record.lateral_anchor_mm,
+            &record.lateral_anchor_mm,
         );
-        let torque = springs::platen_torque_n_mm(array, &self.record.settings, tilt, spin);
-        let mut platen_force = -array.total_load_n;
-        let mut platen_torque = torque.unwrap_or(0.0);
         let qfrc = self.data.qfrc_applied_mut();
-        for ((joints, force), &z) in self.blocks.iter().zip(&forces).zip(&array.positions_mm) {
+        for (joints, force) in self.blocks.iter().zip(&forces.blocks) {
             if let Some(x) = joints.x {
                 qfrc[x] = force.lateral_n;
             }
             qfrc[joints.y] = -force.normal_n;
-            platen_force += force.normal_n;
-            // The torque about x of the spring's push up at its attachment.
-            platen_torque -= z * tilt.cos() * force.normal_n;
         }
-        qfrc[self.platen_y] = platen_force;
+        qfrc[self.platen_y] = forces.platen_force_n;
         if let Some(t) = self.platen_tilt {
-            qfrc[t] = platen_torque;
+            qfrc[t] = forces.platen_torque_n_mm;
         }
     }
 }

@@ -67,15 +67,19 @@ impl EngineRig for RapierRig {
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64 =
         crate::rapier_model::RAPIER_RELATIVE_HEIGHT_DIFFERENCE_ERROR;
 
-    fn extras_for(scenario: &Scenario) -> RapierExtras {
+    fn extras_for(_defaults: &RapierExtras, scenario: &Scenario) -> RapierExtras {
         RapierExtras::from_overrides(&scenario.rapier)
     }
 
-    fn engine_version() -> String {
+    fn engine_version(_: &RapierExtras) -> String {
         super::ENGINE_VERSION.into()
     }
 
-    fn new(array: &BlockArray, settings: &RigSettings, extras: &RapierExtras) -> RapierRig {
+    fn new(
+        array: &BlockArray,
+        settings: &RigSettings,
+        extras: &RapierExtras,
+    ) -> Result<RapierRig, RigFailure> {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         apply_settings(settings, extras, &mut world.integration_parameters);
@@ -132,7 +136,7 @@ impl EngineRig for RapierRig {
         };
         let platen = world.insert_body(platen.build());
 
-        RapierRig {
+        Ok(RapierRig {
             world,
             record: RigRecord::new(array, settings),
             slider,
@@ -140,7 +144,7 @@ impl EngineRig for RapierRig {
             platen,
             blocks,
             block_colliders,
-        }
+        })
     }
 
     fn record(&self) -> &RigRecord {

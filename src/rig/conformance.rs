@@ -145,7 +145,7 @@ fn moment_balance<R: EngineRig>(
         unreachable!("tilting_triple.ron tilts")
     };
     let worn: Vec<f64> = (0..array.len()).map(|i| 0.5 * (i % 3) as f64).collect();
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras)?;
     rig.set_worn_heights(&worn)?;
     let expected = load::split(&array, &worn).tilt_rad;
     let reach = array.positions_mm.iter().map(|d| d.abs()).fold(0.0, f64::max);
@@ -165,7 +165,7 @@ fn held_block<R: EngineRig>(
 ) -> Result<Vec<Check>, RigFailure> {
     let scenario = shipped(CONSTRAINED, "constrained.ron");
     let array = BlockArray::from_scenario(&scenario);
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras)?;
     rig.set_worn_heights(&[0.0, 0.0])?;
     let mut held = HeldBlockSlip::new(&scenario);
     held.observe(&array, &rig.stroke(None)?.slip_mm);
@@ -181,7 +181,7 @@ fn height_change<R: EngineRig>(
 ) -> Result<Vec<Check>, RigFailure> {
     let p = Scenario::table1().params();
     let array = BlockArray::of_pair(&p);
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras)?;
     let mut checks = Vec::new();
     for (step, worn_a) in [1.0, 2.0, 1.0].into_iter().enumerate() {
         rig.set_worn_heights(&[worn_a, 0.0])?;
@@ -214,7 +214,7 @@ fn stroke_load_balance<R: EngineRig>(
     let array = BlockArray::of_pair(&Scenario::table1().params());
     let mut checks = Vec::new();
     for difference_mm in BALANCE_DIFFERENCES_MM {
-        let mut rig = R::new(&array, settings, extras);
+        let mut rig = R::new(&array, settings, extras)?;
         rig.set_worn_heights(&[difference_mm, 0.0])?;
         let stroke = rig.stroke(None)?;
         checks.push(Check::number(
@@ -239,7 +239,7 @@ fn slip_over_worn_strokes<R: EngineRig>(
     let scenario = shipped(ABOVE_CRITERION, "above_criterion.ron");
     let array = BlockArray::from_scenario(&scenario);
     let hook = Archard::new(&array, &settings.faults);
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras)?;
     let mut worn_mm = vec![0.0; array.len()];
     rig.set_worn_heights(&worn_mm)?;
     // Per block: (expected, measured) of the worst stroke so far.

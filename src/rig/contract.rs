@@ -79,6 +79,10 @@ pub enum RigFailure {
     /// The engine warned of a bad state and reset itself (MuJoCo does, instead of failing).
     #[error("the engine warned of {0}")]
     EngineWarning(String),
+    /// An engine over the protocol: its adapter failed, said as `AdapterError` says it (the
+    /// engine, the protocol step, the adapter's last lines of stderr).
+    #[error("{0}")]
+    Adapter(String),
 }
 
 /// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral
@@ -86,22 +90,26 @@ pub enum RigFailure {
 /// the settings every engine reads and the engine's own extras, worn by setting block heights,
 /// driven one stroke at a time. Nothing in it is rapier's: every engine implements the same calls.
 pub trait EngineRig: Send + Sized {
-    /// The engine's own settings beside [`RigSettings`] (rapier: its solver iterations), with its
-    /// defaults.
-    type Extras: Clone + Default + Send + Sync;
+    /// The engine's own settings beside [`RigSettings`] (rapier: its solver iterations; an engine
+    /// over the protocol: its adapter's command).
+    type Extras: Clone + Send + Sync;
 
     /// The rig's dH error without cycle jumping, relative to the largest |dH - dH(0)| of the run,
     /// as measured for this engine (part of the run's dH error bound).
     const RELATIVE_HEIGHT_DIFFERENCE_ERROR: f64;
 
-    /// The engine's own settings for `scenario`: its defaults with the scenario's overrides.
-    fn extras_for(scenario: &Scenario) -> Self::Extras;
+    /// The engine's own settings for `scenario`: the model's `base` (an engine built in: its
+    /// defaults) with the scenario's overrides.
+    fn extras_for(base: &Self::Extras, scenario: &Scenario) -> Self::Extras;
 
     /// The engine release this rig runs, as reports name it: its crate and version as Cargo.lock
-    /// resolved them (`build.rs`), and a linked library's own version where there is one.
-    fn engine_version() -> String;
+    /// resolved them (`build.rs`), and a linked library's own version where there is one; an
+    /// engine over the protocol, as its adapter's handshake states it.
+    fn engine_version(extras: &Self::Extras) -> String;
 
-    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Self;
+    /// The unworn rig, at rest; an engine that cannot build it (an adapter that does not start)
+    /// says why.
+    fn new(array: &BlockArray, settings: &RigSettings, extras: &Self::Extras) -> Result<Self, RigFailure>;
 
     /// What the rig keeps beside its bodies ([`RigRecord`]).
     fn record(&self) -> &RigRecord;
@@ -289,6 +297,14 @@ pub fn nominal_block_height_mm(array: &BlockArray) -> f64 {
     let k_min = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).fold(f64::INFINITY, f64::min);
     let offsets: f64 = array.blocks.iter().map(|b| b.height_offset_mm.abs()).sum();
     3.0 * (array.total_load_n / k_min + offsets)
+}
+
+/// The platen's height where the rig is built [mm]: each block's top face at the nominal height
+/// (its contact face on the slider, y = 0) and the normal springs, compressed together, carrying
+/// the load.
+pub fn platen_build_height_mm(array: &BlockArray) -> f64 {
+    let total_k: f64 = array.blocks.iter().map(|b| b.normal_stiffness_n_per_mm).sum();
+    nominal_block_height_mm(array) + spring_free_length_mm(array) - array.total_load_n / total_k
 }
 
 /// Free length of each normal spring [mm], long enough to stay compressed.

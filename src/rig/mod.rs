@@ -60,7 +60,7 @@ pub fn start<R: EngineRig + 'static>(
     let array = BlockArray::from_scenario(scenario);
     let mut self_checks = self_check::run::<R>(model, settings, extras).map_err(failure)?;
     self_checks.extend(self_check::run_on_scenario::<R>(model, scenario, settings, extras).map_err(failure)?);
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras).map_err(failure)?;
     rig.set_worn_heights(&vec![0.0; array.len()]).map_err(failure)?;
     Ok(Start::Iterating(Box::new(RigRun {
         model,
@@ -70,6 +70,7 @@ pub fn start<R: EngineRig + 'static>(
         worn_mm: vec![0.0; array.len()],
         array,
         rig,
+        engine_version: R::engine_version(extras),
         self_checks,
         held_slip: HeldBlockSlip::new(scenario),
         cycle: 0,
@@ -90,6 +91,8 @@ struct RigRun<R> {
     model: ModelId,
     array: BlockArray,
     rig: R,
+    /// The engine release, as reports name it ([`EngineRig::engine_version`]).
+    engine_version: String,
     hook: Archard,
     jumper: CycleJumper,
     /// The paper pair's reduced map, for the stability of a steady-wear end state (N blocks: the
@@ -268,7 +271,7 @@ impl<R: EngineRig> Stepper for RigRun<R> {
                 statistical_jump_error: self.jumper.statistical_error(),
                 relative_wear_scatter: self.jumper.relative_scatter(),
             }),
-            engine_version: Some(R::engine_version()),
+            engine_version: Some(self.engine_version.clone()),
             self_checks: {
                 // Cycle jumping's total estimated dH error against its budget.
                 let budget = ToleranceSpec::Absolute(self.jumper.budget());

@@ -21,15 +21,26 @@ pub trait EngineModel: Model {
 }
 
 /// Engine rig `R` run as model `id`; `faults` is empty except in `janus sensitivity`.
-pub struct RigModel<R> {
+pub struct RigModel<R: EngineRig> {
     id: ModelId,
     faults: EngineFaults,
+    /// The engine's own settings before a scenario's overrides: an engine built in, its defaults;
+    /// an engine over the protocol, its adapter.
+    base: R::Extras,
     rig: PhantomData<fn() -> R>,
 }
 
-impl<R> RigModel<R> {
-    pub fn new(id: ModelId, faults: EngineFaults) -> RigModel<R> {
-        RigModel { id, faults, rig: PhantomData }
+impl<R: EngineRig> RigModel<R> {
+    /// An engine built in, with its own settings' defaults.
+    pub fn new(id: ModelId, faults: EngineFaults) -> RigModel<R>
+    where
+        R::Extras: Default,
+    {
+        RigModel::with_base(id, faults, R::Extras::default())
+    }
+
+    pub fn with_base(id: ModelId, faults: EngineFaults, base: R::Extras) -> RigModel<R> {
+        RigModel { id, faults, base, rig: PhantomData }
     }
 }
 
@@ -45,17 +56,17 @@ impl<R: EngineRig + 'static> Model for RigModel<R> {
             faults: self.faults,
             ..RigSettings::from_overrides(&scenario.simulation_settings())
         };
-        super::start::<R>(self.id, scenario, &settings, &R::extras_for(scenario))
+        super::start::<R>(self.id, scenario, &settings, &R::extras_for(&self.base, scenario))
     }
 }
 
 impl<R: EngineRig + 'static> EngineModel for RigModel<R> {
     fn conformance(&self) -> Conformance {
         let settings = RigSettings { faults: self.faults, ..RigSettings::default() };
-        conformance::run::<R>(self.id, &settings, &R::Extras::default())
+        conformance::run::<R>(self.id, &settings, &self.base)
     }
 
     fn engine_version(&self) -> String {
-        R::engine_version()
+        R::engine_version(&self.base)
     }
 }

@@ -36,7 +36,7 @@ pub fn run<R: EngineRig>(
         let mut s = table1.clone();
         (s.blocks[0].friction, s.blocks[1].friction) = (mu_a, mu_b);
         let p = s.params();
-        let mut rig = R::new(&BlockArray::of_pair(&p), settings, extras);
+        let mut rig = R::new(&BlockArray::of_pair(&p), settings, extras)?;
         rig.set_worn_heights(&[0.0, 0.0])?;
         let stroke = rig.stroke(None)?;
         for (mu, slip) in [(mu_a, stroke.slip_mm[0]), (mu_b, stroke.slip_mm[1])] {
@@ -103,7 +103,7 @@ pub fn run_on_scenario<R: EngineRig>(
     let mut checks = Vec::new();
     let name = |what: &str| format!("scenario.{what}");
     let creep = ToleranceSpec::Absolute(CREEP_TOLERANCE * array.stroke_mm);
-    let mut rig = R::new(&array, settings, extras);
+    let mut rig = R::new(&array, settings, extras)?;
     let unworn = vec![0.0; n];
     rig.set_worn_heights(&unworn)?;
     let stroke = rig.stroke(None)?;

@@ -69,6 +69,55 @@ pub fn block_forces(
         .collect()
 }
 
+/// The platen's pose and rates along its joints: its height [mm] and vertical speed [mm/s], its
+/// tilt about the sliding axis [rad] and the tilt's rate [rad/s] (both 0 on a rigid platen).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlatenState {
+    pub y_mm: f64,
+    pub vy_mm_per_s: f64,
+    pub tilt_rad: f64,
+    pub spin_rad_per_s: f64,
+}
+
+/// Every spring's force on the rig's joints, for an engine that applies generalised forces
+/// (MuJoCo's `qfrc_applied`, the engine protocol's step): each block's along x and down along y,
+/// the platen's along y (the springs' push up less the load) and about the sliding axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointForces {
+    pub blocks: Vec<BlockForce>,
+    pub platen_force_n: f64,
+    pub platen_torque_n_mm: f64,
+}
+
+/// [`block_forces`] and the platen's share from the state now: block i's normal spring meets the
+/// platen at (0, -z sin t, z cos t) from its origin, tilted by t about x, so it pushes the platen
+/// up there and turns it by -z cos t times its force.
+pub fn joint_forces(
+    array: &BlockArray,
+    settings: &RigSettings,
+    platen: PlatenState,
+    blocks: &[BlockState],
+    anchors_mm: &[f64],
+) -> JointForces {
+    let PlatenState { y_mm, vy_mm_per_s, tilt_rad, spin_rad_per_s } = platen;
+    let attachments: Vec<Attachment> = array
+        .positions_mm
+        .iter()
+        .map(|&z| Attachment {
+            y_mm: y_mm - z * tilt_rad.sin(),
+            vy_mm_per_s: vy_mm_per_s - z * tilt_rad.cos() * spin_rad_per_s,
+        })
+        .collect();
+    let forces = block_forces(array, settings, blocks, &attachments, anchors_mm);
+    let mut platen_force_n = -array.total_load_n;
+    let mut platen_torque_n_mm = platen_torque_n_mm(array, settings, tilt_rad, spin_rad_per_s).unwrap_or(0.0);
+    for (force, &z) in forces.iter().zip(&array.positions_mm) {
+        platen_force_n += force.normal_n;
+        platen_torque_n_mm -= z * tilt_rad.cos() * force.normal_n;
+    }
+    JointForces { blocks: forces, platen_force_n, platen_torque_n_mm }
+}
+
 /// The tilting platen's moment of inertia about the sliding axis [t mm^2]: its mass at the
 /// outermost block's distance, so that it tilts on the time scale it translates on.
 pub fn platen_inertia_t_mm2(array: &BlockArray, settings: &RigSettings) -> f64 {
