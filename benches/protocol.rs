@@ -26,6 +26,8 @@ fn pair() -> RigDescription {
         platen_tilt_inertia_t_mm2: None,
         timestep_s: 1e-3,
         contact_frequency_hz: 1e4,
+        platen_y_mm: 60.0,
+        settings: serde_json::Value::Null,
     }
 }
 

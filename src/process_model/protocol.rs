@@ -397,6 +397,14 @@ pub struct RigDescription {
     /// [Hz] (rapier's and avian's `contact_frequency`): an adapter maps it to its engine's terms,
     /// or uses its own settings and says so in its findings.
     pub contact_frequency_hz: f64,
+    /// Where the platen's origin is built [mm]; each block is built at rest with its contact face
+    /// on the slider's top face (y = 0), so its top face at its `height_mm`, and the slider at
+    /// x = 0.
+    pub platen_y_mm: f64,
+    /// The engine's own settings from the scenario's block for it (MuJoCo's adapters: the
+    /// `mujoco:` block), as JSON; an absent or null value is the adapter's default.
+    #[serde(default)]
+    pub settings: serde_json::Value,
 }
 
 /// One block: where it sits across the sliding direction, how it meets the slider.
