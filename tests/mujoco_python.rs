@@ -6,24 +6,22 @@
 use janus::mujoco_model::engine::MujocoRig;
 use janus::mujoco_model::settings::MujocoExtras;
 use janus::outcome::ModelId;
-use janus::process_model::rig::{ExternalEngine, ProcessExtras, ProcessRig};
+use janus::process_model::registry;
+use janus::process_model::rig::{ProcessExtras, ProcessRig};
 use janus::rig::conformance;
 use janus::rig::settings::RigSettings;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-fn python_mujoco(version: &str) -> ProcessExtras {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let python = format!("{root}/third_party/venv/mujoco-{version}/bin/python");
-    assert!(
-        std::path::Path::new(&python).exists(),
-        "MuJoCo {version} for Python is not installed: run bash scripts/install-mujoco-python.sh {version}"
-    );
-    ProcessExtras::new(ExternalEngine::new(
-        &format!("mujoco-py-{version}"),
-        vec![python, format!("{root}/adapters/mujoco_adapter.py")],
-        Some("mujoco".into()),
-        Duration::from_secs(30),
-    ))
+/// MuJoCo for Python as registered (`adapters/registry/mujoco-py-RELEASE.ron`): its model id and
+/// its extras; fails with the install command when it is not installed.
+fn python_mujoco(release: &str) -> (ModelId, ProcessExtras) {
+    let name = format!("mujoco-py-{release}");
+    let registered =
+        registry::shipped().unwrap().into_iter().find(|r| r.name.as_str() == name).expect("registered");
+    if let Some(why) = registered.not_installed() {
+        panic!("{why}");
+    }
+    (registered.id(), ProcessExtras::new(registered.engine()))
 }
 
 /// The conformance routine (every case, `rig::conformance`) on MuJoCo 3.17.0 through Python and
@@ -37,8 +35,9 @@ fn mujoco_3_17_through_python_reproduces_the_linked_rig_on_the_conformance_routi
     let linked =
         conformance::run::<MujocoRig>(model, &settings, &MujocoExtras::default()).expect("linked rig runs");
     let started = Instant::now();
+    let (python_model, python_mujoco) = python_mujoco("3.17");
     let python =
-        conformance::run::<ProcessRig>(model, &settings, &python_mujoco("3.17.0")).expect("adapter runs");
+        conformance::run::<ProcessRig>(python_model, &settings, &python_mujoco).expect("adapter runs");
     eprintln!("the routine through Python took {:.1} s", started.elapsed().as_secs_f64());
     assert_eq!(linked.len(), python.len());
     for (l, p) in linked.iter().zip(&python) {

@@ -4,6 +4,9 @@
 //! timeout, with no child left behind; and the decoders fuzzed (proptest): any bytes decode to a
 //! message or an error, never a panic.
 
+mod common;
+
+use common::{janus, text};
 use janus::process_model::adapter::{Adapter, AdapterError};
 use janus::process_model::protocol::{
     self, BlockDescription, HelloReply, ProtocolError, RigDescription, StepInput, StepState, RECENTRE,
@@ -221,4 +224,70 @@ proptest! {
         let _ = protocol::decode_block_height(&bytes);
         let _ = protocol::from_json::<HelloReply>(&bytes);
     }
+}
+
+/// `--engine NAME=COMMAND` runs a user's adapter as a model beside the built-in ones: one that
+/// crashes at its first step ends its own run as a rig failure (exit 3) that names the model, the
+/// engine, the protocol step and the adapter's stderr, and the other models' results are kept
+/// in the report.
+#[test]
+fn a_user_engine_that_crashes_ends_its_run_with_exit_3_and_the_other_models_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report.json");
+    let engine = format!("crashy={} --misbehave exit-at-step", env!("CARGO_BIN_EXE_janus-null-adapter"));
+    let out = janus(&[
+        "validate",
+        "scenarios/steady_wear.ron",
+        "--models",
+        "map,closed-form",
+        "--engine",
+        &engine,
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(3), "{stdout}{}", text(&out.stderr));
+    assert!(stdout.contains("crashy failed at cycle 0"), "{stdout}");
+    assert!(
+        stdout.contains("protocol step `step`") && stdout.contains("exiting at the first step"),
+        "{stdout}"
+    );
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let models = &report["scenarios"][0]["models"];
+    assert_eq!(models["closed-form"]["regime"], "steady_wear", "{models}");
+    assert_eq!(models["map"]["regime"], "steady_wear", "{models}");
+}
+
+/// Naming an engine janus cannot start is a usage error (exit 2, nothing run) that says what to
+/// do: an unknown name lists the models and `--engine`; a registered one whose program is missing
+/// gives its install command; `--engine` without `=` shows the form.
+#[test]
+fn an_engine_janus_cannot_start_is_refused_before_anything_runs_with_what_to_do() {
+    let unknown = janus(&["validate", "scenarios/steady_wear.ron", "--models", "map,no-such-engine"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    let why = text(&unknown.stderr);
+    assert!(
+        why.contains("no model or engine is named no-such-engine") && why.contains("--engine NAME=COMMAND"),
+        "{why}"
+    );
+    assert!(text(&unknown.stdout).is_empty(), "nothing ran: {}", text(&unknown.stdout));
+
+    let missing = janus(&[
+        "validate",
+        "scenarios/steady_wear.ron",
+        "--models",
+        "map",
+        "--engine",
+        "ghost=no/such/adapter",
+    ]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(
+        text(&missing.stderr).contains("engine ghost: its adapter's program no/such/adapter is missing"),
+        "{}",
+        text(&missing.stderr)
+    );
+
+    let malformed = janus(&["conformance", "--engine", "python3 adapter.py"]);
+    assert_eq!(malformed.status.code(), Some(2));
+    assert!(text(&malformed.stderr).contains("NAME=COMMAND"), "{}", text(&malformed.stderr));
 }

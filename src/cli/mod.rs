@@ -52,6 +52,30 @@ pub struct JsonReport {
     pub report: Option<PathBuf>,
 }
 
+/// `--engine NAME=COMMAND` (`validate`, `conformance`, `sensitivity`).
+#[derive(Debug, clap::Args)]
+pub struct UserEngines {
+    /// Also run your own engine adapter (docs/engine-protocol.md) as model NAME: COMMAND is its
+    /// program and arguments, separated by spaces. Repeat for several. `conformance` with
+    /// `--engine` and no `--engines` runs only these.
+    #[arg(long = "engine", value_name = "NAME=COMMAND")]
+    pub specs: Vec<String>,
+}
+
+impl UserEngines {
+    /// `named` with each `--engine` registered and added (once).
+    pub fn added_to(&self, named: &[ModelId]) -> Result<Vec<ModelId>, CliError> {
+        let mut ids = named.to_vec();
+        for spec in &self.specs {
+            let id = crate::process_model::registry::add_user_engine(spec).map_err(CliError::Usage)?;
+            if !ids.contains(&id) {
+                ids.push(id);
+            }
+        }
+        Ok(ids)
+    }
+}
+
 /// `--jobs N` (`sweep`, `figures`, `conformance`).
 #[derive(Debug, clap::Args)]
 pub struct Jobs {
@@ -78,8 +102,10 @@ pub enum Command {
         #[command(flatten)]
         scenarios: ScenarioFiles,
         /// Models to run, comma-separated; the map is the reference and must be among them.
-        #[arg(long, value_delimiter = ',', default_values_t = ModelId::ALL.to_vec())]
+        #[arg(long, value_delimiter = ',', default_values_t = ModelId::ALL.to_vec(), value_parser = models::ModelNames)]
         models: Vec<ModelId>,
+        #[command(flatten)]
+        user_engines: UserEngines,
         #[command(flatten)]
         report: JsonReport,
         /// Record each scenario to a Rerun file: FILE.rrd for one scenario, FILE-<name>.rrd
@@ -97,7 +123,7 @@ pub enum Command {
         /// The sweep file (RON): a base scenario and `grid` or `samples` (README "Sweeps").
         sweep: PathBuf,
         /// Models to run per member, comma-separated; the map must be among them.
-        #[arg(long, value_delimiter = ',', default_values_t = [ModelId::Map, ModelId::ClosedForm])]
+        #[arg(long, value_delimiter = ',', default_values_t = [ModelId::Map, ModelId::ClosedForm], value_parser = models::ModelNames)]
         models: Vec<ModelId>,
         #[command(flatten)]
         jobs: Jobs,
@@ -161,8 +187,10 @@ pub enum Command {
         /// but the sweeps, from the repository root).
         scenarios: Vec<PathBuf>,
         /// Engines to run, comma-separated (default: every engine built in).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', value_parser = models::ModelNames)]
         engines: Vec<ModelId>,
+        #[command(flatten)]
+        user_engines: UserEngines,
         /// Print the tables as Markdown.
         #[arg(long)]
         markdown: bool,
@@ -187,8 +215,10 @@ pub enum Command {
         scenarios: ScenarioFiles,
         /// Engines to study, comma-separated (default: rapier, the reference rig; name others,
         /// e.g. rapier,rapier-f32,avian, to study them too: each adds its rig's runs).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', value_parser = models::ModelNames)]
         engines: Vec<ModelId>,
+        #[command(flatten)]
+        user_engines: UserEngines,
         #[command(flatten)]
         report: JsonReport,
     },
@@ -206,8 +236,10 @@ pub enum Command {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Validate { scenarios, models, report, rrd, view } => {
-            validate::run(&scenarios.scenarios, &models, report.report.as_deref(), rrd.as_deref(), view)
+        Command::Validate { scenarios, models, user_engines, report, rrd, view } => {
+            user_engines.added_to(&models).and_then(|models| {
+                validate::run(&scenarios.scenarios, &models, report.report.as_deref(), rrd.as_deref(), view)
+            })
         }
         Command::Sweep { sweep: file, models, jobs, shard, report, resume, settle, csv, rrd } => {
             sweep::run_sweep(
@@ -228,16 +260,22 @@ pub fn main() -> ExitCode {
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
         Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
-        Command::Conformance { scenarios, engines, markdown, jobs, report, figure } => conformance::run(
-            &engines,
-            &scenarios,
-            jobs.threads(),
-            markdown,
-            report.report.as_deref(),
-            figure.as_deref(),
-        ),
-        Command::Sensitivity { scenarios, engines, report } => {
-            validate::sensitivity(&scenarios.scenarios, &engines, report.report.as_deref())
+        Command::Conformance { scenarios, engines, user_engines, markdown, jobs, report, figure } => {
+            user_engines.added_to(&engines).and_then(|engines| {
+                conformance::run(
+                    &engines,
+                    &scenarios,
+                    jobs.threads(),
+                    markdown,
+                    report.report.as_deref(),
+                    figure.as_deref(),
+                )
+            })
+        }
+        Command::Sensitivity { scenarios, engines, user_engines, report } => {
+            user_engines.added_to(&engines).and_then(|engines| {
+                validate::sensitivity(&scenarios.scenarios, &engines, report.report.as_deref())
+            })
         }
         Command::Replay { recordings, report } => replay::run(&recordings, report.report.as_deref()),
     };

@@ -116,6 +116,11 @@ pub const AVIAN: PairTolerance = RAPIER;
 #[cfg(feature = "mujoco")]
 pub const MUJOCO: PairTolerance = RAPIER;
 
+/// An engine over the engine protocol vs the map: the same rig, springs, wear and cycle jumping as
+/// rapier's (janus keeps them; the adapter only steps its engine), so the same tolerances for the
+/// same reasons as [`RAPIER`]; an engine that cannot meet one has a finding, not a looser value.
+pub const EXTERNAL: PairTolerance = RAPIER;
+
 /// The default tolerances of `model` against the map (the reasons are on each constant); `None`
 /// for the map itself.
 pub fn default_for(model: ModelId) -> Option<PairTolerance> {
@@ -128,6 +133,7 @@ pub fn default_for(model: ModelId) -> Option<PairTolerance> {
         ModelId::Avian => Some(AVIAN),
         #[cfg(feature = "mujoco")]
         ModelId::Mujoco => Some(MUJOCO),
+        ModelId::External(_) => Some(EXTERNAL),
     }
 }
 

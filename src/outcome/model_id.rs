@@ -1,12 +1,14 @@
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::collections::BTreeSet;
 use std::fmt;
+use std::sync::Mutex;
 
 /// The models janus knows, each with one spelling (`name`): on the command line, in tables, as
 /// the key in JSON reports and recordings, and as the prefix of its check names. What each is:
-/// [`ModelId::info`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-// The same kebab-case spelling as `ModelInfo::name` (a test holds them together).
-#[serde(rename_all = "kebab-case")]
+/// [`ModelId::info`]. The built-in models are variants; an engine outside janus, reached over the
+/// engine protocol (`process_model`), is [`ModelId::External`] with its registered name, so the
+/// set is open and every model stays a `Copy` key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ModelId {
     Map,
     ClosedForm,
@@ -16,16 +18,70 @@ pub enum ModelId {
     Avian,
     #[cfg(feature = "mujoco")]
     Mujoco,
+    /// An engine behind the engine protocol, by the name it is registered under
+    /// (`adapters/registry/NAME.ron` or `--engine NAME=COMMAND`); after the built-in models in
+    /// report order.
+    External(ExternalName),
 }
 
-/// The command line's values and their help, from [`ModelId::info`].
-impl clap::ValueEnum for ModelId {
-    fn value_variants<'a>() -> &'a [Self] {
-        ModelId::ALL
+/// An external engine's name, interned: each distinct name is stored once for the life of the
+/// process (a handful per run), which keeps [`ModelId`] `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ExternalName(&'static str);
+
+impl ExternalName {
+    pub fn intern(name: &str) -> ExternalName {
+        static NAMES: Mutex<BTreeSet<&'static str>> = Mutex::new(BTreeSet::new());
+        let mut names = NAMES.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(&known) = names.get(name) {
+            return ExternalName(known);
+        }
+        let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
+        names.insert(leaked);
+        ExternalName(leaked)
     }
 
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.name()).help(self.info().summary))
+    pub fn as_str(self) -> &'static str {
+        self.0
+    }
+}
+
+/// Why `name` cannot name a model: empty, or a character outside `a-z 0-9 . _ -` (names are
+/// JSON keys, file names and check-name prefixes, so they stay plain).
+pub fn invalid_name(name: &str) -> Option<String> {
+    if name.is_empty() {
+        return Some("a model's name is empty".into());
+    }
+    let bad = name.chars().find(|c| !(c.is_ascii_lowercase() || c.is_ascii_digit() || "._-".contains(*c)))?;
+    Some(format!("{name:?} has {bad:?}: a model's name uses a-z, 0-9, '.', '_' and '-' only"))
+}
+
+impl std::str::FromStr for ModelId {
+    type Err = String;
+
+    /// A built-in model by its name, else an external engine of that name (whether one is
+    /// registered is checked where the models are built, `cli::models`, which lists them).
+    fn from_str(name: &str) -> Result<ModelId, String> {
+        if let Some(&id) = ModelId::ALL.iter().find(|id| id.name() == name) {
+            return Ok(id);
+        }
+        match invalid_name(name) {
+            Some(why) => Err(why),
+            None => Ok(ModelId::External(ExternalName::intern(name))),
+        }
+    }
+}
+
+impl Serialize for ModelId {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for ModelId {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<ModelId, D::Error> {
+        let name = std::borrow::Cow::<str>::deserialize(deserializer)?;
+        name.parse().map_err(serde::de::Error::custom)
     }
 }
 
@@ -41,7 +97,8 @@ pub struct ModelInfo {
     /// What it is, for help texts and the README.
     pub summary: &'static str,
     /// The field of `tolerances:` in a scenario file that overrides its comparison with the map;
-    /// `None` for the map, the reference.
+    /// `None` for the map, the reference, and for external engines, which are held to the rig's
+    /// default tolerances (`compare::tolerance::RAPIER`) with nothing to override them.
     pub tolerance_block: Option<&'static str>,
 }
 
@@ -93,6 +150,11 @@ impl ModelId {
                 summary: "the same rig in MuJoCo 3.17 (soft contacts)",
                 tolerance_block: Some("mujoco"),
             },
+            ModelId::External(name) => ModelInfo {
+                name: name.as_str(),
+                summary: "an engine over the engine protocol (docs/engine-protocol.md)",
+                tolerance_block: None,
+            },
         }
     }
 
@@ -120,7 +182,21 @@ mod tests {
     fn reports_and_the_command_line_spell_every_model_by_its_name() {
         for &id in ModelId::ALL {
             assert_eq!(serde_json::to_value(id).unwrap(), id.name(), "serde");
-            assert_eq!(<ModelId as clap::ValueEnum>::from_str(id.name(), false), Ok(id), "clap");
+            assert_eq!(serde_json::from_value::<ModelId>(id.name().into()).unwrap(), id, "serde back");
+            assert_eq!(id.name().parse::<ModelId>(), Ok(id), "the command line");
         }
+    }
+
+    #[test]
+    fn an_unknown_plain_name_is_an_external_engine_kept_by_name_and_a_malformed_one_is_refused() {
+        let id: ModelId = "pybullet-3.2".parse().unwrap();
+        assert!(matches!(id, ModelId::External(_)));
+        assert_eq!(id.name(), "pybullet-3.2");
+        assert_eq!(serde_json::from_value::<ModelId>(serde_json::json!("pybullet-3.2")).unwrap(), id);
+        assert_eq!(serde_json::to_value(id).unwrap(), "pybullet-3.2");
+        assert!(ModelId::ALL.iter().all(|&builtin| builtin < id), "externals come last in report order");
+        let err = "py bullet".parse::<ModelId>().unwrap_err();
+        assert!(err.contains("' '"), "{err}");
+        assert!("".parse::<ModelId>().is_err());
     }
 }

@@ -77,8 +77,8 @@ pub struct ProcessExtras {
 }
 
 impl ProcessExtras {
-    pub fn new(engine: ExternalEngine) -> ProcessExtras {
-        ProcessExtras { engine: Arc::new(engine), settings: serde_json::Value::Null }
+    pub fn new(engine: impl Into<Arc<ExternalEngine>>) -> ProcessExtras {
+        ProcessExtras { engine: engine.into(), settings: serde_json::Value::Null }
     }
 }
 

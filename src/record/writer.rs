@@ -114,6 +114,7 @@ fn line_width(model: ModelId) -> f32 {
         ModelId::Avian => 1.5,
         #[cfg(feature = "mujoco")]
         ModelId::Mujoco => 2.0,
+        ModelId::External(_) => 1.5,
     }
 }
 

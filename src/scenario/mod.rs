@@ -394,9 +394,22 @@ impl Tolerances {
             ModelId::Avian => Some(&self.avian),
             #[cfg(feature = "mujoco")]
             ModelId::Mujoco => Some(&self.mujoco),
+            ModelId::External(_) => Some(&NO_OVERRIDES),
         }
     }
 }
+
+/// An external engine's overrides: none (a scenario file has no block for engines it cannot know).
+static NO_OVERRIDES: ToleranceOverrides = ToleranceOverrides {
+    load_fraction: None,
+    height_difference: None,
+    time_constant: None,
+    trajectory_height_difference: None,
+    first_stroke_wear: None,
+    runaway_cycles: None,
+    height_difference_signal_fraction: None,
+    reason: None,
+};
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
