@@ -2,11 +2,13 @@
 //! a bare engine step of the same bodies, in the same run, for both rapier precisions and avian
 //! (ids `table1_rig_avian_*`) and MuJoCo with `--features mujoco` (`table1_rig_mujoco_*`); and one
 //! whole stroke, whose rate is the rig's strokes per second; each for N = 2 (Table 1), 4 and 16
-//! blocks on the rigid platen (the pair's ids unsuffixed, as before N blocks).
+//! blocks on the rigid platen (the pair's ids unsuffixed, as before N blocks); and every installed
+//! external engine of adapters/registry/ (ids `table1_rig_mujoco_py_3_17_*`).
 //! Run: `cargo bench --profile dev --bench rig`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use janus::analytic::array::BlockArray;
+use janus::process_model::rig::{ProcessExtras, ProcessRig};
 use janus::rapier_model::{engine_f32, engine_f64};
 use janus::rig::contract::EngineRig;
 use janus::rig::settings::RigSettings;
@@ -24,14 +26,11 @@ fn array_of(blocks: usize) -> BlockArray {
 /// `block_counts` beyond the pair: avian's rig blows up from 12 blocks on (docs/engine-findings.md,
 /// avian 6), and in MuJoCo's sixteen blocks of 62.5 N one chatters through the slider (MuJoCo 3),
 /// so those two are measured at 4 and 8.
-fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2])
-where
-    R::Extras: Default,
-{
+fn rig_in<R: EngineRig>(c: &mut Criterion, precision: &str, block_counts: [usize; 2], extras: &R::Extras) {
     let array = array_of(2);
     let settings = RigSettings::default();
     let settled = |array: &BlockArray| {
-        let mut rig = R::new(array, &settings, &Default::default()).expect("the rig builds");
+        let mut rig = R::new(array, &settings, extras).expect("the rig builds");
         rig.set_worn_heights(&vec![0.0; array.len()]).expect("the rig settles");
         rig
     };
@@ -69,12 +68,21 @@ where
 }
 
 fn rig(c: &mut Criterion) {
-    rig_in::<engine_f64::RapierRig>(c, "f64", [4, 16]);
-    rig_in::<engine_f32::RapierRig>(c, "f32", [4, 16]);
+    rig_in::<engine_f64::RapierRig>(c, "f64", [4, 16], &Default::default());
+    rig_in::<engine_f32::RapierRig>(c, "f32", [4, 16], &Default::default());
     #[cfg(feature = "avian")]
-    rig_in::<janus::avian_model::engine::AvianRig>(c, "avian", [4, 8]);
+    rig_in::<janus::avian_model::engine::AvianRig>(c, "avian", [4, 8], &Default::default());
     #[cfg(feature = "mujoco")]
-    rig_in::<janus::mujoco_model::engine::MujocoRig>(c, "mujoco", [4, 8]);
+    rig_in::<janus::mujoco_model::engine::MujocoRig>(c, "mujoco", [4, 8], &Default::default());
+    // Every installed external engine, over the engine protocol (`table1_rig_<name>_*`, the name's
+    // dots and dashes as underscores): its share of the protocol is benches/protocol.rs's round
+    // trip beside these.
+    for external in janus::process_model::registry::shipped().expect("the registry reads") {
+        if external.not_installed().is_none() {
+            let extras = ProcessExtras::new(external.engine());
+            rig_in::<ProcessRig>(c, &external.name.as_str().replace(['.', '-'], "_"), [4, 16], &extras);
+        }
+    }
 }
 
 criterion_group! {

@@ -54,3 +54,49 @@ fn mujoco_3_17_through_python_reproduces_the_linked_rig_on_the_conformance_routi
         }
     }
 }
+
+/// The adapters `janus` started, by reading its threads' children from /proc.
+fn children_of(pid: u32) -> Vec<u32> {
+    let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).expect("janus's threads");
+    tasks
+        .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("children")).ok())
+        .flat_map(|list| list.split_whitespace().map(|p| p.parse().unwrap()).collect::<Vec<u32>>())
+        .collect()
+}
+
+/// SIGTERM (Slurm at a time limit) in the middle of a run on an external engine: janus stops
+/// within seconds with exit 130, and the adapter it started is gone with it.
+#[test]
+fn sigterm_during_an_external_engines_run_stops_janus_and_its_adapter() {
+    python_mujoco("3.17");
+    let mut janus = std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "scenarios/table1.ron", "--models", "map,mujoco-py-3.17"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let adapters = loop {
+        let adapters = children_of(janus.id());
+        if !adapters.is_empty() || started.elapsed().as_secs() > 30 {
+            break adapters;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert_eq!(adapters.len(), 1, "janus runs one adapter");
+    std::thread::sleep(std::time::Duration::from_secs(2)); // well into its first strokes
+    rustix::process::kill_process(
+        rustix::process::Pid::from_raw(janus.id() as i32).unwrap(),
+        rustix::process::Signal::TERM,
+    )
+    .unwrap();
+    let signalled = Instant::now();
+    let status = janus.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "stopped by SIGTERM");
+    assert!(signalled.elapsed().as_secs_f64() < 5.0, "stopped in {:.1} s", signalled.elapsed().as_secs_f64());
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    for adapter in adapters {
+        let state = std::fs::read_to_string(format!("/proc/{adapter}/stat")).unwrap_or_default();
+        assert!(state.is_empty(), "the adapter {adapter} outlived janus: {state}");
+    }
+}
