@@ -128,11 +128,13 @@ class MujocoRig:
         self.block_x = [None if rig["blocks"][i]["held"] else joint(f"block{i}_x") for i in range(n)]
         self.block_y = [joint(f"block{i}_y") for i in range(n)]
         self.block_geoms = [geom(f"block{i}") for i in range(n)]
-        self.geom_to_block = {g: i for i, g in enumerate(self.block_geoms)}
+        # Each geom's block, -1 for the others; indexed with -1 (no geom) too, so one longer.
+        self.block_of_geom = numpy.full(self.model.ngeom + 1, -1)
+        self.block_of_geom[self.block_geoms] = numpy.arange(n)
         self.block_y0 = [b["height_mm"] for b in rig["blocks"]]
         self.platen_y, self.platen_y0 = joint("platen_y"), rig["platen_y_mm"]
         self.platen_tilt = joint("platen_tilt") if rig["platen_tilt_inertia_t_mm2"] is not None else None
-        self.warnings_seen = [0] * len(WARNINGS)
+        self.warnings_seen = numpy.zeros(len(WARNINGS), dtype=int)
         self.last_target = 0.0
         self.step_input = struct.Struct(f"<{3 + 2 * n}d")
         self.step_state = struct.Struct(f"<{5 + 5 * n}d")
@@ -155,17 +157,21 @@ class MujocoRig:
         loads = [0.0] * self.n
         for _ in range(self.substeps):
             mujoco.mj_step(self.model, self.data)
-            for k in range(self.data.ncon):
-                contact = self.data.contact[k]
-                a, b = contact.geom[0], contact.geom[1]
-                block = self.geom_to_block.get(b if a == self.slider_geom else a if b == self.slider_geom else -1)
-                if block is not None:
+            # The contacts' geoms as one array (an object per contact costs 1 us, 16 a step);
+            # each block's load summed in contact order, as the linked rig sums it.
+            geoms = self.data.contact.geom
+            on_slider = numpy.where(geoms[:, 0] == self.slider_geom, geoms[:, 1], geoms[:, 0])
+            on_slider[(geoms[:, 0] != self.slider_geom) & (geoms[:, 1] != self.slider_geom)] = -1
+            for k, block in enumerate(self.block_of_geom[on_slider].tolist()):
+                if block >= 0:
                     mujoco.mj_contactForce(self.model, self.data, k, self.force)
                     loads[block] += self.force[0] / self.substeps
-        for kind, stat in enumerate(self.data.warning):
-            if stat.number > self.warnings_seen[kind]:
-                self.warnings_seen[kind] = stat.number
-                raise RuntimeError(f"MuJoCo warned of {WARNINGS[kind]}")
+        # As one array: a Python object per warning kind cost 60 us a step, more than the physics.
+        counts = self.data.warning.number[: len(WARNINGS)]
+        if (counts > self.warnings_seen).any():
+            kind = int(numpy.argmax(counts > self.warnings_seen))
+            self.warnings_seen = counts.copy()
+            raise RuntimeError(f"MuJoCo warned of {WARNINGS[kind]}")
         out = [
             qpos[self.slider_x],
             self.platen_y0 + qpos[self.platen_y],

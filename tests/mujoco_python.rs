@@ -44,7 +44,15 @@ fn mujoco_3_17_through_python_reproduces_the_linked_rig_on_the_conformance_routi
         assert_eq!((l.case, l.passed()), (p.case, p.passed()), "case {} verdict", l.case);
         assert_eq!(l.checks.len(), p.checks.len(), "case {}", l.case);
         for (a, b) in l.checks.iter().zip(&p.checks) {
-            assert_eq!(a.name, b.name);
+            let case_check =
+                |name: &str, model: ModelId| name.strip_prefix(&format!("{model}.")).map(String::from);
+            assert_eq!(
+                case_check(&a.name, model),
+                case_check(&b.name, python_model),
+                "{} against {}",
+                a.name,
+                b.name
+            );
             let (fa, fb) = (a.tolerance_used().unwrap_or(0.0), b.tolerance_used().unwrap_or(0.0));
             assert!(
                 (fa - fb).abs() <= 1e-3,
