@@ -46,6 +46,8 @@ class Requests:
             except BlockingIOError:
                 if time.perf_counter() > spin_until:
                     select.select([self.fd], [], [])
+                else:
+                    os.sched_yield()  # a core-starved janus must get to run (engine-protocol.md, "Cost")
                 continue
             if not chunk:
                 return False

@@ -80,7 +80,9 @@ fn rig(c: &mut Criterion) {
     for external in janus::process_model::registry::shipped().expect("the registry reads") {
         if external.not_installed().is_none() {
             let extras = ProcessExtras::new(external.engine());
-            rig_in::<ProcessRig>(c, &external.name.as_str().replace(['.', '-'], "_"), [4, 16], &extras);
+            // MuJoCo's sixteen blocks chatter through the slider through Python too (MuJoCo 3).
+            let counts = if external.settings_block.as_deref() == Some("mujoco") { [4, 8] } else { [4, 16] };
+            rig_in::<ProcessRig>(c, &external.name.as_str().replace(['.', '-'], "_"), counts, &extras);
         }
     }
 }

@@ -200,7 +200,10 @@ impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
                 return Err(std::io::ErrorKind::TimedOut.into());
             }
             if now < spin_until {
-                std::hint::spin_loop();
+                // Yield rather than spin: with more busy processes than cores (two runs, each
+                // janus and its adapter, on two cores) a spinning reader takes the core its
+                // peer needs to answer; measured in docs/engine-protocol.md, "Cost".
+                std::thread::yield_now();
                 continue;
             }
             let wait = self.deadline.and_then(|d| rustix::event::Timespec::try_from(d - now).ok());
