@@ -49,8 +49,9 @@ CARRIAGE_MASS_FRACTION = 1e-3
 # speed here, so the clamp is lifted far above anything the rig reaches.
 MAX_JOINT_SPEED_MM_S = 1e9
 
-# Bullet's settings when the scenario gives none: its own defaults but for what its units make
-# wrong (PyBullet's server defaults: 50 solver iterations, contact ERP 0.08, friction ERP 0.2).
+# Bullet's settings: PyBullet's server defaults (50 solver iterations, contact ERP 0.08, friction
+# ERP 0.2, cone friction), one Bullet step per rig step. A scenario has no block for them yet
+# (janus sends `settings: null`); a build request's settings may override each by name.
 DEFAULTS = {
     "substeps": 1,
     "solver_iterations": 50,

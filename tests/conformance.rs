@@ -149,8 +149,8 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
             .output()
             .expect("janus runs")
     };
-    // Every engine built in runs when none is named.
-    let engines = janus::cli::models::engines().len();
+    // Every engine built in, and every installed external engine, runs when none is named.
+    let engines = janus::cli::models::chosen_engines(&[]).unwrap().len();
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("c.json");
     let figure = dir.path().join("figure");

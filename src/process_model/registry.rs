@@ -17,6 +17,9 @@ use std::time::Duration;
 /// short enough that a hung adapter costs half a minute.
 pub const DEFAULT_TIMEOUT_S: f64 = 30.0;
 
+/// The scenario blocks an adapter can be sent in `build` (`process_model::rig::ProcessRig`).
+pub const SETTINGS_BLOCKS: [&str; 1] = ["mujoco"];
+
 /// One file of `adapters/registry/`.
 #[derive(Debug, Deserialize)]
 #[serde(rename = "Adapter", deny_unknown_fields)]
@@ -170,6 +173,9 @@ fn read_file(path: &Path) -> Result<Registered, (usize, usize, String)> {
     if file.command.is_empty() {
         return Err((1, 1, "command: empty; give the adapter's program and its arguments".into()));
     }
+    if let Some(block) = file.settings_block.as_deref().filter(|b| !SETTINGS_BLOCKS.contains(b)) {
+        return Err((1, 1, format!("settings_block: a scenario has no block {block:?}; the blocks an adapter can read: {SETTINGS_BLOCKS:?}")));
+    }
     let timeout_s = file.timeout_s.unwrap_or(DEFAULT_TIMEOUT_S);
     if !(timeout_s > 0.0 && timeout_s.is_finite()) {
         return Err((1, 1, format!("timeout_s: {timeout_s} is not a positive number of seconds")));
@@ -275,6 +281,13 @@ mod tests {
         assert!(err.path.ends_with("bad.ron") && err.line == 3, "{err}");
         assert!(err.message.contains("comand"), "{err}");
         std::fs::remove_file(dir.path().join("bad.ron")).unwrap();
+        write(
+            dir.path(),
+            "odd.ron",
+            "Adapter(summary: \"x\", command: [\"python3\"], settings_block: \"bullet\")",
+        );
+        assert!(read_dir(dir.path()).unwrap_err().message.contains("no block \"bullet\""));
+        std::fs::remove_file(dir.path().join("odd.ron")).unwrap();
         write(dir.path(), "rapier.ron", "Adapter(summary: \"x\", command: [\"python3\"])");
         assert!(read_dir(dir.path()).unwrap_err().message.contains("built-in"));
     }
