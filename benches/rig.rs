@@ -81,7 +81,8 @@ fn rig(c: &mut Criterion) {
         if external.not_installed().is_none() {
             let extras = ProcessExtras::new(external.engine());
             // MuJoCo's sixteen blocks chatter through the slider through Python too (MuJoCo 3).
-            let counts = if external.settings_block.as_deref() == Some("mujoco") { [4, 8] } else { [4, 16] };
+            let counts =
+                if external.adapter().settings_block.as_deref() == Some("mujoco") { [4, 8] } else { [4, 16] };
             rig_in::<ProcessRig>(c, &external.name.as_str().replace(['.', '-'], "_"), counts, &extras);
         }
     }

@@ -44,12 +44,9 @@ struct AdapterFile {
 pub struct Registered {
     pub name: ExternalName,
     pub summary: String,
-    /// The program and its arguments, paths resolved.
-    pub command: Vec<String>,
-    pub settings_block: Option<String>,
     pub install: Option<String>,
-    pub timeout: Duration,
-    /// The one engine (and so the one version cache) every model of this name shares.
+    /// How to start it (command, settings block, timeout): the one engine, and so the one
+    /// version cache, that every model of this name shares.
     engine: Arc<ExternalEngine>,
 }
 
@@ -62,9 +59,13 @@ impl Registered {
         install: Option<String>,
         timeout: Duration,
     ) -> Registered {
-        let engine =
-            Arc::new(ExternalEngine::new(name.as_str(), command.clone(), settings_block.clone(), timeout));
-        Registered { name, summary, command, settings_block, install, timeout, engine }
+        let engine = Arc::new(ExternalEngine::new(name.as_str(), command, settings_block, timeout));
+        Registered { name, summary, install, engine }
+    }
+
+    /// The command, settings block and timeout it runs with.
+    pub fn adapter(&self) -> &ExternalEngine {
+        &self.engine
     }
 
     pub fn id(&self) -> ModelId {
@@ -78,7 +79,7 @@ impl Registered {
     /// Why the adapter cannot start, if its program is missing: a path that does not exist, or a
     /// bare name not on PATH; with the install command when the file names one.
     pub fn not_installed(&self) -> Option<String> {
-        let program = Path::new(&self.command[0]);
+        let program = Path::new(&self.engine.command[0]);
         let found = if program.components().count() > 1 {
             program.exists()
         } else {
@@ -267,9 +268,14 @@ mod tests {
         let names: Vec<&str> = shipped().unwrap().iter().map(|r| r.name.as_str()).collect();
         assert!(names.contains(&"mujoco-py-3.17") && names.contains(&"mujoco-py-4.2"), "{names:?}");
         let r = shipped().unwrap().into_iter().find(|r| r.name.as_str() == "mujoco-py-3.17").unwrap();
-        assert!(Path::new(&r.command[0]).is_absolute(), "relative paths start at the root: {:?}", r.command);
-        assert_eq!(r.settings_block.as_deref(), Some("mujoco"));
-        assert_eq!(r.timeout, Duration::from_secs(30));
+        let adapter = r.adapter();
+        assert!(
+            Path::new(&adapter.command[0]).is_absolute(),
+            "relative paths start at the root: {:?}",
+            adapter.command
+        );
+        assert_eq!(adapter.settings_block.as_deref(), Some("mujoco"));
+        assert_eq!(adapter.timeout, Duration::from_secs(30));
     }
 
     #[test]
@@ -310,7 +316,7 @@ mod tests {
         let id = add_user_engine("mine-1=python3 adapters/null_adapter.py").unwrap();
         assert_eq!(id.name(), "mine-1");
         let mine = all().unwrap().into_iter().find(|r| r.id() == id).unwrap();
-        assert_eq!(mine.command, ["python3", "adapters/null_adapter.py"]);
+        assert_eq!(mine.adapter().command, ["python3", "adapters/null_adapter.py"]);
         assert!(mine.not_installed().is_none(), "python3 is on PATH");
         assert!(add_user_engine("rapier=python3 x.py").unwrap_err().contains("built-in"));
         assert!(add_user_engine("python3 x.py").unwrap_err().contains("NAME=COMMAND"));
