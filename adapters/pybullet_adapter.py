@@ -49,15 +49,17 @@ CARRIAGE_MASS_FRACTION = 1e-3
 # speed here, so the clamp is lifted far above anything the rig reaches.
 MAX_JOINT_SPEED_MM_S = 1e9
 
-# Bullet's settings: PyBullet's server defaults (50 solver iterations, contact ERP 0.08, friction
-# ERP 0.2, cone friction), one Bullet step per rig step. A scenario has no block for them yet
-# (janus sends `settings: null`); a build request's settings may override each by name.
+# Bullet's settings: a scenario's `pybullet:` block (janus checks each key's range) overrides
+# each by name; an unset key arrives as null. Why each default: docs/pybullet-settings.md. A
+# contact stiffness [N/mm] and damping [N s/mm] make Bullet's contacts soft (both or neither).
 DEFAULTS = {
     "substeps": 1,
-    "solver_iterations": 50,
+    "solver_iterations": 10,
     "contact_erp": 0.08,
     "friction_erp": 0.2,
     "cone_friction": True,
+    "contact_stiffness": None,
+    "contact_damping": None,
 }
 
 
@@ -67,7 +69,7 @@ class BulletRig:
         unknown = set(given) - set(DEFAULTS)
         if unknown:
             raise ValueError(f"unknown PyBullet settings {sorted(unknown)}; known: {sorted(DEFAULTS)}")
-        self.settings = {k: given.get(k, v) for k, v in DEFAULTS.items()}
+        self.settings = {k: v if given.get(k) is None else given[k] for k, v in DEFAULTS.items()}
         self.client = pybullet.connect(pybullet.DIRECT)
         self.dt = rig["timestep_s"]
         self.substeps = self.settings["substeps"]
@@ -171,6 +173,14 @@ class BulletRig:
             [(CARRIAGE_MASS_FRACTION * mass, -1, [1, 0, 0]), (mass, self.box([h, hh, h], [0, -hh, 0]), [0, 1, 0])],
         )
         self.set_friction(body, 1, b["friction"])
+        if self.settings["contact_stiffness"] is not None:
+            pybullet.changeDynamics(
+                body,
+                1,
+                contactStiffness=self.settings["contact_stiffness"],
+                contactDamping=self.settings["contact_damping"],
+                physicsClientId=self.client,
+            )
         return body
 
     def joints(self, body, count):

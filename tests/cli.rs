@@ -438,6 +438,26 @@ fn a_scenarios_mujoco_block_is_validated_key_by_key() {
 }
 
 #[test]
+fn a_scenarios_pybullet_block_is_validated_key_by_key() {
+    // Checked by janus before any adapter starts, so a bad key is a usage error on any machine.
+    let dir = tempfile::tempdir().unwrap();
+    let block =
+        "pybullet: Pybullet(solver_iterations: 0, contact_erp: 1.5, contact_stiffness: 4e3),\n    cycles:";
+    let bad = scenario_file(dir.path(), "bad.ron", &GOOD.replacen("cycles:", block, 1));
+    let out = janus(&["validate", &bad]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("pybullet.solver_iterations must be within [1e0, 1e4], got 0e0"), "{stderr}");
+    assert!(stderr.contains("pybullet.contact_erp must be within [0e0, 1e0], got 1.5e0"), "{stderr}");
+    assert!(stderr.contains("pybullet.contact_damping must be set with contact_stiffness"), "{stderr}");
+    let good = block.replace("iterations: 0", "iterations: 20").replace("erp: 1.5", "erp: 0.2");
+    let good = good.replace("4e3)", "4e3, contact_damping: 1.3)");
+    let good = scenario_file(dir.path(), "good.ron", &GOOD.replacen("cycles:", &good, 1));
+    let out = janus(&["validate", &good, "--models", "map,closed-form"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}
+
+#[test]
 fn reports_and_replays_name_each_engines_release() {
     // The version Cargo.lock resolved, read here independently of build.rs.
     let lock = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock")).unwrap();

@@ -11,13 +11,10 @@ use janus::rapier_model::engine_f64::RapierRig;
 use janus::rig::contract::{EngineRig, RigFailure};
 use janus::rig::self_check::{self, CREEP_TOLERANCE};
 use janus::rig::settings::RigSettings;
-use janus::rig::springs::slider_target_mm;
 use janus::scenario::Scenario;
 
-fn table1_rig<R: EngineRig>(extras: &R::Extras) -> R {
-    R::new(&BlockArray::of_pair(&Scenario::table1().params()), &RigSettings::default(), extras)
-        .expect("the rig builds")
-}
+mod common;
+use common::rig::{contact_losses, contact_losses_on, table1_rig};
 
 /// MuJoCo's own defaults (solref 0.02 s, damping ratio 1; solimp 0.9 / 0.95 over 0.001; the
 /// pyramidal cone; no noslip) are made for robots of a few kg: under Table 1's 500 N on a 0.1 kg
@@ -56,32 +53,6 @@ fn without_the_noslip_solver_a_block_that_should_stick_creeps() {
     assert!(without > 1.0, "creep without noslip {without} mm: MuJoCo's friction holds now");
     let with = creep(MujocoExtras::default());
     assert!(with.abs() < CREEP_TOLERANCE * Scenario::table1().rig.stroke_mm, "creep with noslip {with} mm");
-}
-
-/// The stroke of Table 1's pair worn `difference_mm` apart (block a the shorter, and the one that
-/// slips), after a first stroke: the steps on which block a lost its contact with the slider and
-/// its stroke-mean load [N].
-fn contact_losses<R: EngineRig>(extras: &R::Extras, difference_mm: f64) -> (usize, f64) {
-    contact_losses_on(table1_rig::<R>(extras), difference_mm)
-}
-
-/// [`contact_losses`] on a rig built already.
-fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, f64) {
-    rig.set_worn_heights(&[difference_mm, 0.0]).unwrap();
-    rig.stroke(None).unwrap();
-    rig.recentre();
-    let start = rig.block_x_mm();
-    rig.set_lateral_anchors(&start);
-    let steps = rig.settings().stroke_steps();
-    let stroke_mm = rig.array().stroke_mm;
-    let (mut lost, mut load_sum) = (0, 0.0);
-    for k in 1..=steps {
-        rig.step_slider_to(slider_target_mm(stroke_mm, k, steps)).unwrap();
-        let load = rig.contact_load_n()[0];
-        lost += usize::from(load == 0.0);
-        load_sum += load;
-    }
-    (lost, load_sum / steps as f64)
 }
 
 /// A lightly loaded block that slips chatters: MuJoCo's convex contact model pushes a sliding

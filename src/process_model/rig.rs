@@ -102,6 +102,7 @@ impl EngineRig for ProcessRig {
     fn extras_for(base: &ProcessExtras, scenario: &Scenario) -> ProcessExtras {
         let settings = match base.engine.settings_block.as_deref() {
             Some("mujoco") => serde_json::to_value(scenario.mujoco).expect("settings serialise"),
+            Some("pybullet") => serde_json::to_value(scenario.pybullet).expect("settings serialise"),
             _ => serde_json::Value::Null,
         };
         ProcessExtras { engine: Arc::clone(&base.engine), settings }
@@ -307,5 +308,28 @@ pub fn describe(
         contact_frequency_hz: CONTACT_FREQUENCY_HZ,
         platen_y_mm: platen_build_height_mm(array),
         settings: engine_settings.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn engine(settings_block: Option<&str>) -> ProcessExtras {
+        let block = settings_block.map(str::to_string);
+        ProcessExtras::new(ExternalEngine::new("e", vec!["true".into()], block, Duration::from_secs(1)))
+    }
+
+    #[test]
+    fn an_adapter_gets_the_scenario_block_its_registry_file_names_and_no_other() {
+        let mut scenario = Scenario::table1();
+        scenario.pybullet.solver_iterations = Some(7);
+        scenario.mujoco.substeps = Some(3);
+        let sent = |block| ProcessRig::extras_for(&engine(block), &scenario).settings;
+        assert_eq!(sent(Some("pybullet"))["solver_iterations"], 7);
+        assert_eq!(sent(Some("pybullet"))["contact_erp"], serde_json::Value::Null, "unset keys go as null");
+        assert!(sent(Some("pybullet")).get("cone").is_none(), "no MuJoCo key reaches Bullet");
+        assert_eq!(sent(Some("mujoco"))["substeps"], 3);
+        assert_eq!(sent(None), serde_json::Value::Null);
     }
 }

@@ -55,6 +55,9 @@ pub struct Scenario {
     pub avian: AvianOverrides,
     /// Overrides of MuJoCo's own settings (`mujoco_model::settings::MujocoExtras`).
     pub mujoco: MujocoOverrides,
+    /// Overrides of Bullet's own settings, sent to the PyBullet adapter (its defaults:
+    /// adapters/pybullet_adapter.py, measured in docs/pybullet-settings.md).
+    pub pybullet: PybulletOverrides,
 }
 
 /// A scenario as written in a file: the blocks as `a:`/`b:` or as `blocks:`.
@@ -88,6 +91,8 @@ struct ScenarioFile {
     avian: AvianOverrides,
     #[serde(default, skip_serializing_if = "MujocoOverrides::is_default")]
     mujoco: MujocoOverrides,
+    #[serde(default, skip_serializing_if = "PybulletOverrides::is_default")]
+    pybullet: PybulletOverrides,
 }
 
 /// Writes a present optional field as its value (`a: (friction: 0.9)`), as the files have it and
@@ -125,6 +130,7 @@ impl TryFrom<ScenarioFile> for Scenario {
             rapier: f.rapier,
             avian: f.avian,
             mujoco: f.mujoco,
+            pybullet: f.pybullet,
         };
         // Two blocks listed with the default names and positions are the paper's pair, the same
         // scenario as a:/b: (which leave both unset).
@@ -159,6 +165,7 @@ impl From<Scenario> for ScenarioFile {
             rapier: s.rapier,
             avian: s.avian,
             mujoco: s.mujoco,
+            pybullet: s.pybullet,
         }
     }
 }
@@ -602,6 +609,35 @@ pub struct MujocoOverrides {
 impl MujocoOverrides {
     pub fn is_default(&self) -> bool {
         *self == MujocoOverrides::default()
+    }
+}
+
+/// How Bullet is run through the PyBullet adapter beyond the physical settings every engine reads
+/// (`simulation:`); absent values take the adapter's defaults (docs/pybullet-settings.md, where
+/// each is measured). Sent to the adapter as its build request's `settings`, unset keys as null.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Pybullet", deny_unknown_fields, default)]
+pub struct PybulletOverrides {
+    /// Bullet steps per physics step of the rig (the springs held over them).
+    pub substeps: Option<u32>,
+    /// Iterations of Bullet's sequential-impulse solver per step (`numSolverIterations`).
+    pub solver_iterations: Option<u32>,
+    /// The fraction of a contact's penetration corrected per step, in [0, 1] (`contactERP`).
+    pub contact_erp: Option<f64>,
+    /// The fraction of a friction constraint's drift corrected per step, in [0, 1] (`frictionERP`).
+    pub friction_erp: Option<f64>,
+    /// Coulomb's cone rather than Bullet's two friction directions (`enableConeFriction`).
+    pub cone_friction: Option<bool>,
+    /// A soft contact instead of a rigid one with `contact_erp`: its stiffness [N/mm]
+    /// (`contactStiffness`); needs `contact_damping`.
+    pub contact_stiffness: Option<f64>,
+    /// The soft contact's damping [N s/mm] (`contactDamping`); needs `contact_stiffness`.
+    pub contact_damping: Option<f64>,
+}
+
+impl PybulletOverrides {
+    pub fn is_default(&self) -> bool {
+        *self == PybulletOverrides::default()
     }
 }
 

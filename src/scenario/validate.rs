@@ -6,8 +6,8 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{
-    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem, Scenario, Side,
-    SimulationOverrides, ToleranceOverrides,
+    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem,
+    PybulletOverrides, Scenario, Side, SimulationOverrides, ToleranceOverrides,
 };
 use crate::outcome::ModelId;
 
@@ -40,6 +40,9 @@ pub mod limits {
     /// MuJoCo's noslip iterations after each solve: each costs a pass over the contacts, and the
     /// rig's default of 10 already holds a sticking block to 2e-9 mm (docs/mujoco-settings.md).
     pub const MAX_NOSLIP_ITERATIONS: f64 = 1000.0;
+    /// Bullet's solver iterations per step: each is a pass over every constraint, and its own
+    /// default of 50 already solves the rig's few contacts (docs/pybullet-settings.md).
+    pub const MAX_SOLVER_ITERATIONS: f64 = 10_000.0;
     /// MuJoCo's constraint impedances: mjMINIMP to mjMAXIMP.
     pub const MUJOCO_IMPEDANCE: (f64, f64) = (1e-4, 0.9999);
 }
@@ -73,6 +76,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     rapier(&mut out, s);
     avian(&mut out, &s.avian);
     mujoco(&mut out, &s.mujoco);
+    pybullet(&mut out, &s.pybullet);
     if out.0.is_empty() {
         derived(&mut out, s);
     }
@@ -224,6 +228,35 @@ fn mujoco(out: &mut Rules, m: &MujocoOverrides) {
         if let Some(v) = value {
             out.within(name, v, limits::MUJOCO_IMPEDANCE);
         }
+    }
+}
+
+fn pybullet(out: &mut Rules, p: &PybulletOverrides) {
+    if let Some(substeps) = p.substeps {
+        out.within("pybullet.substeps", f64::from(substeps), (1.0, limits::MAX_SUBSTEPS));
+    }
+    if let Some(iterations) = p.solver_iterations {
+        out.within("pybullet.solver_iterations", f64::from(iterations), (1.0, limits::MAX_SOLVER_ITERATIONS));
+    }
+    for (name, value) in [("pybullet.contact_erp", p.contact_erp), ("pybullet.friction_erp", p.friction_erp)]
+    {
+        if let Some(v) = value {
+            out.within(name, v, (0.0, 1.0));
+        }
+    }
+    out.positive_where_set(&[
+        ("pybullet.contact_stiffness", p.contact_stiffness),
+        ("pybullet.contact_damping", p.contact_damping),
+    ]);
+    // Bullet takes a soft contact only from both values (changeDynamics ignores one alone).
+    match (p.contact_stiffness, p.contact_damping) {
+        (Some(_), None) => {
+            out.fail("pybullet.contact_damping", "must be set with contact_stiffness", "unset".into())
+        }
+        (None, Some(_)) => {
+            out.fail("pybullet.contact_stiffness", "must be set with contact_damping", "unset".into())
+        }
+        _ => {}
     }
 }
 

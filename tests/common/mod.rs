@@ -9,6 +9,8 @@ use janus::trajectory::ModelRun;
 use std::path::Path;
 use std::process::{Command, Output};
 
+pub mod rig;
+
 /// Runs one model on the scenario through the executor, unobserved; panics on a failure.
 pub fn run(model: ModelId, scenario: &Scenario) -> ModelRun {
     run_model(janus::cli::models::model(model).as_ref(), scenario)
@@ -61,6 +63,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         rapier: Default::default(),
         avian: Default::default(),
         mujoco: Default::default(),
+        pybullet: Default::default(),
     }
 }
 
