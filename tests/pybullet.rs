@@ -194,3 +194,55 @@ fn bullets_soft_contact_is_not_a_spring_in_series_and_depends_on_the_iterations(
     assert!(split_50 - split_10 > 0.1, "iterations do not move the split: {split_10}, {split_50} N");
 }
 
+/// An adapter that supports less (its handshake lists no capability: PyBullet's, restricted,
+/// `tests/fixtures/pybullet_rigid_only.py`): `janus conformance` marks the four cases that need a
+/// tilting platen, a chain or a held block `unsupported`, says why, runs and passes the other six,
+/// and exits 0, as it does on the scenario it can run.
+#[test]
+#[ignore = "needs PyBullet: bash scripts/install-pybullet.sh, then cargo test --test pybullet -- --ignored"]
+fn conformance_runs_the_cases_an_adapter_supports_and_marks_the_others_unsupported() {
+    let python = pybullet().adapter().command[0].clone();
+    let engine = format!("rigid-only={python} tests/fixtures/pybullet_rigid_only.py");
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("conformance.json");
+    let out = common::janus(&[
+        "conformance",
+        "--engine",
+        &engine,
+        "scenarios/steady_wear.ron",
+        "--markdown",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    let stdout = common::text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}{}", common::text(&out.stderr));
+    let cell = |case: &str| {
+        let row = stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("| {case} |")))
+            .unwrap_or_else(|| panic!("{stdout}"));
+        row.split('|').nth(2).unwrap().trim().to_string()
+    };
+    for case in ["load_split_tilting", "tilting_moment_balance", "chain_forces", "held_block"] {
+        assert_eq!(cell(case), "unsupported", "{stdout}");
+    }
+    for case in [
+        "first_stroke_slip",
+        "load_split_rigid",
+        "no_creep",
+        "height_change_in_full",
+        "stroke_load_balance",
+        "slip_over_worn_strokes",
+    ] {
+        assert!(cell(case).starts_with("pass "), "{case}: {stdout}");
+    }
+    assert!(
+        stdout.contains("chain_forces not run: engine rigid-only: its adapter does not support chain"),
+        "{stdout}"
+    );
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let cases = report["engines"][0]["cases"].as_array().unwrap();
+    let held = cases.iter().find(|c| c["case"] == "held_block").unwrap();
+    assert!(held["unsupported"].as_str().unwrap().contains("held_block"), "{held}");
+    assert!(cases.iter().find(|c| c["case"] == "no_creep").unwrap().get("unsupported").is_none());
+}

@@ -39,6 +39,9 @@ struct CaseReport<'a> {
     passed: bool,
     worst_fraction_of_tolerance: f64,
     checks: &'a [Check],
+    /// Why the engine could not run the case (its adapter lacks a capability the case needs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unsupported: Option<&'a str>,
 }
 
 /// One scenario on one engine, checked against the map.
@@ -58,7 +61,8 @@ struct ScenarioRun {
 /// `paths` (the shipped ones when none is named) on each engine, on `jobs` threads, and prints
 /// both tables, as Markdown with `markdown`; `report`: the same as JSON; `figure`: the scenario
 /// table as `conformance.png/.svg/.csv` in that folder. Exit status as
-/// `validate`'s: 0 when every engine passes every case and agrees on every scenario, 1 when a case
+/// `validate`'s: 0 when every engine passes every case it supports and agrees on every scenario (a
+/// case that needs a capability its adapter lacks shows as `unsupported`), 1 when a case
 /// fails or a scenario disagrees, 2 bad input, 3 a rig blew up, 4 the report cannot be written,
 /// 130 stopped.
 pub fn run(
@@ -106,7 +110,9 @@ pub fn run(
     let mut verdicts: Vec<Verdict> = scenario_runs.iter().map(|r| r.verdict).collect();
     if runs.iter().any(|(_, _, r)| r.is_err()) {
         verdicts.push(Verdict::SimulationFailed);
-    } else if !runs.iter().all(|(_, _, r)| r.as_ref().is_ok_and(|cases| cases.iter().all(CaseResult::passed)))
+    } else if !runs
+        .iter()
+        .all(|(_, _, r)| r.as_ref().is_ok_and(|cases| cases.iter().all(CaseResult::passed_or_unsupported)))
     {
         verdicts.push(Verdict::Disagree);
     }
@@ -171,6 +177,7 @@ fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport<'_>> {
                         passed: c.passed(),
                         worst_fraction_of_tolerance: c.worst_fraction(),
                         checks: &c.checks,
+                        unsupported: c.unsupported.as_deref(),
                     })
                     .collect()
             }),
@@ -238,7 +245,12 @@ fn case_table(runs: &[EngineRun], markdown: bool) -> String {
             row.push(match result {
                 Ok(cases) => {
                     let c = &cases[k];
-                    format!("{} {:.3}", if c.passed() { "pass" } else { "FAIL" }, c.worst_fraction())
+                    match c.unsupported {
+                        Some(_) => "unsupported".into(),
+                        None => {
+                            format!("{} {:.3}", if c.passed() { "pass" } else { "FAIL" }, c.worst_fraction())
+                        }
+                    }
                 }
                 Err(_) => "failed".into(),
             });
@@ -254,8 +266,15 @@ fn case_table(runs: &[EngineRun], markdown: bool) -> String {
         "conformance (src/rig/conformance.rs): each case's worst check as a fraction of its tolerance";
     let mut out = render(&rows, markdown, title);
     for (id, _, result) in runs {
-        if let Err(e) = result {
-            out += &format!("{id}: the rig failed: {e}\n");
+        match result {
+            Err(e) => out += &format!("{id}: the rig failed: {e}\n"),
+            Ok(cases) => {
+                for c in cases {
+                    if let Some(why) = &c.unsupported {
+                        out += &format!("{id}: {} not run: {why}\n", c.case);
+                    }
+                }
+            }
         }
     }
     out

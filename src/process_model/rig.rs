@@ -123,7 +123,7 @@ impl EngineRig for ProcessRig {
             .map(Capability::name)
             .collect();
         if !missing.is_empty() {
-            return Err(RigFailure::Adapter(format!(
+            return Err(RigFailure::Unsupported(format!(
                 "engine {}: its adapter does not support {} (its handshake lists {:?}), which this \
                  scenario needs: run the scenario on another engine, or extend the adapter",
                 extras.engine.name,

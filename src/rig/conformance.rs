@@ -72,11 +72,19 @@ pub type Conformance = Result<Vec<CaseResult>, RigFailure>;
 pub struct CaseResult {
     pub case: &'static str,
     pub checks: Vec<Check>,
+    /// Why the engine could not build this case's rig, if it cannot (`RigFailure::Unsupported`):
+    /// then it has no checks, and neither passes nor fails.
+    pub unsupported: Option<String>,
 }
 
 impl CaseResult {
     pub fn passed(&self) -> bool {
         !self.checks.is_empty() && self.checks.iter().all(|c| c.pass)
+    }
+
+    /// Passed, or not run because the engine does not support it: nothing in it failed.
+    pub fn passed_or_unsupported(&self) -> bool {
+        self.unsupported.is_some() || self.passed()
     }
 
     /// The largest fraction of its tolerance any check used (above 1: failed).
@@ -91,17 +99,30 @@ fn shipped(text: &str, origin: &str) -> Scenario {
 
 /// Runs every case on engine rig `R` as model `model`; the checks are named
 /// `<model>.conformance.<case>.<what>`.
+/// A case whose rig needs what the engine does not support is `unsupported` (no checks); any other
+/// rig failure ends the routine.
 pub fn run<R: EngineRig>(model: ModelId, settings: &RigSettings, extras: &R::Extras) -> Conformance {
-    let renamed = |case: &'static str, checks: Vec<Check>| CaseResult {
-        case,
-        checks: checks
-            .into_iter()
-            .map(|c| {
-                let what =
-                    c.name.rsplit(".self_check.").next().unwrap_or(&c.name).trim_start_matches("scenario.");
-                Check { name: format!("{model}.conformance.{case}.{what}"), ..c.clone() }
-            })
-            .collect(),
+    let case = |case: &'static str, checks: Result<Vec<Check>, RigFailure>| match checks {
+        Ok(checks) => Ok(CaseResult {
+            case,
+            checks: checks
+                .into_iter()
+                .map(|c| {
+                    let what = c
+                        .name
+                        .rsplit(".self_check.")
+                        .next()
+                        .unwrap_or(&c.name)
+                        .trim_start_matches("scenario.");
+                    Check { name: format!("{model}.conformance.{case}.{what}"), ..c.clone() }
+                })
+                .collect(),
+            unsupported: None,
+        }),
+        Err(RigFailure::Unsupported(why)) => {
+            Ok(CaseResult { case, checks: Vec::new(), unsupported: Some(why) })
+        }
+        Err(failure) => Err(failure),
     };
     let pick = |checks: &[Check], part: &str| -> Vec<Check> {
         checks.iter().filter(|c| c.name.contains(part)).cloned().collect()
@@ -109,25 +130,29 @@ pub fn run<R: EngineRig>(model: ModelId, settings: &RigSettings, extras: &R::Ext
     let table1 = self_check::run::<R>(model, settings, extras)?;
     let array4 = self_check::run_on_scenario::<R>(model, &shipped(ARRAY4, "array4.ron"), settings, extras)?;
     let tilting = shipped(TILTING_TRIPLE, "tilting_triple.ron");
-    let chain = self_check::run_on_scenario::<R>(model, &shipped(CHAIN4, "chain4.ron"), settings, extras)?;
     let mut no_creep = pick(&table1, "creep");
     no_creep.extend(pick(&array4, "creep"));
     let mut rigid_split = pick(&table1, "load_split");
     rigid_split.extend(pick(&array4, "load_split"));
+    let chain = self_check::run_on_scenario::<R>(model, &shipped(CHAIN4, "chain4.ron"), settings, extras);
+    let tilting_split = self_check::run_on_scenario::<R>(model, &tilting, settings, extras);
     Ok(vec![
-        renamed("first_stroke_slip", pick(&table1, "first_stroke_slip")),
-        renamed("load_split_rigid", rigid_split),
-        renamed(
-            "load_split_tilting",
-            pick(&self_check::run_on_scenario::<R>(model, &tilting, settings, extras)?, "load_split"),
-        ),
-        renamed("tilting_moment_balance", vec![moment_balance::<R>(model, &tilting, settings, extras)?]),
-        renamed("chain_forces", chain.into_iter().filter(|c| !c.name.contains("creep")).collect()),
-        renamed("no_creep", no_creep),
-        renamed("held_block", held_block::<R>(model, settings, extras)?),
-        renamed("height_change_in_full", height_change::<R>(model, settings, extras)?),
-        renamed("stroke_load_balance", stroke_load_balance::<R>(model, settings, extras)?),
-        renamed("slip_over_worn_strokes", slip_over_worn_strokes::<R>(model, settings, extras)?),
+        case("first_stroke_slip", Ok(pick(&table1, "first_stroke_slip")))?,
+        case("load_split_rigid", Ok(rigid_split))?,
+        case("load_split_tilting", tilting_split.map(|checks| pick(&checks, "load_split")))?,
+        case(
+            "tilting_moment_balance",
+            moment_balance::<R>(model, &tilting, settings, extras).map(|c| vec![c]),
+        )?,
+        case(
+            "chain_forces",
+            chain.map(|checks| checks.into_iter().filter(|c| !c.name.contains("creep")).collect()),
+        )?,
+        case("no_creep", Ok(no_creep))?,
+        case("held_block", held_block::<R>(model, settings, extras))?,
+        case("height_change_in_full", height_change::<R>(model, settings, extras))?,
+        case("stroke_load_balance", stroke_load_balance::<R>(model, settings, extras))?,
+        case("slip_over_worn_strokes", slip_over_worn_strokes::<R>(model, settings, extras))?,
     ])
 }
 

@@ -83,6 +83,11 @@ pub enum RigFailure {
     /// engine, the protocol step, the adapter's last lines of stderr).
     #[error("{0}")]
     Adapter(String),
+    /// The engine cannot build this rig: its adapter's handshake does not list a capability the
+    /// rig needs (a tilting platen, a held block, a chain). Not a defect: the conformance routine
+    /// marks the cases that need it `unsupported` and runs the others.
+    #[error("{0}")]
+    Unsupported(String),
 }
 
 /// The Janus rig in an engine: N blocks on one platen (rigid or tilting, with or without a lateral
