@@ -8,7 +8,7 @@ use super::error::CliError;
 use super::{exit_status, models, stop_on_signal, validate, writable_dir};
 use crate::compare::{judge, Verdict};
 use crate::execute::{pool, run_models, StopFlag};
-use crate::figures::conformance::ConformanceCell;
+use crate::figures::conformance::{ConformanceCell, EngineColumn};
 use crate::observe::Unobserved;
 use crate::outcome::{Check, ModelId};
 use crate::rig::conformance::{CaseResult, CASES};
@@ -127,8 +127,14 @@ pub fn run(
                 strokes_per_second: r.strokes_per_second,
             })
             .collect();
-        let names: Vec<&str> = engines.iter().map(|e| e.name()).collect();
-        match crate::figures::conformance::conformance(dir, &names, &cells) {
+        let columns: Vec<EngineColumn> = engines
+            .iter()
+            .map(|&id| EngineColumn {
+                name: id.name(),
+                version: models::engine_version(id).expect("an engine"),
+            })
+            .collect();
+        match crate::figures::conformance::conformance(dir, &columns, &cells) {
             Ok(written) => {
                 println!(
                     "figure: {}",

@@ -1,7 +1,8 @@
 //! `janus conformance --figure DIR`: the scenario x engine table as a figure, each cell coloured
 //! by the worst check's fraction of its tolerance (green at 0, amber at 1/2, red at 1, dark red
 //! beyond or when the engine disagrees, grey when it did not finish) and labelled with the
-//! verdict and that fraction; `conformance.csv` holds the same cells.
+//! verdict and that fraction, each engine's column headed by its name and release;
+//! `conformance.csv` holds the same cells.
 
 use super::{chart, write, FigureError};
 use plotters::coord::Shift;
@@ -22,13 +23,23 @@ pub struct ConformanceCell {
 const ROW_PX: i32 = 30;
 const COLUMN_PX: i32 = 170;
 const NAMES_PX: i32 = 230;
-const HEADER_PX: i32 = 70;
+const HEADER_PX: i32 = 100;
+/// A release's words are wrapped to lines of this many characters under the engine's name (the
+/// column's width at the version's font).
+const VERSION_LINE_CHARS: usize = 24;
+
+/// One engine's column: its model name and the release it ran (`EngineRig::engine_version`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineColumn {
+    pub name: &'static str,
+    pub version: String,
+}
 
 /// Writes `conformance.svg`, `.png` and `.csv` into `dir`; `cells` are scenario-major, one per
 /// engine of `engines` for each scenario.
 pub fn conformance(
     dir: &Path,
-    engines: &[&str],
+    engines: &[EngineColumn],
     cells: &[ConformanceCell],
 ) -> Result<Vec<PathBuf>, FigureError> {
     std::fs::create_dir_all(dir).map_err(|source| FigureError::Write { path: dir.to_path_buf(), source })?;
@@ -84,9 +95,24 @@ fn colour(cell: &ConformanceCell) -> RGBColor {
     }
 }
 
+/// `text` in lines of at most `width` characters, broken at spaces (a longer word stands alone).
+fn wrapped(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if line.len() + 1 + word.len() <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
-    engines: &[&str],
+    engines: &[EngineColumn],
     rows: &[&[ConformanceCell]],
 ) -> Result<(), String> {
     chart::register_font();
@@ -100,9 +126,13 @@ fn draw<DB: DrawingBackend>(
     )
     .map_err(e)?;
     let text = ("sans-serif", 14).into_font();
+    let small = ("sans-serif", 12).into_font();
     for (j, engine) in engines.iter().enumerate() {
         let x = NAMES_PX + COLUMN_PX * j as i32 + 8;
-        root.draw_text(engine, &text.color(&BLACK), (x, HEADER_PX - 24)).map_err(e)?;
+        root.draw_text(engine.name, &text.color(&BLACK), (x, 38)).map_err(e)?;
+        for (k, line) in wrapped(&engine.version, VERSION_LINE_CHARS).iter().take(3).enumerate() {
+            root.draw_text(line, &small.color(&RGBColor(90, 90, 90)), (x, 56 + 14 * k as i32)).map_err(e)?;
+        }
     }
     for (i, row) in rows.iter().enumerate() {
         let y = HEADER_PX + ROW_PX * i as i32;
@@ -130,6 +160,16 @@ mod tests {
             worst_fraction_of_tolerance: fraction,
             strokes_per_second: Some(10.0),
         }
+    }
+
+    #[test]
+    fn a_release_is_wrapped_at_spaces_to_the_columns_width() {
+        let lines = wrapped("Bullet 3.2.7 (PyBullet 3.2.7, API 202010061)", VERSION_LINE_CHARS);
+        assert_eq!(lines, ["Bullet 3.2.7 (PyBullet", "3.2.7, API 202010061)"]);
+        assert_eq!(wrapped("rapier3d-f64 0.36.1", VERSION_LINE_CHARS), ["rapier3d-f64 0.36.1"]);
+        assert!(wrapped("MuJoCo 3.17.0 (Python bindings 3.17.0, Python 3.11.7)", VERSION_LINE_CHARS)
+            .iter()
+            .all(|l| l.len() <= VERSION_LINE_CHARS));
     }
 
     #[test]
