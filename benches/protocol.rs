@@ -1,8 +1,9 @@
-//! The engine protocol's round trip per rig step (docs/engine-protocol.md): one two-block
-//! `step` request and its reply through a child process that does nothing else, the compiled
-//! do-nothing adapter (`janus-null-adapter`) and the Python one (`adapters/null_adapter.py`,
-//! skipped if `python3` is missing). The protocol's targets (issue 30): at most 20 us median
-//! compiled, 60 us Python. Medians: `target/criterion/protocol_step_round_trip/*/new/estimates.json`.
+//! The engine protocol's round trip per rig step (docs/engine-protocol.md): one `step` request
+//! and its reply through a child process that does nothing else, the compiled do-nothing adapter
+//! (`janus-null-adapter`) and the Python one (`adapters/null_adapter.py`, skipped if `python3` is
+//! missing), for 2 blocks (ids `compiled`, `python`), 4 and 16 (`compiled_4_blocks`, ...): the
+//! protocol's share of an external engine's rig step at each size of benches/rig.rs. The
+//! protocol's targets (issue 30), two blocks: at most 20 us median compiled, 60 us Python. Medians: `target/criterion/protocol_step_round_trip/*/new/estimates.json`.
 //! Run: `cargo bench --profile dev --bench protocol`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -10,8 +11,8 @@ use janus::process_model::adapter::{Adapter, DEFAULT_TIMEOUT};
 use janus::process_model::protocol::{BlockDescription, RigDescription, StepInput};
 use std::process::Command;
 
-/// Table 1's pair in protocol terms (the null adapters read only the block count).
-fn pair() -> RigDescription {
+/// Table 1's rig with `blocks` blocks in protocol terms (the null adapters read only the count).
+fn rig_of(blocks: usize) -> RigDescription {
     let block = |offset_z_mm, friction| BlockDescription {
         offset_z_mm,
         friction,
@@ -20,7 +21,7 @@ fn pair() -> RigDescription {
         held: false,
     };
     RigDescription {
-        blocks: vec![block(-10.0, 0.3), block(10.0, 0.5)],
+        blocks: (0..blocks).map(|i| block(10.0 * i as f64 - 10.0, 0.3)).collect(),
         block_mass_t: 1e-4,
         platen_mass_t: 1e-3,
         platen_tilt_inertia_t_mm2: None,
@@ -43,23 +44,26 @@ fn round_trip(c: &mut Criterion) {
         }),
     ];
     for (name, mut command) in adapters {
-        let mut adapter = match Adapter::spawn(name, &mut command, DEFAULT_TIMEOUT) {
-            Ok(adapter) => adapter,
-            Err(e) => {
-                eprintln!("skipping the {name} adapter: {e}");
-                continue;
-            }
-        };
-        adapter.build(&pair()).expect("the null adapter builds any rig");
-        let input = StepInput {
-            slider_x_mm: 1.0,
-            platen_force_n: -1000.0,
-            platen_torque_n_mm: 0.0,
-            lateral_n: vec![1.0, 2.0],
-            normal_n: vec![500.0, 500.0],
-        };
-        group.bench_function(name, |b| b.iter(|| adapter.step(&input).expect("the null adapter steps")));
-        adapter.shutdown().expect("the null adapter shuts down");
+        for blocks in [2, 4, 16] {
+            let mut adapter = match Adapter::spawn(name, &mut command, DEFAULT_TIMEOUT) {
+                Ok(adapter) => adapter,
+                Err(e) => {
+                    eprintln!("skipping the {name} adapter: {e}");
+                    break;
+                }
+            };
+            adapter.build(&rig_of(blocks)).expect("the null adapter builds any rig");
+            let input = StepInput {
+                slider_x_mm: 1.0,
+                platen_force_n: -1000.0,
+                platen_torque_n_mm: 0.0,
+                lateral_n: vec![1.0; blocks],
+                normal_n: vec![500.0; blocks],
+            };
+            let id = if blocks == 2 { name.to_string() } else { format!("{name}_{blocks}_blocks") };
+            group.bench_function(id, |b| b.iter(|| adapter.step(&input).expect("the null adapter steps")));
+            adapter.shutdown().expect("the null adapter shuts down");
+        }
     }
     group.finish();
 }
