@@ -12,6 +12,9 @@ use janus::rig::conformance;
 use janus::rig::settings::RigSettings;
 use std::time::Instant;
 
+mod common;
+use common::children_of;
+
 /// MuJoCo for Python as registered (`adapters/registry/mujoco-py-RELEASE.ron`): its model id and
 /// its extras; fails with the install command when it is not installed.
 fn python_mujoco(release: &str) -> (ModelId, ProcessExtras) {
@@ -63,13 +66,16 @@ fn mujoco_3_17_through_python_reproduces_the_linked_rig_on_the_conformance_routi
     }
 }
 
-/// The adapters `janus` started, by reading its threads' children from /proc.
-fn children_of(pid: u32) -> Vec<u32> {
-    let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).expect("janus's threads");
-    tasks
-        .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("children")).ok())
-        .flat_map(|list| list.split_whitespace().map(|p| p.parse().unwrap()).collect::<Vec<u32>>())
-        .collect()
+/// MuJoCo 4.2.0 through Python is its own release: it must pass every case of the routine on its
+/// own (measured 2026-12-25: the same worst fraction per case as 3.17.0, docs/conformance.md).
+#[test]
+fn mujoco_4_2_through_python_passes_every_case_of_the_conformance_routine() {
+    let (model, mujoco) = python_mujoco("4.2");
+    let cases =
+        conformance::run::<ProcessRig>(model, &RigSettings::default(), &mujoco).expect("adapter runs");
+    for case in &cases {
+        assert!(case.passed(), "case {} fails on MuJoCo 4.2.0: {:?}", case.case, case.checks);
+    }
 }
 
 /// SIGTERM (Slurm at a time limit) in the middle of a run on an external engine: janus stops
