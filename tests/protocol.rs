@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{janus, text};
+use common::{children_of, janus, text};
 use janus::process_model::adapter::{Adapter, AdapterError};
 use janus::process_model::protocol::{
     self, BlockDescription, HelloReply, ProtocolError, RigDescription, StepInput, StepState, RECENTRE,
@@ -290,4 +290,41 @@ fn an_engine_janus_cannot_start_is_refused_before_anything_runs_with_what_to_do(
     let malformed = janus(&["conformance", "--engine", "python3 adapter.py"]);
     assert_eq!(malformed.status.code(), Some(2));
     assert!(text(&malformed.stderr).contains("NAME=COMMAND"), "{}", text(&malformed.stderr));
+}
+
+/// SIGTERM (or Ctrl-C) while an external engine's adapter hangs: janus gives up on it about a
+/// second after the signal (`protocol::STOP_GRACE`), not at its 30 s timeout, exits 130 as a
+/// stopped run does, and the adapter is gone with it.
+#[test]
+fn a_signal_while_an_adapter_hangs_stops_janus_within_seconds() {
+    let engine = format!("hung={} --misbehave hang-at-step", env!("CARGO_BIN_EXE_janus-null-adapter"));
+    let mut janus = Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(["validate", "scenarios/steady_wear.ron", "--models", "map", "--engine", &engine])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let adapters = loop {
+        let adapters = children_of(janus.id());
+        if !adapters.is_empty() || started.elapsed().as_secs() > 30 {
+            break adapters;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(adapters.len(), 1, "janus runs one adapter");
+    std::thread::sleep(Duration::from_millis(500)); // it hangs at its first step by now
+    rustix::process::kill_process(
+        rustix::process::Pid::from_raw(janus.id() as i32).unwrap(),
+        rustix::process::Signal::TERM,
+    )
+    .unwrap();
+    let signalled = Instant::now();
+    let status = janus.wait().unwrap();
+    let took = signalled.elapsed().as_secs_f64();
+    assert_eq!(status.code(), Some(130), "stopped by SIGTERM");
+    assert!(took < 4.0, "stopped {took:.1} s after the signal");
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(adapters.iter().all(|&a| dead(a)), "an adapter outlived janus");
 }

@@ -412,7 +412,12 @@ fn stop_on_signal() -> StopFlag {
     let handle = stop.clone();
     // Fails only if a handler is already installed (a second call in one process); the first
     // one then keeps stopping runs through its own flag, so nothing is lost by going on.
-    let _ = ctrlc::set_handler(move || handle.request());
+    // A run on an external engine stops at its next sample too; one whose adapter hangs is given
+    // up on a second later instead of at the adapter's timeout.
+    let _ = ctrlc::set_handler(move || {
+        handle.request();
+        crate::process_model::protocol::stopping();
+    });
     stop
 }
 

@@ -167,7 +167,8 @@ pub struct Runs {
 }
 
 /// Runs `models` one after another on the scenario. A failed model does not stop the others; a
-/// stop request does (the interrupted run is kept, later models do not start). With `cycles:
+/// stop request does (the interrupted run is kept, later models do not start; a model that fails
+/// after the request counts as stopped). With `cycles:
 /// Settle(max)` the map, which comes first, runs until it settles, and the models after it run
 /// for the cycles it needed.
 pub fn run_models<M: std::borrow::Borrow<dyn Model>>(
@@ -199,7 +200,10 @@ pub fn run_models<M: std::borrow::Borrow<dyn Model>>(
             Err(e) => failure = failure.or(Some(e)),
         }
     }
+    // A model that failed once a stop was requested was most likely cut off by it (an external
+    // engine's wait for its adapter ends a second after the signal: `protocol::STOP_GRACE`).
     let stopped = runs.len() + usize::from(failure.is_some()) + not_applicable.len() < models.len()
-        || runs.iter().any(|r| r.outcome.termination == Termination::Interrupted);
+        || runs.iter().any(|r| r.outcome.termination == Termination::Interrupted)
+        || (failure.is_some() && stop.requested());
     Runs { runs, failure, stopped, not_applicable }
 }

@@ -9,6 +9,7 @@
 //! Server Protocol). [`ERROR`] answers any request the adapter could not carry out.
 
 use std::io::{Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// The protocol version janus speaks; an adapter that answers the handshake with another fails
@@ -77,6 +78,8 @@ pub enum ProtocolError {
     Adapter(String),
     #[error("no answer within the timeout (the adapter hangs or is far too slow); it was stopped")]
     TimedOut,
+    #[error("janus was asked to stop (Ctrl-C or a signal) while it waited for the adapter; it was stopped")]
+    Abandoned,
 }
 
 impl From<std::io::Error> for ProtocolError {
@@ -85,6 +88,8 @@ impl From<std::io::Error> for ProtocolError {
             ProtocolError::Closed
         } else if e.kind() == std::io::ErrorKind::TimedOut {
             ProtocolError::TimedOut
+        } else if e.kind() == std::io::ErrorKind::Other && e.to_string() == ABANDONED_MESSAGE {
+            ProtocolError::Abandoned
         } else {
             ProtocolError::Io(e.to_string())
         }
@@ -164,6 +169,25 @@ pub struct StepState {
 /// trip, short beside an engine step of a millisecond.
 pub const SPIN: Duration = Duration::from_micros(200);
 
+/// The longest one poll(2) waits before the reader looks whether janus is stopping.
+const STOP_CHECK: Duration = Duration::from_millis(50);
+
+/// How long a wait for an answer may go on once janus is stopping: an adapter that works answers
+/// a step within microseconds, so its run stops at its next sample as any run does; one that
+/// hangs is given up on after this, not after its timeout.
+pub const STOP_GRACE: Duration = Duration::from_secs(1);
+
+/// Set once janus is asked to stop ([`stopping`]).
+static STOPPING: AtomicBool = AtomicBool::new(false);
+const ABANDONED_MESSAGE: &str = "janus is stopping";
+
+/// Says that janus is stopping (Ctrl-C, SIGTERM): from now on a wait for an adapter's answer that
+/// has lasted [`STOP_GRACE`] ends as [`ProtocolError::Abandoned`], so that a hung adapter holds
+/// janus for about a second, not for its timeout.
+pub fn stopping() {
+    STOPPING.store(true, Ordering::SeqCst);
+}
+
 /// A pipe read without sleeping at first: non-blocking, spun on for [`SPIN`], then waited on in
 /// poll(2), until `deadline` if there is one (then `TimedOut`). On this 2-core virtual machine a
 /// process woken from a blocking read costs some 70 us (two processes ping-ponging a byte through
@@ -185,7 +209,8 @@ impl<R: Read + std::os::fd::AsFd> SpinningReader<R> {
 
 impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let spin_until = Instant::now() + SPIN;
+        let waiting_since = Instant::now();
+        let spin_until = waiting_since + SPIN;
         loop {
             match self.inner.read(buf) {
                 Err(e)
@@ -199,6 +224,10 @@ impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
             if self.deadline.is_some_and(|d| now >= d) {
                 return Err(std::io::ErrorKind::TimedOut.into());
             }
+            if STOPPING.load(Ordering::Relaxed) && now >= waiting_since + STOP_GRACE {
+                // Not `Interrupted`: `read_exact` retries those.
+                return Err(std::io::Error::other(ABANDONED_MESSAGE));
+            }
             if now < spin_until {
                 // Yield rather than spin: with more busy processes than cores (two runs, each
                 // janus and its adapter, on two cores) a spinning reader takes the core its
@@ -206,7 +235,8 @@ impl<R: Read + std::os::fd::AsFd> Read for SpinningReader<R> {
                 std::thread::yield_now();
                 continue;
             }
-            let wait = self.deadline.and_then(|d| rustix::event::Timespec::try_from(d - now).ok());
+            let wait = self.deadline.map_or(STOP_CHECK, |d| (d - now).min(STOP_CHECK));
+            let wait = rustix::event::Timespec::try_from(wait).ok();
             let mut fds = [rustix::event::PollFd::new(&self.inner, rustix::event::PollFlags::IN)];
             match rustix::event::poll(&mut fds, wait.as_ref()) {
                 Ok(_) | Err(rustix::io::Errno::INTR) => {}

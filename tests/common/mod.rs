@@ -86,3 +86,12 @@ pub fn with_wear_potential(mut s: Scenario, xs: f64) -> Scenario {
         xs * s.rig.contact_area_mm2 / (s.rig.normal_stiffness_n_per_mm * s.rig.stroke_mm);
     s
 }
+
+/// The processes janus (`pid`) started, by reading its threads' children from /proc.
+pub fn children_of(pid: u32) -> Vec<u32> {
+    let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).expect("janus's threads");
+    tasks
+        .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("children")).ok())
+        .flat_map(|list| list.split_whitespace().map(|p| p.parse().unwrap()).collect::<Vec<u32>>())
+        .collect()
+}
