@@ -13,7 +13,7 @@ use janus::rig::settings::RigSettings;
 use std::time::Instant;
 
 mod common;
-use common::children_of;
+use common::sigterm_once_its_adapter_runs;
 
 /// MuJoCo for Python as registered (`adapters/registry/mujoco-py-RELEASE.ron`): its model id and
 /// its extras; fails with the install command when it is not installed.
@@ -83,34 +83,12 @@ fn mujoco_4_2_through_python_passes_every_case_of_the_conformance_routine() {
 #[test]
 fn sigterm_during_an_external_engines_run_stops_janus_and_its_adapter() {
     python_mujoco("3.17");
-    let mut janus = std::process::Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(["validate", "scenarios/table1.ron", "--models", "map,mujoco-py-3.17"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    let adapters = loop {
-        let adapters = children_of(janus.id());
-        if !adapters.is_empty() || started.elapsed().as_secs() > 30 {
-            break adapters;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    };
-    assert_eq!(adapters.len(), 1, "janus runs one adapter");
-    std::thread::sleep(std::time::Duration::from_secs(2)); // well into its first strokes
-    rustix::process::kill_process(
-        rustix::process::Pid::from_raw(janus.id() as i32).unwrap(),
-        rustix::process::Signal::TERM,
-    )
-    .unwrap();
-    let signalled = Instant::now();
-    let status = janus.wait().unwrap();
+    let args = ["validate", "scenarios/table1.ron", "--models", "map,mujoco-py-3.17"];
+    // Two seconds after the adapter started janus is well into its first strokes.
+    let (status, took, adapter) = sigterm_once_its_adapter_runs(&args, std::time::Duration::from_secs(2));
     assert_eq!(status.code(), Some(130), "stopped by SIGTERM");
-    assert!(signalled.elapsed().as_secs_f64() < 5.0, "stopped in {:.1} s", signalled.elapsed().as_secs_f64());
+    assert!(took < 5.0, "stopped in {took:.1} s");
     std::thread::sleep(std::time::Duration::from_millis(200));
-    for adapter in adapters {
-        let state = std::fs::read_to_string(format!("/proc/{adapter}/stat")).unwrap_or_default();
-        assert!(state.is_empty(), "the adapter {adapter} outlived janus: {state}");
-    }
+    let state = std::fs::read_to_string(format!("/proc/{adapter}/stat")).unwrap_or_default();
+    assert!(state.is_empty(), "the adapter {adapter} outlived janus: {state}");
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{children_of, janus, text};
+use common::{janus, sigterm_once_its_adapter_runs, text};
 use janus::process_model::adapter::{Adapter, AdapterError};
 use janus::process_model::protocol::{
     self, BlockDescription, HelloReply, ProtocolError, RigDescription, StepInput, StepState, RECENTRE,
@@ -298,33 +298,11 @@ fn an_engine_janus_cannot_start_is_refused_before_anything_runs_with_what_to_do(
 #[test]
 fn a_signal_while_an_adapter_hangs_stops_janus_within_seconds() {
     let engine = format!("hung={} --misbehave hang-at-step", env!("CARGO_BIN_EXE_janus-null-adapter"));
-    let mut janus = Command::new(env!("CARGO_BIN_EXE_janus"))
-        .args(["validate", "scenarios/steady_wear.ron", "--models", "map", "--engine", &engine])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    let adapters = loop {
-        let adapters = children_of(janus.id());
-        if !adapters.is_empty() || started.elapsed().as_secs() > 30 {
-            break adapters;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    assert_eq!(adapters.len(), 1, "janus runs one adapter");
-    std::thread::sleep(Duration::from_millis(500)); // it hangs at its first step by now
-    rustix::process::kill_process(
-        rustix::process::Pid::from_raw(janus.id() as i32).unwrap(),
-        rustix::process::Signal::TERM,
-    )
-    .unwrap();
-    let signalled = Instant::now();
-    let status = janus.wait().unwrap();
-    let took = signalled.elapsed().as_secs_f64();
+    let args = ["validate", "scenarios/steady_wear.ron", "--models", "map", "--engine", &engine];
+    // Half a second after the adapter started it hangs at its first step.
+    let (status, took, adapter) = sigterm_once_its_adapter_runs(&args, Duration::from_millis(500));
     assert_eq!(status.code(), Some(130), "stopped by SIGTERM");
     assert!(took < 4.0, "stopped {took:.1} s after the signal");
     std::thread::sleep(Duration::from_millis(200));
-    assert!(adapters.iter().all(|&a| dead(a)), "an adapter outlived janus");
+    assert!(dead(adapter), "the adapter outlived janus");
 }

@@ -88,10 +88,44 @@ pub fn with_wear_potential(mut s: Scenario, xs: f64) -> Scenario {
 }
 
 /// The processes janus (`pid`) started, by reading its threads' children from /proc.
-pub fn children_of(pid: u32) -> Vec<u32> {
+fn children_of(pid: u32) -> Vec<u32> {
     let tasks = std::fs::read_dir(format!("/proc/{pid}/task")).expect("janus's threads");
     tasks
         .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("children")).ok())
         .flat_map(|list| list.split_whitespace().map(|p| p.parse().unwrap()).collect::<Vec<u32>>())
         .collect()
+}
+
+/// Runs janus with `args` from the repository root, waits until it has started its one adapter
+/// and `after` more, and sends it SIGTERM (Slurm at a time limit, or Ctrl-C): its exit status, the
+/// seconds from the signal to its exit, and the adapter's pid.
+pub fn sigterm_once_its_adapter_runs(
+    args: &[&str],
+    after: std::time::Duration,
+) -> (std::process::ExitStatus, f64, u32) {
+    let mut janus = Command::new(env!("CARGO_BIN_EXE_janus"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let adapters = loop {
+        let adapters = children_of(janus.id());
+        if !adapters.is_empty() || started.elapsed().as_secs() > 30 {
+            break adapters;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert_eq!(adapters.len(), 1, "janus runs one adapter");
+    std::thread::sleep(after);
+    rustix::process::kill_process(
+        rustix::process::Pid::from_raw(janus.id() as i32).unwrap(),
+        rustix::process::Signal::TERM,
+    )
+    .unwrap();
+    let signalled = std::time::Instant::now();
+    let status = janus.wait().unwrap();
+    (status, signalled.elapsed().as_secs_f64(), adapters[0])
 }
