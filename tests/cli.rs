@@ -458,6 +458,23 @@ fn a_scenarios_pybullet_block_is_validated_key_by_key() {
 }
 
 #[test]
+fn a_scenarios_drake_block_is_validated_key_by_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let block = "drake: Drake(substeps: 0, near_rigid_threshold: 2.0, relaxation_time_s: -1.0),\n    cycles:";
+    let bad = scenario_file(dir.path(), "bad.ron", &GOOD.replacen("cycles:", block, 1));
+    let out = janus(&["validate", &bad]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("drake.substeps must be within [1e0, 2.56e2], got 0e0"), "{stderr}");
+    assert!(stderr.contains("drake.near_rigid_threshold must be within [0e0, 1e0], got 2e0"), "{stderr}");
+    assert!(stderr.contains("drake.relaxation_time_s"), "{stderr}");
+    let good = block.replace("substeps: 0", "substeps: 2").replace("2.0", "0.5").replace("-1.0", "1e-4");
+    let good = scenario_file(dir.path(), "good.ron", &GOOD.replacen("cycles:", &good, 1));
+    let out = janus(&["validate", &good, "--models", "map,closed-form"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}
+
+#[test]
 fn reports_and_replays_name_each_engines_release() {
     // The version Cargo.lock resolved, read here independently of build.rs.
     let lock = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock")).unwrap();

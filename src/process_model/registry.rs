@@ -18,7 +18,7 @@ use std::time::Duration;
 pub const DEFAULT_TIMEOUT_S: f64 = 30.0;
 
 /// The scenario blocks an adapter can be sent in `build` (`process_model::rig::ProcessRig`).
-pub const SETTINGS_BLOCKS: [&str; 2] = ["mujoco", "pybullet"];
+pub const SETTINGS_BLOCKS: [&str; 3] = ["mujoco", "pybullet", "drake"];
 
 /// One file of `adapters/registry/`.
 #[derive(Debug, Deserialize)]

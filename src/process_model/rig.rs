@@ -103,6 +103,7 @@ impl EngineRig for ProcessRig {
         let settings = match base.engine.settings_block.as_deref() {
             Some("mujoco") => serde_json::to_value(scenario.mujoco).expect("settings serialise"),
             Some("pybullet") => serde_json::to_value(scenario.pybullet).expect("settings serialise"),
+            Some("drake") => serde_json::to_value(scenario.drake).expect("settings serialise"),
             _ => serde_json::Value::Null,
         };
         ProcessExtras { engine: Arc::clone(&base.engine), settings }
@@ -325,11 +326,14 @@ mod tests {
         let mut scenario = Scenario::table1();
         scenario.pybullet.solver_iterations = Some(7);
         scenario.mujoco.substeps = Some(3);
+        scenario.drake.substeps = Some(5);
         let sent = |block| ProcessRig::extras_for(&engine(block), &scenario).settings;
         assert_eq!(sent(Some("pybullet"))["solver_iterations"], 7);
         assert_eq!(sent(Some("pybullet"))["contact_erp"], serde_json::Value::Null, "unset keys go as null");
         assert!(sent(Some("pybullet")).get("cone").is_none(), "no MuJoCo key reaches Bullet");
         assert_eq!(sent(Some("mujoco"))["substeps"], 3);
+        assert_eq!(sent(Some("drake"))["substeps"], 5);
+        assert!(sent(Some("drake")).get("solver_iterations").is_none(), "no Bullet key reaches Drake");
         assert_eq!(sent(None), serde_json::Value::Null);
     }
 }

@@ -58,6 +58,9 @@ pub struct Scenario {
     /// Overrides of Bullet's own settings, sent to the PyBullet adapter (its defaults:
     /// adapters/pybullet_adapter.py, measured in docs/pybullet-settings.md).
     pub pybullet: PybulletOverrides,
+    /// Overrides of Drake's own settings, sent to the Drake adapter (its defaults:
+    /// adapters/drake_adapter.py, measured in docs/drake-settings.md).
+    pub drake: DrakeOverrides,
 }
 
 /// A scenario as written in a file: the blocks as `a:`/`b:` or as `blocks:`.
@@ -93,6 +96,8 @@ struct ScenarioFile {
     mujoco: MujocoOverrides,
     #[serde(default, skip_serializing_if = "PybulletOverrides::is_default")]
     pybullet: PybulletOverrides,
+    #[serde(default, skip_serializing_if = "DrakeOverrides::is_default")]
+    drake: DrakeOverrides,
 }
 
 /// Writes a present optional field as its value (`a: (friction: 0.9)`), as the files have it and
@@ -131,6 +136,7 @@ impl TryFrom<ScenarioFile> for Scenario {
             avian: f.avian,
             mujoco: f.mujoco,
             pybullet: f.pybullet,
+            drake: f.drake,
         };
         // Two blocks listed with the default names and positions are the paper's pair, the same
         // scenario as a:/b: (which leave both unset).
@@ -166,6 +172,7 @@ impl From<Scenario> for ScenarioFile {
             avian: s.avian,
             mujoco: s.mujoco,
             pybullet: s.pybullet,
+            drake: s.drake,
         }
     }
 }
@@ -638,6 +645,36 @@ pub struct PybulletOverrides {
 impl PybulletOverrides {
     pub fn is_default(&self) -> bool {
         *self == PybulletOverrides::default()
+    }
+}
+
+/// How Drake is run through the Drake adapter (every contact approximation, `drake-lagged`,
+/// `drake-sap`, `drake-similar`) beyond the physical settings every engine reads (`simulation:`);
+/// absent values take the adapter's defaults (docs/drake-settings.md, where each is measured).
+/// Sent to the adapter as its build request's `settings`, unset keys as null.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Drake", deny_unknown_fields, default)]
+pub struct DrakeOverrides {
+    /// Drake steps per physics step of the rig (the springs held over them).
+    pub substeps: Option<u32>,
+    /// Hunt and Crossley's dissipation d [s/mm] of the blocks' contacts (kLagged, kSimilar): the
+    /// normal force is k x (1 + d v).
+    pub dissipation_s_per_mm: Option<f64>,
+    /// The relaxation time of the blocks' contacts' linear dissipation [s] (kSap).
+    pub relaxation_time_s: Option<f64>,
+    /// SAP's near-rigid threshold beta (`sap_near_rigid_threshold`), in [0, 1]; 0 turns it off.
+    pub near_rigid_threshold: Option<f64>,
+    /// The slip speed below which friction is regularised [mm/s] (`stiction_tolerance`; kLagged,
+    /// kSimilar).
+    pub stiction_tolerance_mm_per_s: Option<f64>,
+    /// Hydroelastic contact instead of point contact: each block a compliant box of this
+    /// hydroelastic modulus [N/mm^2] on a rigid slider.
+    pub hydroelastic_modulus_n_per_mm2: Option<f64>,
+}
+
+impl DrakeOverrides {
+    pub fn is_default(&self) -> bool {
+        *self == DrakeOverrides::default()
     }
 }
 

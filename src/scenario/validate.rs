@@ -6,7 +6,7 @@
 //! [`limits`], and a violation names the quantity, the fields it comes from and its value.
 
 use super::{
-    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, MujocoOverrides, Problem,
+    rapier_defaults, AvianOverrides, Block, BlockParams, Coupling, DrakeOverrides, MujocoOverrides, Problem,
     PybulletOverrides, Scenario, Side, SimulationOverrides, ToleranceOverrides,
 };
 use crate::outcome::ModelId;
@@ -77,6 +77,7 @@ pub(super) fn problems(s: &Scenario) -> Vec<Problem> {
     avian(&mut out, &s.avian);
     mujoco(&mut out, &s.mujoco);
     pybullet(&mut out, &s.pybullet);
+    drake(&mut out, &s.drake);
     if out.0.is_empty() {
         derived(&mut out, s);
     }
@@ -258,6 +259,21 @@ fn pybullet(out: &mut Rules, p: &PybulletOverrides) {
         }
         _ => {}
     }
+}
+
+fn drake(out: &mut Rules, d: &DrakeOverrides) {
+    if let Some(substeps) = d.substeps {
+        out.within("drake.substeps", f64::from(substeps), (1.0, limits::MAX_SUBSTEPS));
+    }
+    if let Some(beta) = d.near_rigid_threshold {
+        out.within("drake.near_rigid_threshold", beta, (0.0, 1.0));
+    }
+    out.positive_where_set(&[
+        ("drake.dissipation_s_per_mm", d.dissipation_s_per_mm),
+        ("drake.relaxation_time_s", d.relaxation_time_s),
+        ("drake.hydroelastic_modulus_n_per_mm2", d.hydroelastic_modulus_n_per_mm2),
+        ("drake.stiction_tolerance_mm_per_s", d.stiction_tolerance_mm_per_s),
+    ]);
 }
 
 /// The list of blocks (2 to 64, unique names) and how they are coupled.

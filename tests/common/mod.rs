@@ -64,6 +64,7 @@ pub fn table1(mu_a: f64, mu_b: f64, cycles: u64) -> Scenario {
         avian: Default::default(),
         mujoco: Default::default(),
         pybullet: Default::default(),
+        drake: Default::default(),
     }
 }
 

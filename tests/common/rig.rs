@@ -20,7 +20,14 @@ pub fn contact_losses<R: EngineRig>(extras: &R::Extras, difference_mm: f64) -> (
 }
 
 /// [`contact_losses`] on a rig built already.
-pub fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, f64) {
+pub fn contact_losses_on<R: EngineRig>(rig: R, difference_mm: f64) -> (usize, f64) {
+    let (lost, loads_n) = stroke_mean_loads_on(rig, difference_mm);
+    (lost, loads_n[0])
+}
+
+/// [`contact_losses_on`] with every block's stroke-mean load [N]: block a's lost steps, then the
+/// loads in block order.
+pub fn stroke_mean_loads_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, Vec<f64>) {
     rig.set_worn_heights(&[difference_mm, 0.0]).unwrap();
     rig.stroke(None).unwrap();
     rig.recentre();
@@ -28,12 +35,14 @@ pub fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize
     rig.set_lateral_anchors(&start);
     let steps = rig.settings().stroke_steps();
     let stroke_mm = rig.array().stroke_mm;
-    let (mut lost, mut load_sum) = (0, 0.0);
+    let (mut lost, mut load_sums) = (0, vec![0.0; 2]);
     for k in 1..=steps {
         rig.step_slider_to(slider_target_mm(stroke_mm, k, steps)).unwrap();
-        let load = rig.contact_load_n()[0];
-        lost += usize::from(load == 0.0);
-        load_sum += load;
+        let loads = rig.contact_load_n();
+        lost += usize::from(loads[0] == 0.0);
+        for (sum, load) in load_sums.iter_mut().zip(loads) {
+            *sum += load;
+        }
     }
-    (lost, load_sum / steps as f64)
+    (lost, load_sums.into_iter().map(|sum| sum / steps as f64).collect())
 }
