@@ -33,6 +33,8 @@ from pydrake.geometry import (
     AddContactMaterial,
     AddRigidHydroelasticProperties,
     Box,
+    CollisionFilterDeclaration,
+    GeometrySet,
     HalfSpace,
     ProximityProperties,
 )
@@ -66,9 +68,8 @@ DEFAULTS = {
     "dissipation_s_per_mm": None,
     # The linear dissipation's relaxation time [s] (sap): null, critical, 2 / w.
     "relaxation_time_s": None,
-    # SAP's near-rigid threshold (Drake's sap_near_rigid_threshold, the beta of Castro et al.):
-    # null, Drake's 1.0, but 0 (off) for kSap (APPROXIMATION_DEFAULTS).
-    "near_rigid_threshold": None,
+    # SAP's near-rigid threshold (Drake's sap_near_rigid_threshold, the beta of Castro et al.).
+    "near_rigid_threshold": 1.0,
     # The slip speed below which kLagged and kSimilar regularise friction [mm/s]: Drake's default
     # number, 1e-4 (m/s in SI). It changes nothing on this rig from 1e-8 to 1 (Drake 1).
     "stiction_tolerance_mm_per_s": 1e-4,
@@ -77,12 +78,6 @@ DEFAULTS = {
     # point contact for geometry without hydroelastic properties, as all of it is otherwise).
     "hydroelastic_modulus_n_per_mm2": None,
 }
-# Where an approximation's defaults differ from DEFAULTS (docs/drake-settings.md): kSap's
-# near-rigid regime would soften the rig's 1e4 Hz contact to what one step resolves; off, its
-# loads are the closest (at 9 mm apart +0.95 % against +3.37 %), for 1.3 times the time.
-APPROXIMATION_DEFAULTS = {"sap": {"near_rigid_threshold": 0.0}}
-# Drake's own near-rigid threshold.
-DRAKE_NEAR_RIGID_THRESHOLD = 1.0
 # The load at which the default dissipation is critical [N]: the pair's mean, Table 1's F_T / 2.
 NOMINAL_LOAD_N = 500.0
 
@@ -94,9 +89,10 @@ def inertia(mass, radius_mm):
     return SpatialInertia(mass, [0.0, 0.0, 0.0], UnitInertia(g, g, g))
 
 
-def box_pose(height_mm):
-    """A block's box's pose in the block's frame: its centre half its height below the top face."""
-    return RigidTransform([0.0, -0.5 * height_mm, 0.0])
+def box_pose(height_mm, offset_z_mm):
+    """A block's box's pose in the block's frame (on the joints' axes, at the top face): its centre
+    half its height below the top face, at the block's place across the platen."""
+    return RigidTransform([0.0, -0.5 * height_mm, offset_z_mm])
 
 
 class DrakeRig:
@@ -105,9 +101,7 @@ class DrakeRig:
         unknown = set(given) - set(DEFAULTS)
         if unknown:
             raise ValueError(f"unknown Drake settings {sorted(unknown)}; known: {sorted(DEFAULTS)}")
-        defaults = {**DEFAULTS, **APPROXIMATION_DEFAULTS.get(approximation, {})}
-        self.settings = {k: v if given.get(k) is None else given[k] for k, v in defaults.items()}
-        beta = self.settings["near_rigid_threshold"]
+        self.settings = {k: v if given.get(k) is None else given[k] for k, v in DEFAULTS.items()}
         self.dt = rig["timestep_s"]
         self.substeps = self.settings["substeps"]
         self.n = n = len(rig["blocks"])
@@ -116,7 +110,7 @@ class DrakeRig:
             time_step=self.dt / self.substeps,
             contact_model="point" if modulus is None else "hydroelastic_with_fallback",
             discrete_contact_approximation=approximation,
-            sap_near_rigid_threshold=DRAKE_NEAR_RIGID_THRESHOLD if beta is None else beta,
+            sap_near_rigid_threshold=self.settings["near_rigid_threshold"],
             stiction_tolerance=self.settings["stiction_tolerance_mm_per_s"],
         )
         builder = DiagramBuilder()
@@ -151,6 +145,7 @@ class DrakeRig:
             relaxation = 2.0 / omega
         self.blocks, self.block_x, self.block_y, self.geometries = [], [], [], []
         self.half_sides = [b["half_side_mm"] for b in rig["blocks"]]
+        self.offsets_z = [b["offset_z_mm"] for b in rig["blocks"]]
         for i, b in enumerate(rig["blocks"]):
             h, height = b["half_side_mm"], b["height_mm"]
             block = plant.AddRigidBody(f"block{i}", inertia(mass, h))
@@ -168,7 +163,7 @@ class DrakeRig:
                 AddCompliantHydroelasticProperties(h, modulus, props)
             self.geometries.append(
                 plant.RegisterCollisionGeometry(
-                    block, box_pose(height), Box(2 * h, height, 2 * h), f"block{i}", props
+                    block, box_pose(height, b["offset_z_mm"]), Box(2 * h, height, 2 * h), f"block{i}", props
                 )
             )
             self.blocks.append(block)
@@ -190,6 +185,9 @@ class DrakeRig:
                 RevoluteJoint("platen_tilt", carriage.body_frame(), platen.body_frame(), [1.0, 0.0, 0.0], 0.0)
             )
         plant.Finalize()
+        # Only a block and the slider touch (Drake collides every pair of bodies not joined).
+        blocks = GeometrySet(self.geometries)
+        self.scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(blocks))
         self.plant = plant
         self.source_id = plant.get_source_id()
         self.diagram = builder.Build()
@@ -260,7 +258,7 @@ class DrakeRig:
         """The block's box resized in place (`SceneGraph.ChangeShape`), its top face kept."""
         side = 2.0 * self.half_sides[index]
         box = Box(side, height_mm, side)
-        self.scene_graph.ChangeShape(self.geometry_context, self.source_id, self.geometries[index], box, box_pose(height_mm))
+        self.scene_graph.ChangeShape(self.geometry_context, self.source_id, self.geometries[index], box, box_pose(height_mm, self.offsets_z[index]))
 
     def recentre(self):
         """The slider back by its last target, every block back to x = 0 (as the linked rigs)."""
