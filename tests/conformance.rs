@@ -149,13 +149,25 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
             .output()
             .expect("janus runs")
     };
-    // Every engine built in, and every installed external engine, runs when none is named.
-    let engines = janus::cli::models::chosen_engines(&[]).unwrap().len();
+    // Named, the engines built in: with none named, every installed external engine joins them,
+    // and those are held to their own findings by their own tests (tests/pybullet.rs,
+    // tests/drake.rs: Drake fails the routine's sticking cases, as it should).
+    let built_in = janus::cli::models::engines();
+    let default_set = janus::cli::models::chosen_engines(&[]).unwrap();
+    assert_eq!(
+        default_set[..built_in.len()],
+        built_in[..],
+        "the default set starts with the built-in engines"
+    );
+    let engines = built_in.len();
+    let names: Vec<&str> = built_in.iter().map(|e| e.name()).collect();
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("c.json");
     let figure = dir.path().join("figure");
     let out = run(&[
         "conformance",
+        "--engines",
+        &names.join(","),
         "tests/fixtures/fast_wear.ron",
         "--report",
         report.to_str().unwrap(),
@@ -183,6 +195,9 @@ fn janus_conformance_prints_every_case_and_scenario_for_every_engine_and_refuses
         assert_eq!(s["verdict"], "agree", "{s}");
         let worst = s["worst_fraction_of_tolerance"].as_f64().unwrap();
         assert!(worst > 0.0 && worst <= 1.0, "{s}");
+        // The check that used that fraction: one of this engine's, named as in `validate`.
+        let worst_check = s["worst_check"].as_str().unwrap();
+        assert!(worst_check.starts_with(&format!("{}.", s["engine"].as_str().unwrap())), "{s}");
         assert!(s["strokes_per_second"].as_f64().unwrap() > 0.0, "{s}");
     }
     let row =

@@ -53,6 +53,9 @@ struct ScenarioRun {
     verdict: Verdict,
     /// The largest fraction of its tolerance any of the engine's checks used (above 1: failed).
     worst_fraction_of_tolerance: f64,
+    /// The check that used it (the name an expected failure's entry gives), if any has a tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    worst_check: Option<String>,
     /// The engine's strokes simulated per second of its run (not in the checks).
     strokes_per_second: Option<f64>,
 }
@@ -223,8 +226,8 @@ fn on_engine(scenario: &LoadedScenario, engine: ModelId, stop: &StopFlag) -> Sce
         .checks
         .iter()
         .filter(|c| c.name.starts_with(&own))
-        .filter_map(Check::tolerance_used)
-        .fold(0.0, f64::max);
+        .filter_map(|c| Some((c, c.tolerance_used()?)))
+        .max_by(|(_, a), (_, b)| a.total_cmp(b));
     let strokes_per_second = result.runs.iter().find(|r| r.model == engine).and_then(|r| {
         let strokes = r.outcome.statistics?.strokes_simulated as f64;
         Some(strokes / r.wall_time_s?)
@@ -234,7 +237,8 @@ fn on_engine(scenario: &LoadedScenario, engine: ModelId, stop: &StopFlag) -> Sce
         file: scenario.origin.clone(),
         engine: engine.name(),
         verdict: result.verdict,
-        worst_fraction_of_tolerance: worst,
+        worst_fraction_of_tolerance: worst.map_or(0.0, |(_, fraction)| fraction),
+        worst_check: worst.map(|(check, _)| check.name.clone()),
         strokes_per_second,
     }
 }
