@@ -3,7 +3,7 @@
 //! `bash scripts/install-pybullet.sh`, so it is ignored by plain `cargo test`; .ci/run installs
 //! PyBullet and runs it with the other ignored tests.
 
-use janus::outcome::{Check, CheckValue};
+use janus::outcome::Check;
 use janus::process_model::registry::{self, Registered};
 use janus::process_model::rig::{ProcessExtras, ProcessRig};
 use janus::rapier_model::engine_f64::RapierRig;
@@ -14,7 +14,7 @@ use serde_json::json;
 use std::time::Instant;
 
 mod common;
-use common::rig::contact_losses;
+use common::rig::{contact_losses, value};
 
 /// The registered `pybullet` engine; panics with the install command if it is not installed.
 fn pybullet() -> Registered {
@@ -44,17 +44,6 @@ fn pybullet_passes_every_case_of_the_conformance_routine() {
     for case in &cases {
         let failed: Vec<String> = case.checks.iter().filter(|c| !c.pass).map(|c| format!("{c:?}")).collect();
         assert!(case.passed(), "case {} fails: {failed:?}", case.case);
-    }
-}
-
-/// The value of the check whose name ends in `.<what>`.
-fn value<'a>(checks: impl IntoIterator<Item = &'a Check>, what: &str) -> f64 {
-    let suffix = format!(".{what}");
-    let check =
-        checks.into_iter().find(|k| k.name.ends_with(&suffix)).unwrap_or_else(|| panic!("no check {what}"));
-    match check.actual {
-        CheckValue::Number(v) => v,
-        ref other => panic!("{what} is {other:?}"),
     }
 }
 

@@ -2,6 +2,7 @@
 //! and one stroke's contact losses and stroke-mean load.
 
 use janus::analytic::array::BlockArray;
+use janus::outcome::{Check, CheckValue};
 use janus::rig::contract::EngineRig;
 use janus::rig::settings::RigSettings;
 use janus::rig::springs::slider_target_mm;
@@ -20,14 +21,7 @@ pub fn contact_losses<R: EngineRig>(extras: &R::Extras, difference_mm: f64) -> (
 }
 
 /// [`contact_losses`] on a rig built already.
-pub fn contact_losses_on<R: EngineRig>(rig: R, difference_mm: f64) -> (usize, f64) {
-    let (lost, loads_n) = stroke_mean_loads_on(rig, difference_mm);
-    (lost, loads_n[0])
-}
-
-/// [`contact_losses_on`] with every block's stroke-mean load [N]: block a's lost steps, then the
-/// loads in block order.
-pub fn stroke_mean_loads_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, Vec<f64>) {
+pub fn contact_losses_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (usize, f64) {
     rig.set_worn_heights(&[difference_mm, 0.0]).unwrap();
     rig.stroke(None).unwrap();
     rig.recentre();
@@ -35,14 +29,23 @@ pub fn stroke_mean_loads_on<R: EngineRig>(mut rig: R, difference_mm: f64) -> (us
     rig.set_lateral_anchors(&start);
     let steps = rig.settings().stroke_steps();
     let stroke_mm = rig.array().stroke_mm;
-    let (mut lost, mut load_sums) = (0, vec![0.0; 2]);
+    let (mut lost, mut load_sum) = (0, 0.0);
     for k in 1..=steps {
         rig.step_slider_to(slider_target_mm(stroke_mm, k, steps)).unwrap();
-        let loads = rig.contact_load_n();
-        lost += usize::from(loads[0] == 0.0);
-        for (sum, load) in load_sums.iter_mut().zip(loads) {
-            *sum += load;
-        }
+        let load = rig.contact_load_n()[0];
+        lost += usize::from(load == 0.0);
+        load_sum += load;
     }
-    (lost, load_sums.into_iter().map(|sum| sum / steps as f64).collect())
+    (lost, load_sum / steps as f64)
+}
+
+/// The value of the check whose name ends in `.<what>`.
+pub fn value<'a>(checks: impl IntoIterator<Item = &'a Check>, what: &str) -> f64 {
+    let suffix = format!(".{what}");
+    let check =
+        checks.into_iter().find(|k| k.name.ends_with(&suffix)).unwrap_or_else(|| panic!("no check {what}"));
+    match check.actual {
+        CheckValue::Number(v) => v,
+        ref other => panic!("{what} is {other:?}"),
+    }
 }
