@@ -16,6 +16,7 @@ pub mod figures;
 pub mod mujoco_model;
 pub mod observe;
 pub mod outcome;
+pub mod page;
 pub mod process_model;
 pub mod rapier_model;
 pub mod record;

@@ -2,68 +2,47 @@
 //! one table (case x engine -> pass or FAIL with the worst check's fraction of its tolerance),
 //! then every scenario on each engine against the map (scenario x engine -> verdict, the worst
 //! check's fraction of its tolerance, strokes simulated per second). A progress bar on stderr
-//! (hidden when it is not a terminal) counts the scenario runs.
+//! (hidden when it is not a terminal) counts the scenario runs. The report (`--report`), the
+//! figure (`--figure`) and the page (`--html`, marked against `--baseline`) show the same runs.
 
 use super::error::CliError;
 use super::{exit_status, models, stop_on_signal, validate, writable_dir};
+use crate::compare::expected::EXPECTED_FAILURES;
 use crate::compare::{judge, Verdict};
 use crate::execute::{pool, run_models, StopFlag};
-use crate::figures::conformance::{ConformanceCell, EngineColumn};
+use crate::figures::conformance::{ConformanceCell, EngineColumn, ModelCurves};
 use crate::observe::Unobserved;
-use crate::outcome::{Check, ModelId};
+use crate::outcome::ModelId;
+use crate::page::PageInput;
+use crate::report::conformance::{CaseReport, ConformanceReport, EngineReport, ScenarioRun};
 use crate::rig::conformance::{CaseResult, CASES};
 use crate::scenario::LoadedScenario;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// One engine's routine: its id, the routine's wall time [s], and its cases or why its rig failed.
 type EngineRun = (ModelId, f64, Result<Vec<CaseResult>, String>);
 
-#[derive(Serialize)]
-struct EngineReport<'a> {
-    engine: &'static str,
-    /// The engine release the routine ran on (`EngineRig::engine_version`).
-    engine_version: String,
-    /// Whole-routine wall time [s], not in the checks.
-    seconds: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    failure: Option<String>,
-    cases: Vec<CaseReport<'a>>,
-}
+/// One scenario on one engine: the report's cell and, for the page, the map's curves and the
+/// engine's (when it iterated cycles).
+type PairRun = (ScenarioRun, Option<ModelCurves>, Option<ModelCurves>);
 
-#[derive(Serialize)]
-struct CaseReport<'a> {
-    case: &'static str,
-    passed: bool,
-    worst_fraction_of_tolerance: f64,
-    checks: &'a [Check],
-    /// Why the engine could not run the case (its adapter lacks a capability the case needs).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    unsupported: Option<&'a str>,
-}
-
-/// One scenario on one engine, checked against the map.
-#[derive(Debug, Clone, Serialize)]
-struct ScenarioRun {
-    scenario: String,
-    file: String,
-    engine: &'static str,
-    verdict: Verdict,
-    /// The largest fraction of its tolerance any of the engine's checks used (above 1: failed).
-    worst_fraction_of_tolerance: f64,
-    /// The check that used it (the name an expected failure's entry gives), if any has a tolerance.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    worst_check: Option<String>,
-    /// The engine's strokes simulated per second of its run (not in the checks).
-    strokes_per_second: Option<f64>,
+/// Where the conformance run writes what, besides its tables on stdout.
+pub struct Outputs<'a> {
+    /// `--report FILE.json`.
+    pub report: Option<&'a Path>,
+    /// `--figure DIR`: the scenario table as conformance.png/.svg/.csv.
+    pub figure: Option<&'a Path>,
+    /// `--html DIR`: the page, DIR/index.html.
+    pub html: Option<&'a Path>,
+    /// `--baseline OLD.json`: an earlier report the page marks changes against.
+    pub baseline: Option<&'a Path>,
 }
 
 /// Runs the routine on `engines` (every engine built in when empty), then every scenario in
 /// `paths` (the shipped ones when none is named) on each engine, on `jobs` threads, and prints
-/// both tables, as Markdown with `markdown`; `report`: the same as JSON; `figure`: the scenario
-/// table as `conformance.png/.svg/.csv` in that folder. Exit status as
+/// both tables, as Markdown with `markdown`, then writes the [`Outputs`] asked for. Exit status as
 /// `validate`'s: 0 when every engine passes every case it supports and agrees on every scenario (a
 /// case that needs a capability its adapter lacks shows as `unsupported`), 1 when a case
 /// fails or a scenario disagrees, 2 bad input, 3 a rig blew up, 4 the report cannot be written,
@@ -73,15 +52,19 @@ pub fn run(
     paths: &[PathBuf],
     jobs: usize,
     markdown: bool,
-    report: Option<&Path>,
-    figure: Option<&Path>,
+    outputs: Outputs,
 ) -> Result<u8, CliError> {
     let engines = models::chosen_engines(engines)?;
     let paths = if paths.is_empty() { shipped()? } else { paths.to_vec() };
     let scenarios = validate::load_all(&paths)?;
-    if let Some(path) = report {
+    if let Some(path) = outputs.report {
         writable_dir(path)?;
     }
+    let baseline = outputs
+        .baseline
+        .map(|path| crate::report::conformance::read(path).map(|b| (path, b)))
+        .transpose()
+        .map_err(CliError::Usage)?;
     let mut runs: Vec<EngineRun> = Vec::new();
     for &id in &engines {
         let started = Instant::now();
@@ -101,13 +84,15 @@ pub fn run(
         .expect("the template is valid")
         .progress_chars("=> "),
     );
-    let scenario_runs = pool::map_in_order(jobs, &pairs, |&(s, engine)| {
-        let run = on_engine(s, engine, &stop);
-        bar.set_message(format!("last: {} on {}, {}", run.scenario, run.engine, verdict_name(run.verdict)));
+    let pair_runs: Vec<PairRun> = pool::map_in_order(jobs, &pairs, |&(s, engine)| {
+        let run = on_engine(s, engine, outputs.html.is_some(), &stop);
+        bar.set_message(format!("last: {} on {}, {}", run.0.scenario, run.0.engine, run.0.verdict_name()));
         bar.inc(1);
         run
     });
     bar.finish_and_clear();
+    let trajectories = trajectories(&pair_runs, engines.len());
+    let scenario_runs: Vec<ScenarioRun> = pair_runs.into_iter().map(|(run, ..)| run).collect();
     print!("{}", scenario_table(&engines, &scenario_runs, markdown));
 
     let mut verdicts: Vec<Verdict> = scenario_runs.iter().map(|r| r.verdict).collect();
@@ -119,13 +104,13 @@ pub fn run(
     {
         verdicts.push(Verdict::Disagree);
     }
-    let figure_failed = figure.is_some_and(|dir| {
+    let figure_failed = outputs.figure.is_some_and(|dir| {
         let cells: Vec<ConformanceCell> = scenario_runs
             .iter()
             .map(|r| ConformanceCell {
                 scenario: r.scenario.clone(),
-                engine: r.engine,
-                verdict: verdict_name(r.verdict),
+                engine: r.engine.clone(),
+                verdict: r.verdict_name(),
                 worst_fraction_of_tolerance: r.worst_fraction_of_tolerance,
                 strokes_per_second: r.strokes_per_second,
             })
@@ -151,30 +136,45 @@ pub fn run(
             }
         }
     });
-    let write_failed = figure_failed
-        | report.is_some_and(|path| {
-            let written = crate::report::write_atomically(path, |out| {
-                let json =
-                    serde_json::json!({ "engines": engine_reports(&runs), "scenarios": scenario_runs });
-                serde_json::to_writer_pretty(&mut *out, &json)?;
-                writeln!(out)
-            });
-            written
-                .map_err(|e| {
-                    eprintln!(
+    let report = ConformanceReport { engines: engine_reports(&runs), scenarios: scenario_runs };
+    let page_failed = outputs.html.is_some_and(|dir| {
+        let input = PageInput {
+            report: &report,
+            trajectories: &trajectories,
+            baseline: baseline.as_ref().map(|(path, old)| (*path, old)),
+        };
+        match crate::page::write(dir, &input) {
+            Ok(path) => {
+                println!("page: {}", path.display());
+                false
+            }
+            Err(e) => {
+                eprintln!("janus: {e}");
+                true
+            }
+        }
+    });
+    let report_failed = outputs.report.is_some_and(|path| {
+        let written = crate::report::write_atomically(path, |out| {
+            serde_json::to_writer_pretty(&mut *out, &report)?;
+            writeln!(out)
+        });
+        written
+            .map_err(|e| {
+                eprintln!(
                     "janus: {}: cannot write the report: {e} (free space or fix permissions, then run again)",
                     path.display()
                 )
-                })
-                .is_err()
-        });
-    Ok(exit_status(write_failed, stop.requested(), &verdicts))
+            })
+            .is_err()
+    });
+    Ok(exit_status(figure_failed | page_failed | report_failed, stop.requested(), &verdicts))
 }
 
-fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport<'_>> {
+fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport> {
     runs.iter()
         .map(|(id, seconds, result)| EngineReport {
-            engine: id.name(),
+            engine: id.name().to_string(),
             engine_version: models::engine_version(*id).expect("an engine"),
             seconds: *seconds,
             failure: result.as_ref().err().cloned(),
@@ -182,14 +182,28 @@ fn engine_reports(runs: &[EngineRun]) -> Vec<EngineReport<'_>> {
                 cases
                     .iter()
                     .map(|c| CaseReport {
-                        case: c.case,
+                        case: c.case.to_string(),
                         passed: c.passed(),
                         worst_fraction_of_tolerance: c.worst_fraction(),
-                        checks: &c.checks,
-                        unsupported: c.unsupported.as_deref(),
+                        checks: c.checks.clone(),
+                        unsupported: c.unsupported.clone(),
                     })
                     .collect()
             }),
+        })
+        .collect()
+}
+
+/// Per scenario (the pairs are scenario-major, `engines` per scenario): its name and the curves
+/// of the map (from its first engine's run) and of every engine that iterated cycles.
+fn trajectories(pair_runs: &[PairRun], engines: usize) -> Vec<(String, Vec<ModelCurves>)> {
+    pair_runs
+        .chunks(engines.max(1))
+        .map(|row| {
+            let map = row.first().and_then(|(_, map, _)| map.clone());
+            let curves =
+                map.into_iter().chain(row.iter().filter_map(|(_, _, engine)| engine.clone())).collect();
+            (row[0].0.scenario.clone(), curves)
         })
         .collect()
 }
@@ -217,8 +231,9 @@ fn is_sweep(text: &str) -> bool {
     text.lines().any(|l| l.trim_start().starts_with("Sweep("))
 }
 
-/// `scenario` on `engine` against the map: its verdict and how close it came.
-fn on_engine(scenario: &LoadedScenario, engine: ModelId, stop: &StopFlag) -> ScenarioRun {
+/// `scenario` on `engine` against the map: its verdict and how close it came, and with `curves`
+/// the map's and the engine's trajectories as the page draws them.
+fn on_engine(scenario: &LoadedScenario, engine: ModelId, curves: bool, stop: &StopFlag) -> PairRun {
     let models = [models::model(ModelId::Map), models::model(engine)];
     let result = judge(scenario, run_models(&scenario.scenario, &models, &mut Unobserved, stop));
     let own = format!("{}.", engine.name());
@@ -228,19 +243,42 @@ fn on_engine(scenario: &LoadedScenario, engine: ModelId, stop: &StopFlag) -> Sce
         .filter(|c| c.name.starts_with(&own))
         .filter_map(|c| Some((c, c.tolerance_used()?)))
         .max_by(|(_, a), (_, b)| a.total_cmp(b));
-    let strokes_per_second = result.runs.iter().find(|r| r.model == engine).and_then(|r| {
+    let engine_run = result.runs.iter().find(|r| r.model == engine);
+    let strokes_per_second = engine_run.and_then(|r| {
         let strokes = r.outcome.statistics?.strokes_simulated as f64;
         Some(strokes / r.wall_time_s?)
     });
-    ScenarioRun {
-        scenario: scenario.scenario.name.clone(),
+    let name = &scenario.scenario.name;
+    let finding = (result.verdict == Verdict::ExpectedFailure)
+        .then(|| {
+            let version = engine_run.and_then(|r| r.outcome.engine_version.as_deref());
+            EXPECTED_FAILURES
+                .iter()
+                .find(|e| {
+                    e.engine == engine.name()
+                        && &e.scenario == name
+                        && Some(e.engine_version.as_str()) == version
+                })
+                .map(|e| e.finding.clone())
+        })
+        .flatten();
+    let curves_of = |model: ModelId| {
+        let run = result.runs.iter().find(|r| r.model == model)?;
+        Some(ModelCurves::new(model.name(), run.trajectory.as_ref()?))
+    };
+    let (map_curves, engine_curves) =
+        if curves { (curves_of(ModelId::Map), curves_of(engine)) } else { (None, None) };
+    let run = ScenarioRun {
+        scenario: name.clone(),
         file: scenario.origin.clone(),
-        engine: engine.name(),
+        engine: engine.name().to_string(),
         verdict: result.verdict,
         worst_fraction_of_tolerance: worst.map_or(0.0, |(_, fraction)| fraction),
         worst_check: worst.map(|(check, _)| check.name.clone()),
+        finding,
         strokes_per_second,
-    }
+    };
+    (run, map_curves, engine_curves)
 }
 
 /// A row per case, a column per engine, each cell `pass` or `FAIL` with the worst check's fraction
@@ -299,11 +337,6 @@ fn engine_versions(engines: &[ModelId], markdown: bool) -> String {
     format!("{}engines: {}\n", if markdown { "" } else { "  " }, each.join(", "))
 }
 
-/// A verdict as the JSON report spells it (`agree`, `expected_failure`, ...).
-fn verdict_name(verdict: Verdict) -> String {
-    serde_json::to_value(verdict).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
-}
-
 /// A row per scenario, a column per engine: verdict, worst fraction of tolerance, strokes per second.
 fn scenario_table(engines: &[ModelId], runs: &[ScenarioRun], markdown: bool) -> String {
     let mut rows: Vec<Vec<String>> = vec![std::iter::once("scenario".to_string())
@@ -313,7 +346,7 @@ fn scenario_table(engines: &[ModelId], runs: &[ScenarioRun], markdown: bool) -> 
         let mut row = vec![per_scenario[0].scenario.clone()];
         for r in per_scenario {
             let speed = r.strokes_per_second.map_or("-".into(), |s| format!("{s:.1}/s"));
-            row.push(format!("{} {:.3} {speed}", verdict_name(r.verdict), r.worst_fraction_of_tolerance));
+            row.push(format!("{} {:.3} {speed}", r.verdict_name(), r.worst_fraction_of_tolerance));
         }
         rows.push(row);
     }

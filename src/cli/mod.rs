@@ -202,6 +202,15 @@ pub enum Command {
         /// scenarios, coloured by the worst check's fraction of its tolerance).
         #[arg(long, value_name = "DIR")]
         figure: Option<PathBuf>,
+        /// Also write the report as a self-contained page, DIR/index.html: the routine's and the
+        /// scenario tables coloured as the figure, each engine's release, expected failures
+        /// linked to their findings, every scenario's trajectories against the map.
+        #[arg(long, value_name = "DIR")]
+        html: Option<PathBuf>,
+        /// Mark on the page every cell whose verdict changed, or whose worst check moved by more
+        /// than a tenth of its tolerance, since OLD.json (a report `--report` wrote earlier).
+        #[arg(long, value_name = "OLD.json", requires = "html")]
+        baseline: Option<PathBuf>,
     },
     /// Run the rapier rig under each named engine fault (injected into the rig only) and report
     /// which checks catch it, and the smallest friction and kN errors the gate detects.
@@ -260,18 +269,25 @@ pub fn main() -> ExitCode {
             sweep::Outputs { report: Some(&report), csv: csv.as_deref(), resume: false },
         ),
         Command::Figures { out, jobs, no_rig } => figures(&out, jobs, !no_rig),
-        Command::Conformance { scenarios, engines, user_engines, markdown, jobs, report, figure } => {
-            user_engines.added_to(&engines).and_then(|engines| {
-                conformance::run(
-                    &engines,
-                    &scenarios,
-                    jobs.threads(),
-                    markdown,
-                    report.report.as_deref(),
-                    figure.as_deref(),
-                )
-            })
-        }
+        Command::Conformance {
+            scenarios,
+            engines,
+            user_engines,
+            markdown,
+            jobs,
+            report,
+            figure,
+            html,
+            baseline,
+        } => user_engines.added_to(&engines).and_then(|engines| {
+            let outputs = conformance::Outputs {
+                report: report.report.as_deref(),
+                figure: figure.as_deref(),
+                html: html.as_deref(),
+                baseline: baseline.as_deref(),
+            };
+            conformance::run(&engines, &scenarios, jobs.threads(), markdown, outputs)
+        }),
         Command::Sensitivity { scenarios, engines, user_engines, report } => {
             user_engines.added_to(&engines).and_then(|engines| {
                 validate::sensitivity(&scenarios.scenarios, &engines, report.report.as_deref())

@@ -41,6 +41,9 @@ pub struct Series {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mark {
     Line,
+    /// A wide line, drawn first so that it shows under lines on top of it: the reference (the
+    /// map) a model's line should lie on.
+    Reference,
     /// A dot per point.
     Dots,
     /// A cross per point: a simulated rapier stroke over the map's curves.
@@ -92,16 +95,29 @@ pub(super) fn register_font() {
     });
 }
 
+/// The drawing's size [px]: 560 x 440 per panel, side by side.
+fn size(panels: &[Panel]) -> (u32, u32) {
+    (560 * panels.len() as u32, 440)
+}
+
 /// Writes `<stem>.svg` and `<stem>.png`.
 /// A failure is (the file, what plotters said): drawing into a file fails only when the file
 /// cannot be written.
 pub fn save(panels: &[Panel], dir: &Path, stem: &str) -> Result<(), (std::path::PathBuf, String)> {
     register_font();
-    let size = (560 * panels.len() as u32, 440);
+    let size = size(panels);
     let svg = dir.join(format!("{stem}.svg"));
     draw(SVGBackend::new(&svg, size).into_drawing_area(), panels).map_err(|e| (svg.clone(), e))?;
     let png = dir.join(format!("{stem}.png"));
     draw(BitMapBackend::new(&png, size).into_drawing_area(), panels).map_err(|e| (png.clone(), e))
+}
+
+/// The panels as one SVG document in memory (to inline in a page); an error is what plotters said.
+pub fn svg(panels: &[Panel]) -> Result<String, String> {
+    register_font();
+    let mut out = String::new();
+    draw(SVGBackend::with_string(&mut out, size(panels)).into_drawing_area(), panels)?;
+    Ok(out)
 }
 
 /// A tick label: powers of ten on log axes (other log ticks unlabelled); plain numbers with as
@@ -174,6 +190,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                     .draw_series(points.into_iter().map(move |p| Circle::new(p, 4, color.stroke_width(2))))
                     .map_err(e)?,
                 Mark::Line => chart.draw_series(LineSeries::new(points, color.stroke_width(2))).map_err(e)?,
+                Mark::Reference => {
+                    chart.draw_series(LineSeries::new(points, color.stroke_width(6))).map_err(e)?
+                }
             };
             if !s.label.is_empty() {
                 let mark = s.mark;
@@ -181,6 +200,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> R
                     match mark {
                         Mark::Line => {
                             PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)).into_dyn()
+                        }
+                        Mark::Reference => {
+                            PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(6)).into_dyn()
                         }
                         Mark::Dots => Circle::new((x + 8, y), 3, color.filled()).into_dyn(),
                         Mark::Crosses => Cross::new((x + 8, y), 4, color.stroke_width(2)).into_dyn(),

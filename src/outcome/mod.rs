@@ -6,7 +6,7 @@ mod check;
 mod model_id;
 
 pub use check::{Check, CheckValue, ToleranceSpec, Unresolved};
-pub use model_id::{invalid_name, ExternalName, ModelId};
+pub use model_id::{invalid_name, model_rgb, ExternalName, ModelId};
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

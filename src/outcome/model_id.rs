@@ -162,6 +162,11 @@ impl ModelId {
         self.info().name
     }
 
+    /// The model's colour in every plot, recording and page ([`model_rgb`] of its name).
+    pub fn rgb(self) -> [u8; 3] {
+        model_rgb(self.name())
+    }
+
     /// The models a scenario's `tolerances:` can override, with their block names.
     pub fn with_tolerance_blocks() -> impl Iterator<Item = (ModelId, &'static str)> {
         ModelId::ALL.iter().copied().filter_map(|id| Some((id, id.info().tolerance_block?)))
@@ -174,9 +179,61 @@ impl fmt::Display for ModelId {
     }
 }
 
+/// The map's colour: grey, drawn wide under the engines' lines (an engine that agrees lies on it,
+/// and would hide a line as thin as its own).
+const MAP_RGB: [u8; 3] = [150, 150, 150];
+/// The closed forms' colour (they draw no trajectory; their rig-free checks are tabled).
+const CLOSED_FORM_RGB: [u8; 3] = [97, 97, 97];
+/// Each shipped engine's colour: Tableau 10's hues (told apart on screen and in print), the tenth
+/// (a grey near the map's) swapped for Category 10's cyan.
+const ENGINE_RGB: [(&str, [u8; 3]); 10] = [
+    ("rapier", [78, 121, 167]),
+    ("rapier-f32", [242, 142, 43]),
+    ("avian", [225, 87, 89]),
+    ("mujoco", [118, 183, 178]),
+    ("pybullet", [89, 161, 79]),
+    ("mujoco-py-3.17", [237, 201, 72]),
+    ("mujoco-py-4.2", [176, 122, 161]),
+    ("drake-lagged", [255, 157, 167]),
+    ("drake-sap", [156, 117, 95]),
+    ("drake-similar", [23, 190, 207]),
+];
+
+/// The colour of the model named `name` in every plot, recording and page, whichever models a run
+/// has (issue 32: one colour per model, the same in every view): the map's, the closed forms', a
+/// shipped engine's own, and for any other engine one of the engines' hues chosen by its name
+/// (FNV-1a), so a user's engine keeps its colour from run to run.
+pub fn model_rgb(name: &str) -> [u8; 3] {
+    match name {
+        "map" => MAP_RGB,
+        "closed-form" => CLOSED_FORM_RGB,
+        _ => ENGINE_RGB.iter().find(|(engine, _)| *engine == name).map_or_else(
+            || {
+                let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+                    (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+                });
+                ENGINE_RGB[(hash % ENGINE_RGB.len() as u64) as usize].1
+            },
+            |(_, rgb)| *rgb,
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::ModelId;
+    use super::{model_rgb, ModelId, ENGINE_RGB, MAP_RGB};
+
+    #[test]
+    fn each_shipped_model_has_a_colour_of_its_own_and_any_other_engine_keeps_one_by_name() {
+        let mut colours: Vec<[u8; 3]> = ENGINE_RGB.iter().map(|(name, _)| model_rgb(name)).collect();
+        colours.extend([model_rgb("map"), model_rgb("closed-form")]);
+        let distinct: std::collections::BTreeSet<[u8; 3]> = colours.iter().copied().collect();
+        assert_eq!(distinct.len(), colours.len(), "{colours:?}");
+        assert_eq!(ModelId::Map.rgb(), MAP_RGB);
+        let users = model_rgb("my-engine-2.0");
+        assert_eq!(users, model_rgb("my-engine-2.0"), "the same every run");
+        assert!(ENGINE_RGB.iter().any(|(_, rgb)| *rgb == users), "one of the engines' hues");
+    }
 
     #[test]
     fn reports_and_the_command_line_spell_every_model_by_its_name() {

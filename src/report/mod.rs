@@ -1,5 +1,6 @@
 //! Output formats for validation results, one file per format behind [`Export`].
 
+pub mod conformance;
 pub mod json;
 pub mod table;
 
