@@ -342,3 +342,95 @@ fn every_series_is_also_on_the_log_cycle_timeline() {
     assert_eq!(log.first().unwrap().0, 0);
     assert_eq!(log.iter().map(|p| p.0).max(), Some(1200));
 }
+
+/// Every message of a recording, decoded by Rerun's own decoder.
+fn messages(path: &Path) -> Vec<re_sdk::log::LogMsg> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    re_log_encoding::DecoderApp::decode_eager(file).unwrap().map(Result::unwrap).collect()
+}
+
+#[test]
+fn the_layout_hides_every_plot_legend_and_keys_and_draws_each_model_in_its_own_colour() {
+    use re_sdk::log::{Chunk, LogMsg};
+    use re_sdk_types::archetypes::{Points2D, SeriesLines};
+    use re_sdk_types::blueprint::archetypes::PlotLegend;
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("fast.rrd");
+    let out = janus(&[
+        "validate",
+        "tests/fixtures/fast_wear.ron",
+        "--models",
+        "map,rapier,rapier-f32",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let messages = messages(&rrd);
+    let activations: Vec<usize> = (0..messages.len())
+        .filter(|&i| matches!(messages[i], LogMsg::BlueprintActivationCommand(_)))
+        .collect();
+    assert_eq!(activations.len(), 1, "one blueprint, activated once");
+    let LogMsg::BlueprintActivationCommand(activation) = &messages[activations[0]] else { unreachable!() };
+    // Chunks by store kind, with the index of the message that carried each.
+    let mut legends: Vec<(String, Vec<bool>)> = Vec::new();
+    let mut views = std::collections::BTreeSet::new();
+    let mut colours = std::collections::BTreeMap::new();
+    let mut key: Vec<(String, u32)> = Vec::new();
+    for (i, message) in messages.iter().enumerate() {
+        let LogMsg::ArrowMsg(store, arrow) = message else { continue };
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        let path = chunk.entity_path().to_string().trim_start_matches('/').to_string();
+        if store.kind() == re_sdk::StoreKind::Blueprint {
+            assert_eq!(
+                store, &activation.blueprint_id,
+                "{path}: every layout message in the activated blueprint"
+            );
+            assert!(i < activations[0], "{path}: sent before the activation");
+            if let Some(view) = path.strip_suffix("/PlotLegend") {
+                let visible = PlotLegend::descriptor_visible().component;
+                legends.push((
+                    view.to_string(),
+                    chunk
+                        .iter_slices::<bool>(visible)
+                        .flat_map(|r| r.iter().collect::<Vec<bool>>())
+                        .collect(),
+                ));
+            }
+            if path.starts_with("view/") && path.matches('/').count() == 1 {
+                views.insert(path);
+            }
+            continue;
+        }
+        let colour = SeriesLines::descriptor_colors().component;
+        for row in chunk.iter_slices::<u32>(colour) {
+            colours.insert(path.clone(), row.to_vec());
+        }
+        if path == "janus/models" {
+            let labels = chunk.iter_slices::<String>(Points2D::descriptor_labels().component);
+            let point_colours = chunk.iter_slices::<u32>(Points2D::descriptor_colors().component);
+            for (labels, c) in labels.zip(point_colours) {
+                key.extend(labels.iter().map(|l| l.to_string()).zip(c.iter().copied()));
+            }
+        }
+    }
+    // The pair's eight plotted series, a time-series view each, every legend hidden; the views are
+    // those the layout names (the rig tabs, the verdict and the key besides).
+    assert_eq!(legends.len(), 8, "{legends:?}");
+    for (view, visible) in &legends {
+        assert!(views.contains(view), "{view} is a view of the layout");
+        assert_eq!(visible, &[false], "{view}");
+    }
+    let packed = |[r, g, b]: [u8; 3]| u32::from_be_bytes([r, g, b, 255]);
+    let models = ["map", "rapier", "rapier-f32"];
+    let expected_key: Vec<(String, u32)> =
+        models.iter().map(|m| (m.to_string(), packed(janus::outcome::model_rgb(m)))).collect();
+    assert_eq!(key, expected_key);
+    for model in models {
+        for series in ["height_a", "load_fraction_a", "wear_per_cycle_b"] {
+            let path = format!("plots/{series}/{model}");
+            assert_eq!(colours.get(&path), Some(&vec![packed(janus::outcome::model_rgb(model))]), "{path}");
+        }
+    }
+    let distinct: std::collections::BTreeSet<u32> = key.iter().map(|(_, c)| *c).collect();
+    assert_eq!(distinct.len(), models.len(), "a colour per model");
+}

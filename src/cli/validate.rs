@@ -34,7 +34,8 @@ pub(super) fn run(
             }
             None => view.then_some(Sink::Viewer),
         };
-        let recorder = sink.map(|sink| Recorder::create(&sink, scenario));
+        let model_ids: Vec<ModelId> = models.iter().map(|m| m.id()).collect();
+        let recorder = sink.map(|sink| Recorder::create(&sink, scenario, &model_ids));
         let mut recorder = match recorder {
             // No viewer for the first scenario: nothing has run yet, so stop here (status 2).
             Some(Err(e)) if view && results.is_empty() => return Err(CliError::Usage(e.to_string())),

@@ -40,6 +40,8 @@ pub const VERDICT_TABLE: &str = "janus/verdict";
 pub const CHECKS: &str = "checks";
 /// The rig in 3D.
 pub const RIG: &str = "rig";
+/// The models' colour key: a labelled point per model in its plot colour (`ModelId::rgb`).
+pub const MODEL_KEY: &str = "janus/models";
 
 /// What a plotted series reads off a sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,14 +4,17 @@ use crate::observe::{Observe, RigFrame};
 use crate::outcome::ModelId;
 use crate::scenario::{LoadedScenario, Scenario};
 use crate::trajectory::{ModelRun, Sample};
+use re_sdk::blueprint::components::PanelState;
 use re_sdk::blueprint::{
-    Blueprint, BlueprintActivation, Grid, Horizontal, Spatial3DView, TextDocumentView, TimePanel,
-    TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel,
+    Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
-use re_sdk::log::TimeColumn;
-use re_sdk::{RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
-use re_sdk_types::archetypes::{Boxes3D, LineStrips3D, Scalars, SeriesLines, TextDocument};
-use re_sdk_types::components::Color;
+use re_sdk::log::{LogMsg, TimeColumn};
+use re_sdk::{EntityPath, RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
+use re_sdk_types::archetypes::{Boxes3D, LineStrips3D, Points2D, Scalars, SeriesLines, TextDocument};
+use re_sdk_types::blueprint::archetypes::PlotLegend;
+use re_sdk_types::components::{Color, Visible};
+use re_sdk_types::datatypes::Bool;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
@@ -102,19 +105,12 @@ fn block_rgb(i: usize) -> [u8; 3] {
 }
 const RGB_RIG: [u8; 3] = [150, 150, 150];
 
-/// A model's line width in an N-block recording's plots: the map widest, so that the engine's
-/// lines drawn over it leave it visible where they agree.
+/// A model's line width in the plots: the map's widest, so that the engines' lines drawn over it
+/// leave it visible where they agree.
 fn line_width(model: ModelId) -> f32 {
     match model {
-        ModelId::Map => 4.0,
-        ModelId::ClosedForm => 3.0,
-        ModelId::Rapier => 2.0,
-        ModelId::RapierF32 => 1.0,
-        #[cfg(feature = "avian")]
-        ModelId::Avian => 1.5,
-        #[cfg(feature = "mujoco")]
-        ModelId::Mujoco => 2.0,
-        ModelId::External(_) => 1.5,
+        ModelId::Map => 5.0,
+        _ => 2.0,
     }
 }
 
@@ -141,7 +137,12 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    pub fn create(sink: &Sink, scenario: &LoadedScenario) -> Result<Recorder, RecordingError> {
+    /// Starts the recording of `scenario` as run by `models` (its layout and colour key name them).
+    pub fn create(
+        sink: &Sink,
+        scenario: &LoadedScenario,
+        models: &[ModelId],
+    ) -> Result<Recorder, RecordingError> {
         let builder = RecordingStreamBuilder::new(schema::APPLICATION_ID)
             .recording_id(format!("janus-{}", scenario.scenario.name));
         let (stream, file) = match sink {
@@ -155,7 +156,9 @@ impl Recorder {
         let series = schema::series(scenario.scenario.block_names().as_deref());
         let started = (|| {
             stream.set_log_time_enabled(false);
-            layout_views(&series).send(&stream, BlueprintActivation::default())?;
+            let (layout, time_series) = layout_views(&series, models);
+            send_layout(&stream, &layout, &time_series)?;
+            send_model_key(&stream, models)?;
             let text = scenario_ron(&scenario.scenario);
             stream.log_static(schema::SCENARIO, &TextDocument::new(text))
         })();
@@ -226,17 +229,13 @@ impl Recorder {
         Ok(())
     }
 
-    /// The model's series; an N-block run's in its blocks' colours (as the rig draws them), each
-    /// model's lines in its own width, so one view tells blocks by colour and models by width.
+    /// The model's series, each in the model's colour ([`ModelId::rgb`], the same in every view
+    /// and on the conformance page) and width: the map's wide under the engines', which lie on it
+    /// where they agree.
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> RecordingStreamResult<()> {
         send_series(&self.stream, &self.series, samples, |quantity| schema::series_path(quantity, model))?;
-        if !self.series.iter().any(|s| s.name.contains('/')) {
-            return Ok(());
-        }
+        let style = SeriesLines::new().with_colors([color(model.rgb())]).with_widths([line_width(model)]);
         for s in &self.series {
-            let Some(block) = s.field.block() else { continue };
-            let style =
-                SeriesLines::new().with_colors([color(block_rgb(block))]).with_widths([line_width(model)]);
             self.stream.log_static(schema::series_path(&s.name, model), &style)?;
         }
         Ok(())
@@ -420,25 +419,121 @@ pub fn verdict_markdown(table: &str) -> String {
     out
 }
 
-/// The viewer layout: the rig in 3D and the verdict on the left; one time-series view per
-/// quantity on the right, each showing every model's (and every block's) series of it overlaid.
-fn layout_views(series: &[Series]) -> Blueprint {
-    let plots = plot_views(series);
+/// The viewer layout, legible with any number of models (issue 32). On the left the rig in 3D,
+/// one tab per engine that draws one (the rigs stand 100 mm apart, so side by side eight would
+/// each be a speck), the verdict, and the models' colour key. On the right one time-series view
+/// per plotted series, every model's line in that model's colour in every view (the map's wide,
+/// under the engines'), no legend over the data: for N blocks one tab per quantity, each a grid
+/// of per-block views. Returns the layout and the time-series views, whose legends
+/// [`send_layout`] hides.
+fn layout_views(series: &[Series], models: &[ModelId]) -> (Blueprint, Vec<EntityPath>) {
+    let rigs: Vec<ContainerLike> = models
+        .iter()
+        .filter(|m| !matches!(m, ModelId::Map | ModelId::ClosedForm))
+        .map(|m| Spatial3DView::new(format!("rig: {m}")).with_origin(format!("{}/{m}", schema::RIG)).into())
+        .collect();
+    let rig: ContainerLike = match rigs.len() {
+        0 => Spatial3DView::new("rig").with_origin(schema::RIG).into(),
+        _ => Tabs::new(rigs).into(),
+    };
     let left = Vertical::new([
-        Spatial3DView::new("rig").with_origin(schema::RIG).into(),
+        rig,
         TextDocumentView::new("verdict").with_origin(schema::VERDICT_TABLE).into(),
-    ]);
+        Spatial2DView::new("models").with_origin(schema::MODEL_KEY).into(),
+    ])
+    .with_row_shares([1.0, 1.0, 0.35]);
+    let mut time_series = Vec::new();
+    let mut view = |s: &Series| -> ContainerLike {
+        let view: ContainerLike = TimeSeriesView::new(s.name.replace('/', " "))
+            .with_contents([format!("plots/{}/**", s.name)])
+            .into();
+        if let ContainerLike::View(v) = &view {
+            time_series.push(v.blueprint_path());
+        }
+        view
+    };
+    let per_block = series.iter().any(|s| s.name.contains('/'));
+    let plots: ContainerLike = if per_block {
+        let quantities = schema::views(series);
+        Tabs::new(quantities.iter().map(|q| {
+            let of_q: Vec<ContainerLike> = series.iter().filter(|s| s.view() == q).map(&mut view).collect();
+            match <[ContainerLike; 1]>::try_from(of_q) {
+                Ok([one]) => one,
+                Err(many) => Grid::new(many).with_name(q.clone()).into(),
+            }
+        }))
+        .into()
+    } else {
+        Grid::new(series.iter().map(&mut view).collect::<Vec<_>>()).into()
+    };
     // The left column a little wider than the plots' grid: the verdict's rows are ~110 characters.
-    Blueprint::new(Horizontal::new([left.into(), Grid::new(plots).into()]).with_column_shares([1.1, 1.0]))
-        .with_time_panel(first_look_time_panel())
+    // The side panels collapsed (each a click away): the views get the window.
+    let layout = Blueprint::new(Horizontal::new([left.into(), plots]).with_column_shares([1.1, 1.0]))
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+        .with_time_panel(first_look_time_panel());
+    (layout, time_series)
+}
+
+/// Sends `layout` to `stream` as one blueprint, with the legend of each view in `legends_off`
+/// hidden. The SDK (re_sdk 0.36.3) sets no time-series view property (`View::add_property` is
+/// crate-private), so the layout is written to a scratch stream in memory, and a `PlotLegend`
+/// per view is logged into the same blueprint store, at the path the viewer reads a view's
+/// property from (`view/<id>/PlotLegend`); both go out as one blueprint, activated once whole.
+fn send_layout(
+    stream: &RecordingStream,
+    layout: &Blueprint,
+    legends_off: &[EntityPath],
+) -> RecordingStreamResult<()> {
+    let (scratch, storage) = RecordingStreamBuilder::new(schema::APPLICATION_ID).memory()?;
+    layout.send(&scratch, BlueprintActivation::default())?;
+    let mut messages = storage.take();
+    let Some(activation) = messages.iter().find_map(|m| match m {
+        LogMsg::BlueprintActivationCommand(c) => Some(c.clone()),
+        _ => None,
+    }) else {
+        return Ok(());
+    };
+    messages.retain(|m| {
+        !matches!(m, LogMsg::BlueprintActivationCommand(_)) && *m.store_id() == activation.blueprint_id
+    });
+    let (properties, property_storage) = RecordingStreamBuilder::new(schema::APPLICATION_ID)
+        .recording_id(activation.blueprint_id.recording_id().clone())
+        .blueprint()
+        .memory()?;
+    properties.set_time_sequence("blueprint", 0);
+    let hidden = PlotLegend::new().with_visible(Visible(Bool(false)));
+    for view in legends_off {
+        properties.log(format!("{view}/PlotLegend"), &hidden)?;
+    }
+    messages.extend(property_storage.take().into_iter().filter(|m| matches!(m, LogMsg::ArrowMsg(..))));
+    stream.send_blueprint(messages, activation);
+    Ok(())
+}
+
+/// Models per row of the colour key.
+const KEY_COLUMNS: usize = 4;
+
+/// The models' colour key ([`schema::MODEL_KEY`]): a dot per model in its colour, labelled with
+/// its name, [`KEY_COLUMNS`] to a row (a column wide enough for the longest shipped name).
+fn send_model_key(stream: &RecordingStream, models: &[ModelId]) -> RecordingStreamResult<()> {
+    let positions =
+        (0..models.len()).map(|k| ((k % KEY_COLUMNS) as f32 * 160.0, (k / KEY_COLUMNS) as f32 * 40.0));
+    let key = Points2D::new(positions)
+        .with_colors(models.iter().map(|m| color(m.rgb())))
+        .with_labels(models.iter().map(|m| m.name()))
+        .with_radii([8.0])
+        .with_show_labels(true);
+    stream.log_static(schema::MODEL_KEY, &key)
 }
 
 /// The time panel a recording opens with: the log-cycle timeline, on which every time-series view
 /// shows the whole run (see [`schema::LOG_CYCLE_TICKS_PER_DECADE`]; on `cycle` the stock viewer
 /// shows only the 2000 cycles around the time cursor), with the cursor following the data to its
-/// end, so the rig is drawn as the run left it.
+/// end, so the rig is drawn as the run left it; collapsed to its controls, to leave the views room.
 pub(super) fn first_look_time_panel() -> TimePanel {
     TimePanel::new()
+        .with_state(PanelState::Collapsed)
         .with_timeline(schema::LOG_CYCLE_TIMELINE)
         .with_play_state(re_sdk::blueprint::components::PlayState::Following)
 }
