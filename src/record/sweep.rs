@@ -5,10 +5,12 @@
 //! sent as they finish (from any worker thread) and dropped, so memory stays flat.
 
 use super::schema;
-use super::writer::{first_look_time_panel, plot_views, send_series, PartialFile, RecordingError};
+use super::writer::{
+    first_look_time_panel, plot_views, send_layout, send_series, view_path, PartialFile, RecordingError,
+};
 use crate::compare::ScenarioResult;
 use crate::scenario::Scenario;
-use re_sdk::blueprint::{Blueprint, BlueprintActivation, Grid};
+use re_sdk::blueprint::{Blueprint, Grid};
 use re_sdk::{RecordingStream, RecordingStreamBuilder};
 use re_sdk_types::archetypes::TextDocument;
 use std::path::Path;
@@ -35,10 +37,13 @@ impl SweepRecorder {
         stream.set_log_time_enabled(false);
         let series: Vec<schema::Series> =
             members.into_iter().flat_map(|m| schema::series(m.block_names().as_deref())).collect();
-        if let Err(e) = Blueprint::new(Grid::new(plot_views(&series)))
-            .with_time_panel(first_look_time_panel())
-            .send(&stream, BlueprintActivation::default())
-        {
+        // A view per quantity, each member's line in the viewer's own colour for it (members,
+        // not models, are what a sweep's plots tell apart: a sweep runs the map), and no legend:
+        // it listed every member and covered the plot. Hovering a line names its member.
+        let views = plot_views(&series);
+        let legends_off: Vec<_> = views.iter().filter_map(view_path).collect();
+        let layout = Blueprint::new(Grid::new(views)).with_time_panel(first_look_time_panel());
+        if let Err(e) = send_layout(&stream, &layout, &legends_off) {
             let error = file.error(&e);
             return Err(file.abandon(stream, error));
         }

@@ -114,6 +114,11 @@ fn line_width(model: ModelId) -> f32 {
     }
 }
 
+/// A model's plotted lines: its colour ([`ModelId::rgb`]) and width ([`line_width`]).
+fn series_style(model: ModelId) -> SeriesLines {
+    SeriesLines::new().with_colors([color(model.rgb())]).with_widths([line_width(model)])
+}
+
 fn color([r, g, b]: [u8; 3]) -> Color {
     Color::from_rgb(r, g, b)
 }
@@ -234,9 +239,8 @@ impl Recorder {
     /// where they agree.
     fn send_plots(&self, model: ModelId, samples: &[Sample]) -> RecordingStreamResult<()> {
         send_series(&self.stream, &self.series, samples, |quantity| schema::series_path(quantity, model))?;
-        let style = SeriesLines::new().with_colors([color(model.rgb())]).with_widths([line_width(model)]);
         for s in &self.series {
-            self.stream.log_static(schema::series_path(&s.name, model), &style)?;
+            self.stream.log_static(schema::series_path(&s.name, model), &series_style(model))?;
         }
         Ok(())
     }
@@ -447,9 +451,7 @@ fn layout_views(series: &[Series], models: &[ModelId]) -> (Blueprint, Vec<Entity
         let view: ContainerLike = TimeSeriesView::new(s.name.replace('/', " "))
             .with_contents([format!("plots/{}/**", s.name)])
             .into();
-        if let ContainerLike::View(v) = &view {
-            time_series.push(v.blueprint_path());
-        }
+        time_series.extend(view_path(&view));
         view
     };
     let per_block = series.iter().any(|s| s.name.contains('/'));
@@ -475,12 +477,20 @@ fn layout_views(series: &[Series], models: &[ModelId]) -> (Blueprint, Vec<Entity
     (layout, time_series)
 }
 
+/// The blueprint path of a view (`view/<id>`, where its properties go); `None` for a container.
+pub(super) fn view_path(view: &ContainerLike) -> Option<EntityPath> {
+    match view {
+        ContainerLike::View(v) => Some(v.blueprint_path()),
+        _ => None,
+    }
+}
+
 /// Sends `layout` to `stream` as one blueprint, with the legend of each view in `legends_off`
 /// hidden. The SDK (re_sdk 0.36.3) sets no time-series view property (`View::add_property` is
 /// crate-private), so the layout is written to a scratch stream in memory, and a `PlotLegend`
 /// per view is logged into the same blueprint store, at the path the viewer reads a view's
 /// property from (`view/<id>/PlotLegend`); both go out as one blueprint, activated once whole.
-fn send_layout(
+pub(super) fn send_layout(
     stream: &RecordingStream,
     layout: &Blueprint,
     legends_off: &[EntityPath],
