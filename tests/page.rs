@@ -130,7 +130,7 @@ mod png_image {
 
 #[test]
 #[ignore = "needs Debian's Chromium: bash scripts/install-chromium.sh, then cargo test --test page -- --ignored"]
-fn chromium_renders_the_tables_and_figures_with_nothing_fetched_and_no_console_errors() {
+fn chromium_renders_the_page_with_nothing_fetched_and_no_console_errors() {
     let dir = tempfile::tempdir().unwrap();
     let out = conformance(dir.path(), "run", &[]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
