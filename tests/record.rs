@@ -371,7 +371,7 @@ fn the_layout_hides_every_plot_legend_and_keys_and_draws_each_model_in_its_own_c
         .collect();
     assert_eq!(activations.len(), 1, "one blueprint, activated once");
     let LogMsg::BlueprintActivationCommand(activation) = &messages[activations[0]] else { unreachable!() };
-    // Chunks by store kind, with the index of the message that carried each.
+    // The blueprint store holds the views and their legends; the recording, the colours and key.
     let mut legends: Vec<(String, Vec<bool>)> = Vec::new();
     let mut views = std::collections::BTreeSet::new();
     let mut colours = std::collections::BTreeMap::new();
